@@ -1,0 +1,10 @@
+# The rfidslam tool: main.cpp plus one *_command.cpp per subcommand (each registers itself).
+file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_command.cpp)
+add_executable(rfidslam main.cpp terminal.cpp ${command_sources})
+target_link_libraries(rfidslam PRIVATE rfidslam::core CLI11::CLI11 rfidslam::warnings)
+foreach(module IN LISTS RFIDSLAM_MODULES)
+  if(TARGET rfidslam_${module})
+    target_link_libraries(rfidslam PRIVATE rfidslam::${module})
+  endif()
+endforeach()
+install(TARGETS rfidslam RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

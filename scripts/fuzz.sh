@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets (clang) and runs each for the given seconds (default 60),
+# printing one line per fuzzer: runs, coverage, and whether it stayed crash-free.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds="${1:-60}"
+scripts/install-deps.sh --test
+if [[ ! -d fuzz ]]; then echo "no fuzzers yet"; exit 0; fi
+cmake --preset fuzz
+cmake --build --preset fuzz -j "$(nproc)"
+status=0
+for fuzzer in build/fuzz/fuzz/fuzz_*; do
+  [[ -x "$fuzzer" ]] || continue
+  name=$(basename "$fuzzer")
+  corpus="build/fuzz/corpus/$name"
+  mkdir -p "$corpus"
+  seeds="fuzz/seeds/${name#fuzz_}"
+  log="build/fuzz/$name.log"
+  if "$fuzzer" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 "$corpus" \
+      $( [[ -d "$seeds" ]] && echo "$seeds" ) > "$log" 2>&1; then
+    echo "$name: crash-free for ${seconds} s; $(grep -E '^#[0-9]+.*DONE' "$log" | tail -1)"
+  else
+    echo "$name: FAILED"; tail -40 "$log"; status=1
+  fi
+done
+exit $status

@@ -1,0 +1,3 @@
+rfidslam_add_module(core
+  SOURCES pose2.cpp gaussian.cpp random.cpp errors.cpp version.cpp
+  PUBLIC_DEPS Eigen3::Eigen)

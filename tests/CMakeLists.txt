@@ -1,0 +1,13 @@
+include(GoogleTest)
+add_library(rfidslam_test_support INTERFACE)
+target_include_directories(rfidslam_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(rfidslam_test_support INTERFACE rfidslam::core GTest::gtest)
+
+foreach(module IN LISTS RFIDSLAM_MODULES)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/apps/CMakeLists.txt)
+  add_subdirectory(apps)
+endif()
