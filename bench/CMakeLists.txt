@@ -1,0 +1,13 @@
+# One Google Benchmark executable per bench/<module>_bench.cpp, linked with every module.
+file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+foreach(source IN LISTS bench_sources)
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE benchmark::benchmark rfidslam::warnings)
+  target_compile_definitions(${name} PRIVATE RFIDSLAM_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+  foreach(module IN LISTS RFIDSLAM_MODULES)
+    if(TARGET rfidslam_${module})
+      target_link_libraries(${name} PRIVATE rfidslam::${module})
+    endif()
+  endforeach()
+endforeach()

@@ -1,0 +1,13 @@
+# One libFuzzer executable per fuzz/fuzz_<parser>.cpp (clang only; see scripts/fuzz.sh).
+file(GLOB fuzz_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_*.cpp)
+foreach(source IN LISTS fuzz_sources)
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  foreach(module IN LISTS RFIDSLAM_MODULES)
+    if(TARGET rfidslam_${module})
+      target_link_libraries(${name} PRIVATE rfidslam::${module})
+    endif()
+  endforeach()
+endforeach()
