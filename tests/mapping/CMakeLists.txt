@@ -1,0 +1,4 @@
+rfidslam_add_test(mapping_tests
+  SOURCES
+    occupancy_grid_test.cpp
+  DEPS rfidslam::mapping)
