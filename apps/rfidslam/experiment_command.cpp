@@ -1,0 +1,114 @@
+// `rfidslam experiment NAME --out DIR [--runs N] [--jobs J] [--shard K/N] [--seed S]`,
+// `rfidslam experiment merge DIR... --out DIR` and `rfidslam experiment list`.
+#include <charconv>
+#include <iostream>
+#include <thread>
+
+#include "command.hpp"
+#include "rfidslam/experiments/registry.hpp"
+#include "terminal.hpp"
+
+namespace rfidslam::app {
+namespace {
+
+namespace ex = rfidslam::experiments;
+
+ex::Shard parse_shard(const std::string& text) {
+  const auto slash = text.find('/');
+  ex::Shard shard;
+  const auto parse = [&](std::string_view s, std::size_t& out) {
+    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
+    return ec == std::errc() && end == s.data() + s.size() && !s.empty();
+  };
+  if (slash == std::string::npos ||
+      !parse(std::string_view(text).substr(0, slash), shard.index) ||
+      !parse(std::string_view(text).substr(slash + 1), shard.count) || shard.count == 0 ||
+      shard.index >= shard.count) {
+    throw UsageError("--shard: expected K/N with 0 <= K < N, got '" + text + "'");
+  }
+  return shard;
+}
+
+struct RunArgs {
+  std::string name;
+  std::string out;
+  std::size_t runs = 0;
+  std::size_t jobs = 0;
+  std::string shard = "0/1";
+  std::uint64_t seed = 1;
+};
+
+void run_experiment(const RunArgs& args) {
+  const ex::Experiment& experiment = ex::find_experiment(args.name);
+  ex::SweepOptions options;
+  options.runs_per_cell = args.runs > 0 ? args.runs : experiment.default_runs;
+  options.master_seed = args.seed;
+  options.jobs = args.jobs > 0 ? args.jobs : std::max(1u, std::thread::hardware_concurrency());
+  options.shard = parse_shard(args.shard);
+  options.progress = terminal_progress();
+  const auto plan = ex::make_plan(experiment.cells(), options.runs_per_cell, args.seed);
+  const auto results = ex::run_sweep(experiment.name, plan, experiment.run, options, args.out);
+  const std::size_t missing = ex::missing_runs(results, plan.size());
+  if (missing > 0) {
+    std::cout << "{\"experiment\": \"" << experiment.name << "\", \"runs_done\": "
+              << results.size() << ", \"runs_missing\": " << missing
+              << ", \"note\": \"other shards pending; run 'rfidslam experiment merge'\"}\n";
+    return;
+  }
+  experiment.report(results, args.out);
+  std::cout << "{\"experiment\": \"" << experiment.name << "\", \"runs_done\": "
+            << results.size() << ", \"out\": \"" << args.out << "\"}\n";
+}
+
+void merge(const std::vector<std::string>& dirs, const std::string& out) {
+  std::vector<std::filesystem::path> paths(dirs.begin(), dirs.end());
+  const ex::Manifest manifest = ex::read_manifest(paths.front());
+  const ex::Experiment& experiment = ex::find_experiment(manifest.experiment);
+  const auto results = ex::merge_sweeps(paths, out);
+  const std::size_t missing = ex::missing_runs(results, manifest.plan_size);
+  if (missing > 0) {
+    throw std::runtime_error("merged folders still miss " + std::to_string(missing) + " of " +
+                             std::to_string(manifest.plan_size) + " runs");
+  }
+  experiment.report(results, out);
+  std::cout << "{\"experiment\": \"" << experiment.name << "\", \"runs_done\": "
+            << results.size() << ", \"out\": \"" << out << "\"}\n";
+}
+
+void add_experiment_command(CLI::App& app) {
+  CLI::App* cmd = app.add_subcommand(
+      "experiment", "Run a named reproduction of a paper's table or figure as a sweep");
+  auto args = std::make_shared<RunArgs>();
+  cmd->add_option("name", args->name, "experiment name (see 'rfidslam experiment list')");
+  cmd->add_option("--out", args->out, "output folder (resumes if it holds this sweep)");
+  cmd->add_option("--runs", args->runs, "runs per cell (default: the experiment's)");
+  cmd->add_option("--jobs", args->jobs, "parallel runs (default: all cores)");
+  cmd->add_option("--shard", args->shard, "run only shard K of N (K/N), e.g. a job array index");
+  cmd->add_option("--seed", args->seed, "master seed");
+
+  CLI::App* list = cmd->add_subcommand("list", "List the experiments");
+  list->callback([] {
+    for (const ex::Experiment& e : ex::all_experiments()) {
+      std::cout << e.name << "\t" << e.description << "\n";
+    }
+  });
+  auto merge_dirs = std::make_shared<std::vector<std::string>>();
+  auto merge_out = std::make_shared<std::string>();
+  CLI::App* merge_cmd = cmd->add_subcommand("merge", "Join the shards of one sweep");
+  merge_cmd->add_option("dirs", *merge_dirs, "shard output folders")->required();
+  merge_cmd->add_option("--out", *merge_out, "merged output folder")->required();
+  merge_cmd->callback([merge_dirs, merge_out] { merge(*merge_dirs, *merge_out); });
+
+  cmd->callback([cmd, args] {
+    if (cmd->get_subcommands().empty()) {
+      if (args->name.empty()) throw UsageError("experiment: give a NAME (or 'list')");
+      if (args->out.empty()) throw UsageError("experiment: --out is required");
+      run_experiment(*args);
+    }
+  });
+}
+
+RFIDSLAM_REGISTER_COMMAND("", add_experiment_command);
+
+}  // namespace
+}  // namespace rfidslam::app

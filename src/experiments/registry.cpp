@@ -1,0 +1,25 @@
+#include "rfidslam/experiments/registry.hpp"
+
+#include <stdexcept>
+
+namespace rfidslam::experiments {
+
+const std::vector<Experiment>& all_experiments() {
+  static const std::vector<Experiment> experiments = [] {
+    std::vector<Experiment> list;
+    return list;
+  }();
+  return experiments;
+}
+
+const Experiment& find_experiment(const std::string& name) {
+  std::string known;
+  for (const Experiment& e : all_experiments()) {
+    if (e.name == name) return e;
+    known += (known.empty() ? "" : ", ") + e.name;
+  }
+  throw std::invalid_argument("unknown experiment '" + name + "'; known: " +
+                              (known.empty() ? "none" : known));
+}
+
+}  // namespace rfidslam::experiments

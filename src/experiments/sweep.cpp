@@ -1,0 +1,239 @@
+#include "rfidslam/experiments/sweep.hpp"
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <atomic>
+#include <fstream>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <stdexcept>
+
+#include "rfidslam/core/random.hpp"
+
+namespace rfidslam::experiments {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+fs::path run_file(const fs::path& dir, std::size_t index) {
+  return dir / "runs" / (std::to_string(index) + ".json");
+}
+
+void write_text_atomic(const fs::path& path, const std::string& text) {
+  fs::create_directories(path.parent_path());
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << text;
+    if (!out.flush()) throw std::runtime_error("cannot write " + tmp.string());
+  }
+  fs::rename(tmp, path);
+}
+
+json to_json(const RunResult& r) {
+  return {{"index", r.spec.index},
+          {"repetition", r.spec.repetition},
+          {"seed", r.spec.seed},
+          {"params", r.spec.params},
+          {"values", r.values}};
+}
+
+RunResult result_from_json(const json& j, const fs::path& file) {
+  try {
+    RunResult r;
+    r.spec.index = j.at("index").get<std::size_t>();
+    r.spec.repetition = j.at("repetition").get<std::size_t>();
+    r.spec.seed = j.at("seed").get<std::uint64_t>();
+    r.spec.params = j.at("params").get<Params>();
+    for (const auto& [name, value] : j.at("values").items()) {
+      r.values[name] = value.is_null() ? std::numeric_limits<double>::quiet_NaN()
+                                       : value.get<double>();
+    }
+    return r;
+  } catch (const json::exception& e) {
+    throw std::runtime_error(file.string() + ": " + e.what());
+  }
+}
+
+json read_json(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error("cannot read " + file.string());
+  try {
+    return json::parse(in);
+  } catch (const json::exception& e) {
+    throw std::runtime_error(file.string() + ": " + e.what());
+  }
+}
+
+json manifest_json(const Manifest& m) {
+  return {{"experiment", m.experiment},
+          {"master_seed", m.master_seed},
+          {"runs_per_cell", m.runs_per_cell},
+          {"plan_size", m.plan_size}};
+}
+
+Manifest manifest_from_json(const json& j, const fs::path& file) {
+  try {
+    return {j.at("experiment").get<std::string>(), j.at("master_seed").get<std::uint64_t>(),
+            j.at("runs_per_cell").get<std::size_t>(), j.at("plan_size").get<std::size_t>()};
+  } catch (const json::exception& e) {
+    throw std::runtime_error(file.string() + ": " + e.what());
+  }
+}
+
+bool same_sweep(const Manifest& a, const Manifest& b) {
+  return a.experiment == b.experiment && a.master_seed == b.master_seed &&
+         a.runs_per_cell == b.runs_per_cell && a.plan_size == b.plan_size;
+}
+
+// Writes the manifest, or checks that the folder already holds the same sweep.
+void claim_folder(const fs::path& dir, const Manifest& manifest) {
+  const fs::path file = dir / "manifest.json";
+  if (fs::exists(file)) {
+    const Manifest existing = manifest_from_json(read_json(file), file);
+    if (!same_sweep(existing, manifest)) {
+      throw std::runtime_error(dir.string() + " holds another sweep (" + existing.experiment +
+                               ", seed " + std::to_string(existing.master_seed) + ", " +
+                               std::to_string(existing.runs_per_cell) +
+                               " runs per cell): use another --out");
+    }
+    return;
+  }
+  write_text_atomic(file, manifest_json(manifest).dump(2) + "\n");
+}
+
+std::optional<RunResult> stored_result(const fs::path& dir, std::size_t index) {
+  const fs::path file = run_file(dir, index);
+  if (!fs::exists(file)) return std::nullopt;
+  return result_from_json(read_json(file), file);
+}
+
+std::vector<RunResult> stored_results(const fs::path& dir, std::size_t plan_size) {
+  std::vector<RunResult> results;
+  for (std::size_t i = 0; i < plan_size; ++i) {
+    if (auto r = stored_result(dir, i)) results.push_back(std::move(*r));
+  }
+  return results;
+}
+
+}  // namespace
+
+std::vector<Params> cartesian_cells(
+    const std::vector<std::pair<std::string, std::vector<std::string>>>& axes) {
+  std::vector<Params> cells{Params{}};
+  for (const auto& [name, values] : axes) {
+    std::vector<Params> next;
+    for (const Params& cell : cells) {
+      for (const std::string& value : values) {
+        Params p = cell;
+        p[name] = value;
+        next.push_back(std::move(p));
+      }
+    }
+    cells = std::move(next);
+  }
+  return cells;
+}
+
+std::vector<RunSpec> make_plan(const std::vector<Params>& cells, std::size_t runs_per_cell,
+                               std::uint64_t master_seed) {
+  std::vector<RunSpec> plan;
+  plan.reserve(cells.size() * runs_per_cell);
+  for (const Params& cell : cells) {
+    for (std::size_t rep = 0; rep < runs_per_cell; ++rep) {
+      const std::size_t index = plan.size();
+      plan.push_back({index, cell, rep, derive_seed(master_seed, std::uint64_t{index})});
+    }
+  }
+  return plan;
+}
+
+std::vector<RunResult> run_sweep(const std::string& experiment,
+                                 const std::vector<RunSpec>& plan, const RunFunction& run,
+                                 const SweepOptions& options, const fs::path& out_dir) {
+  if (options.shard.count == 0 || options.shard.index >= options.shard.count) {
+    throw std::invalid_argument("shard must be K/N with 0 <= K < N");
+  }
+  if (options.jobs == 0) throw std::invalid_argument("jobs must be at least 1");
+  claim_folder(out_dir, {experiment, options.master_seed, options.runs_per_cell, plan.size()});
+
+  std::vector<const RunSpec*> todo;
+  for (const RunSpec& spec : plan) {
+    if (spec.index % options.shard.count != options.shard.index) continue;
+    if (!fs::exists(run_file(out_dir, spec.index))) todo.push_back(&spec);
+  }
+
+  std::mutex mutex;
+  std::atomic<std::size_t> done{0};
+  std::size_t failures = 0;
+  std::string first_failure;
+  const auto report = [&](std::size_t finished) {
+    if (!options.progress) return;
+    const std::lock_guard lock(mutex);
+    options.progress(finished, todo.size(), experiment);
+  };
+  report(0);
+  tbb::task_arena arena(static_cast<int>(options.jobs));
+  arena.execute([&] {
+    tbb::parallel_for(std::size_t{0}, todo.size(), [&](std::size_t i) {
+      const RunSpec& spec = *todo[i];
+      try {
+        const RunResult result{spec, run(spec)};
+        write_text_atomic(run_file(out_dir, spec.index), to_json(result).dump() + "\n");
+      } catch (const std::exception& e) {
+        const std::lock_guard lock(mutex);
+        if (failures++ == 0) {
+          first_failure = "run " + std::to_string(spec.index) + ": " + e.what();
+        }
+      }
+      report(++done);
+    });
+  });
+  if (failures > 0) {
+    throw std::runtime_error(std::to_string(failures) + " of " + std::to_string(todo.size()) +
+                             " runs failed; first: " + first_failure);
+  }
+  return stored_results(out_dir, plan.size());
+}
+
+Manifest read_manifest(const fs::path& dir) {
+  const fs::path file = dir / "manifest.json";
+  if (!fs::exists(file)) throw std::runtime_error(dir.string() + " has no manifest.json");
+  return manifest_from_json(read_json(file), file);
+}
+
+std::vector<RunResult> merge_sweeps(const std::vector<fs::path>& dirs, const fs::path& out_dir) {
+  if (dirs.empty()) throw std::invalid_argument("merge needs at least one folder");
+  const Manifest manifest = read_manifest(dirs.front());
+  for (const fs::path& dir : dirs) {
+    if (!same_sweep(read_manifest(dir), manifest)) {
+      throw std::runtime_error(dir.string() + " holds another sweep than " +
+                               dirs.front().string());
+    }
+  }
+  claim_folder(out_dir, manifest);
+  for (std::size_t i = 0; i < manifest.plan_size; ++i) {
+    std::optional<RunResult> found;
+    for (const fs::path& dir : dirs) {
+      std::optional<RunResult> r = stored_result(dir, i);
+      if (!r) continue;
+      if (found && to_json(*found) != to_json(*r)) {
+        throw std::runtime_error("run " + std::to_string(i) + " differs between folders");
+      }
+      found = std::move(r);
+    }
+    if (found && !fs::exists(run_file(out_dir, i))) {
+      write_text_atomic(run_file(out_dir, i), to_json(*found).dump() + "\n");
+    }
+  }
+  return stored_results(out_dir, manifest.plan_size);
+}
+
+std::size_t missing_runs(const std::vector<RunResult>& results, std::size_t plan_size) {
+  return plan_size - results.size();
+}
+
+}  // namespace rfidslam::experiments

@@ -1,0 +1,3 @@
+rfidslam_add_test(experiments_tests
+  SOURCES sweep_test.cpp
+  DEPS rfidslam::experiments)

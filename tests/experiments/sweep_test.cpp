@@ -1,0 +1,160 @@
+#include "rfidslam/experiments/sweep.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <unistd.h>
+
+#include <cmath>
+#include <fstream>
+#include <random>
+
+#include "rfidslam/experiments/table.hpp"
+
+namespace rfidslam::experiments {
+namespace {
+namespace fs = std::filesystem;
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() /
+                       ("rfidslam_sweep_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  return dir;
+}
+
+// A run whose values depend only on its seed and parameters.
+std::map<std::string, double> seeded_run(const RunSpec& spec) {
+  std::mt19937_64 rng(spec.seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  return {{"error_m", u(rng) + std::stod(spec.params.at("noise"))}, {"tags", 50.0}};
+}
+
+std::vector<Params> two_cells() {
+  return cartesian_cells({{"noise", {"1", "2"}}, {"map", {"small"}}});
+}
+
+TEST(Sweep, CartesianCellsEnumeratesEveryCombination) {
+  const auto cells = cartesian_cells({{"a", {"1", "2"}}, {"b", {"x", "y", "z"}}});
+  ASSERT_EQ(cells.size(), 6u);
+  EXPECT_EQ(cells[0], (Params{{"a", "1"}, {"b", "x"}}));
+  EXPECT_EQ(cells[5], (Params{{"a", "2"}, {"b", "z"}}));
+}
+
+TEST(Sweep, PlanSeedsDependOnlyOnMasterSeedAndIndex) {
+  const auto a = make_plan(two_cells(), 3, 42);
+  const auto b = make_plan(two_cells(), 3, 42);
+  const auto c = make_plan(two_cells(), 3, 43);
+  ASSERT_EQ(a.size(), 6u);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].seed, b[i].seed);
+    EXPECT_NE(a[i].seed, c[i].seed);
+    EXPECT_EQ(a[i].index, i);
+  }
+  EXPECT_EQ(a[4].params.at("noise"), "2");
+  EXPECT_EQ(a[4].repetition, 1u);
+}
+
+TEST(Sweep, ShardsMergeIntoTheUnshardedResult) {
+  const auto plan = make_plan(two_cells(), 5, 7);
+  const fs::path whole = fresh_dir("whole");
+  const auto expected = run_sweep("test", plan, seeded_run, {5, 7, 2, {0, 1}, {}}, whole);
+  ASSERT_EQ(expected.size(), plan.size());
+
+  std::vector<fs::path> shards;
+  for (std::size_t k = 0; k < 3; ++k) {
+    shards.push_back(fresh_dir("shard" + std::to_string(k)));
+    const auto part = run_sweep("test", plan, seeded_run, {5, 7, 1, {k, 3}, {}}, shards.back());
+    EXPECT_LT(part.size(), plan.size());
+  }
+  const fs::path merged = fresh_dir("merged");
+  const auto got = merge_sweeps(shards, merged);
+  ASSERT_EQ(got.size(), expected.size());
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    EXPECT_EQ(got[i].spec.seed, expected[i].spec.seed);
+    EXPECT_EQ(got[i].values, expected[i].values);
+  }
+  for (const auto& d : shards) fs::remove_all(d);
+  fs::remove_all(whole);
+  fs::remove_all(merged);
+}
+
+TEST(Sweep, ResumeSkipsStoredRuns) {
+  const auto plan = make_plan(two_cells(), 4, 1);
+  const fs::path dir = fresh_dir("resume");
+  std::atomic<int> calls{0};
+  const RunFunction counting = [&](const RunSpec& s) {
+    ++calls;
+    return seeded_run(s);
+  };
+  run_sweep("test", plan, counting, {4, 1, 1, {0, 2}, {}}, dir);
+  EXPECT_EQ(calls.load(), 4);
+  const auto all = run_sweep("test", plan, counting, {4, 1, 2, {0, 1}, {}}, dir);
+  EXPECT_EQ(calls.load(), 8);
+  EXPECT_EQ(all.size(), 8u);
+  EXPECT_EQ(missing_runs(all, plan.size()), 0u);
+  fs::remove_all(dir);
+}
+
+TEST(Sweep, FailingRunsAreReportedAndOthersKept) {
+  const auto plan = make_plan(two_cells(), 2, 1);
+  const fs::path dir = fresh_dir("fail");
+  const RunFunction flaky = [](const RunSpec& s) -> std::map<std::string, double> {
+    if (s.index == 1) throw std::runtime_error("diverged");
+    return seeded_run(s);
+  };
+  try {
+    run_sweep("test", plan, flaky, {2, 1, 1, {0, 1}, {}}, dir);
+    FAIL() << "expected an exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("run 1: diverged"), std::string::npos);
+  }
+  EXPECT_EQ(missing_runs(run_sweep("test", plan, seeded_run, {2, 1, 1, {0, 1}, {}}, dir),
+                         plan.size()),
+            0u);
+  fs::remove_all(dir);
+}
+
+TEST(Sweep, RefusesAFolderOfAnotherSweep) {
+  const fs::path dir = fresh_dir("other");
+  run_sweep("a", make_plan(two_cells(), 1, 1), seeded_run, {1, 1, 1, {0, 1}, {}}, dir);
+  EXPECT_THROW(
+      run_sweep("b", make_plan(two_cells(), 1, 1), seeded_run, {1, 1, 1, {0, 1}, {}}, dir),
+      std::runtime_error);
+  EXPECT_THROW(run_sweep("a", make_plan(two_cells(), 1, 1), seeded_run, {1, 1, 1, {2, 2}, {}},
+                         dir),
+               std::invalid_argument);
+  fs::remove_all(dir);
+}
+
+TEST(Table, SummarizeMatchesHandComputedValues) {
+  const CellStat s = summarize({1.0, 2.0, 3.0, 4.0, std::nan("")});
+  EXPECT_EQ(s.count, 4u);
+  EXPECT_DOUBLE_EQ(s.mean, 2.5);
+  EXPECT_NEAR(s.std, std::sqrt(5.0 / 3.0), 1e-12);
+  EXPECT_NEAR(s.ci95, 1.96 * std::sqrt(5.0 / 3.0) / 2.0, 1e-12);
+  EXPECT_DOUBLE_EQ(s.median, 2.5);
+  EXPECT_DOUBLE_EQ(s.max, 4.0);
+}
+
+TEST(Table, SummaryCsvHasOneRowPerCell) {
+  const auto plan = make_plan(two_cells(), 3, 3);
+  std::vector<RunResult> results;
+  for (const auto& spec : plan) results.push_back({spec, seeded_run(spec)});
+  const auto rows = summarize_by_cell(results);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[1].stats.at("tags").mean, 50.0);
+  EXPECT_GT(rows[1].stats.at("error_m").mean, rows[0].stats.at("error_m").mean);
+  const fs::path file = fresh_dir("csv") / "summary.csv";
+  write_summary_csv(file, rows);
+  std::ifstream in(file);
+  std::string header, line;
+  std::getline(in, header);
+  EXPECT_EQ(header.rfind("map,noise,error_m_mean", 0), 0u) << header;
+  int count = 0;
+  while (std::getline(in, line)) ++count;
+  EXPECT_EQ(count, 2);
+  fs::remove_all(file.parent_path());
+}
+
+}  // namespace
+}  // namespace rfidslam::experiments
