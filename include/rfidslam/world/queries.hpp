@@ -1,0 +1,46 @@
+// Queries on a World: drivable cells, free components and area, distance to obstacles, and the
+// traversal cost grid used by planners.
+#pragma once
+
+#include <cstdint>
+
+#include "rfidslam/core/grid_map.hpp"
+#include "rfidslam/core/types.hpp"
+#include "rfidslam/world/world.hpp"
+
+namespace rfidslam::world {
+
+/// True when p lies in a kFree cell of the grid (slip zones are drivable too).
+bool is_drivable(const World& world, const Vec2& p);
+
+/// Number of kFree cells.
+std::size_t free_cell_count(const World& world);
+
+/// Mask of the largest 4-connected component of kFree cells (1 = in it). Ties go to the
+/// component found first in row-major order.
+GridMap<std::uint8_t> largest_free_component(const World& world);
+
+/// Area of the largest 4-connected free component [m^2].
+double free_area_m2(const World& world);
+
+/// Exact Euclidean distance [m] from each cell centre to the nearest non-free cell centre
+/// (Felzenszwalb & Huttenlocher 2012); 0 on non-free cells. Cells outside the grid are not
+/// obstacles; a grid without any non-free cell gives +inf everywhere.
+GridMap<float> obstacle_distance(const World& world);
+
+/// Exact Euclidean distance transform of a mask: distance [m] from each cell centre to the
+/// nearest cell with mask != 0 (+inf when the mask is empty).
+GridMap<float> distance_to_mask(const GridMap<std::uint8_t>& mask);
+
+/// How a World becomes a cost grid for the grid planner.
+struct TraversalCostConfig {
+  double robot_radius_m = 0.25;  ///< cells closer than this to a non-free cell are blocked [m]
+  double comfort_m = 0.5;        ///< cells closer than radius + comfort cost more [m]
+  double near_wall_cost = 3.0;   ///< extra multiplier right at robot_radius, fading to 0 [-]
+  void validate() const;
+};
+
+/// Cost multiplier grid (1 in the open, up to 1 + near_wall_cost near walls, +inf blocked).
+GridMap<float> traversal_cost(const World& world, const TraversalCostConfig& config);
+
+}  // namespace rfidslam::world

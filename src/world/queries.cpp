@@ -1,0 +1,186 @@
+// World queries: free components by breadth-first flood fill, exact Euclidean distance
+// transform after Felzenszwalb & Huttenlocher, "Distance Transforms of Sampled Functions"
+// (Theory of Computing 8, 2012): a lower envelope of parabolas per row, then per column.
+#include "rfidslam/world/queries.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "rfidslam/core/errors.hpp"
+
+namespace rfidslam::world {
+namespace {
+
+constexpr float kInfF = std::numeric_limits<float>::infinity();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// Labels 4-connected components of cells where `member` is true; returns the labels
+/// (0 = not a member, 1.. = component) and the size of each component (index = label).
+template <typename Member>
+std::vector<std::size_t> label_components(const MapLimits& limits, Member&& member,
+                                          std::vector<std::uint32_t>& labels) {
+  const int w = limits.width();
+  const int h = limits.height();
+  labels.assign(limits.cell_count(), 0);
+  std::vector<std::size_t> sizes = {0};
+  std::vector<std::size_t> queue;
+  for (std::size_t seed = 0; seed < labels.size(); ++seed) {
+    if (labels[seed] != 0 || !member(seed)) continue;
+    const auto label = static_cast<std::uint32_t>(sizes.size());
+    labels[seed] = label;
+    queue.assign(1, seed);
+    for (std::size_t head = 0; head < queue.size(); ++head) {
+      const std::size_t i = queue[head];
+      const int x = static_cast<int>(i % static_cast<std::size_t>(w));
+      const int y = static_cast<int>(i / static_cast<std::size_t>(w));
+      const std::size_t uw = static_cast<std::size_t>(w);
+      const std::array<std::pair<bool, std::size_t>, 4> next = {
+          {{x > 0, i - 1}, {x + 1 < w, i + 1}, {y > 0, i - uw}, {y + 1 < h, i + uw}}};
+      for (const auto& [ok, j] : next) {
+        if (ok && labels[j] == 0 && member(j)) {
+          labels[j] = label;
+          queue.push_back(j);
+        }
+      }
+    }
+    sizes.push_back(queue.size());
+  }
+  return sizes;
+}
+
+/// 1D squared distance transform of f (in place) with the lower envelope of parabolas.
+void edt_1d(std::vector<double>& f, std::vector<double>& d, std::vector<int>& v,
+            std::vector<double>& z) {
+  const int n = static_cast<int>(f.size());
+  d.resize(f.size());
+  v.resize(f.size());
+  z.resize(f.size() + 1);
+  int k = -1;
+  for (int q = 0; q < n; ++q) {
+    const auto uq = static_cast<std::size_t>(q);
+    if (f[uq] == kInf) continue;
+    double s = -kInf;
+    while (k >= 0) {
+      const int p = v[static_cast<std::size_t>(k)];
+      const auto up = static_cast<std::size_t>(p);
+      s = ((f[uq] + double(q) * q) - (f[up] + double(p) * p)) / (2.0 * (q - p));
+      if (s > z[static_cast<std::size_t>(k)]) break;
+      --k;
+    }
+    ++k;
+    v[static_cast<std::size_t>(k)] = q;
+    z[static_cast<std::size_t>(k)] = k == 0 ? -kInf : s;
+    z[static_cast<std::size_t>(k) + 1] = kInf;
+  }
+  if (k < 0) {
+    std::fill(d.begin(), d.end(), kInf);
+  } else {
+    int j = 0;
+    for (int q = 0; q < n; ++q) {
+      while (z[static_cast<std::size_t>(j) + 1] < q) ++j;
+      const int p = v[static_cast<std::size_t>(j)];
+      d[static_cast<std::size_t>(q)] = double(q - p) * (q - p) + f[static_cast<std::size_t>(p)];
+    }
+  }
+  f.swap(d);
+}
+
+}  // namespace
+
+bool is_drivable(const World& world, const Vec2& p) {
+  const std::optional<Material> m = world.materials.get(world.materials.limits().cell_of(p));
+  return m && *m == Material::kFree;
+}
+
+std::size_t free_cell_count(const World& world) {
+  const auto& cells = world.materials.data();
+  return static_cast<std::size_t>(std::count(cells.begin(), cells.end(), Material::kFree));
+}
+
+GridMap<std::uint8_t> largest_free_component(const World& world) {
+  const MapLimits& limits = world.materials.limits();
+  const auto& cells = world.materials.data();
+  std::vector<std::uint32_t> labels;
+  const std::vector<std::size_t> sizes = label_components(
+      limits, [&cells](std::size_t i) { return cells[i] == Material::kFree; }, labels);
+  GridMap<std::uint8_t> mask(limits, 0);
+  if (sizes.size() < 2) return mask;
+  const auto best = static_cast<std::uint32_t>(
+      std::max_element(sizes.begin() + 1, sizes.end()) - sizes.begin());
+  for (std::size_t i = 0; i < labels.size(); ++i) mask.data()[i] = labels[i] == best ? 1 : 0;
+  return mask;
+}
+
+double free_area_m2(const World& world) {
+  const GridMap<std::uint8_t> mask = largest_free_component(world);
+  const auto n = static_cast<double>(std::count(mask.data().begin(), mask.data().end(), 1));
+  const double res = world.materials.limits().resolution_m();
+  return n * res * res;
+}
+
+GridMap<float> distance_to_mask(const GridMap<std::uint8_t>& mask) {
+  const MapLimits& limits = mask.limits();
+  const auto w = static_cast<std::size_t>(limits.width());
+  const auto h = static_cast<std::size_t>(limits.height());
+  std::vector<double> squared(limits.cell_count());
+  for (std::size_t i = 0; i < squared.size(); ++i) squared[i] = mask.data()[i] ? 0.0 : kInf;
+  std::vector<double> f, d, z;
+  std::vector<int> v;
+  for (std::size_t y = 0; y < h; ++y) {  // rows
+    f.assign(squared.begin() + static_cast<std::ptrdiff_t>(y * w),
+             squared.begin() + static_cast<std::ptrdiff_t>((y + 1) * w));
+    edt_1d(f, d, v, z);
+    std::copy(f.begin(), f.end(), squared.begin() + static_cast<std::ptrdiff_t>(y * w));
+  }
+  for (std::size_t x = 0; x < w; ++x) {  // columns
+    f.resize(h);
+    for (std::size_t y = 0; y < h; ++y) f[y] = squared[y * w + x];
+    edt_1d(f, d, v, z);
+    for (std::size_t y = 0; y < h; ++y) squared[y * w + x] = f[y];
+  }
+  GridMap<float> out(limits, kInfF);
+  const double res = limits.resolution_m();
+  for (std::size_t i = 0; i < squared.size(); ++i) {
+    out.data()[i] = squared[i] == kInf ? kInfF : static_cast<float>(std::sqrt(squared[i]) * res);
+  }
+  return out;
+}
+
+GridMap<float> obstacle_distance(const World& world) {
+  GridMap<std::uint8_t> mask(world.materials.limits(), 0);
+  const auto& cells = world.materials.data();
+  for (std::size_t i = 0; i < cells.size(); ++i) mask.data()[i] = cells[i] != Material::kFree;
+  return distance_to_mask(mask);
+}
+
+void TraversalCostConfig::validate() const {
+  std::string bad;
+  if (!(robot_radius_m >= 0.0) || !std::isfinite(robot_radius_m)) bad += " robot_radius_m";
+  if (!(comfort_m >= 0.0) || !std::isfinite(comfort_m)) bad += " comfort_m";
+  if (!(near_wall_cost >= 0.0) || !std::isfinite(near_wall_cost)) bad += " near_wall_cost";
+  if (!bad.empty()) throw ConfigError("TraversalCostConfig: must be finite and >= 0:" + bad);
+}
+
+GridMap<float> traversal_cost(const World& world, const TraversalCostConfig& config) {
+  config.validate();
+  GridMap<float> cost = obstacle_distance(world);
+  for (float& c : cost.data()) {
+    const double dist = c;
+    if (dist < config.robot_radius_m) {
+      c = kInfF;
+    } else if (config.comfort_m > 0.0 && dist < config.robot_radius_m + config.comfort_m) {
+      const double fade = 1.0 - (dist - config.robot_radius_m) / config.comfort_m;
+      c = static_cast<float>(1.0 + config.near_wall_cost * fade);
+    } else {
+      c = 1.0f;
+    }
+  }
+  return cost;
+}
+
+}  // namespace rfidslam::world
