@@ -1,0 +1,8 @@
+# io: files <-> types. Append new sources to the SOURCES list (one file per format).
+rfidslam_add_module(io
+  SOURCES
+    atomic_file.cpp
+    graph_io.cpp
+    text_reader.cpp
+  PUBLIC_DEPS rfidslam::core rfidslam::graph nlohmann_json::nlohmann_json yaml-cpp
+  PRIVATE_DEPS PkgConfig::CAIRO)

@@ -1,0 +1,4 @@
+rfidslam_add_test(io_tests
+  SOURCES
+    graph_io_test.cpp
+  DEPS rfidslam::io)
