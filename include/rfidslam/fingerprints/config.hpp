@@ -1,0 +1,66 @@
+// Every parameter of the Vorst & Zell (ICRA 2010) fingerprint pipeline in one struct, with the
+// paper's defaults: combination (Eq. 2-3), training pairs and labels (Eq. 6), k-NN (Eq. 7-8),
+// loop-closure candidates and screening (Sect. IV-C), and the odometry motion model.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "rfidslam/core/angle.hpp"
+#include "rfidslam/graph/optimizer.hpp"
+
+namespace rfidslam::fingerprints {
+
+/// How loop-closure candidate pairs are enumerated.
+enum class CandidateSearch {
+  kExhaustive,     ///< every pair >= min_loop_travel_m apart (the paper; quadratic)
+  kInvertedIndex,  ///< pairs sharing tags, via tag -> fingerprint postings, top-k per query
+};
+
+struct FingerprintConfig {
+  // Combination of successive fingerprints, Eq. (2)-(3).
+  double combine_distance_m = 1.0;                ///< theta_d [m]
+  double combine_rotation_rad = deg_to_rad(30.0); ///< theta_r [rad]
+
+  // Self-supervised training pairs, Sect. IV-B.1 and Eq. (6).
+  double training_max_travel_m = 10.0;   ///< pairs less than this apart in travelled distance
+  double label_max_distance_m = 0.5;     ///< LC+ if odometric |delta d| < this [m]
+  double label_max_rotation_rad = deg_to_rad(30.0);  ///< and |delta theta| <= this [rad]
+  bool remove_positive_outliers = true;  ///< drop LC+ samples with a scaled entry of -1
+  std::size_t max_training_samples = 0;  ///< 0: all pairs (paper); else a seeded sample
+  std::uint64_t seed = 2010;             ///< for the training sample
+
+  // Classifier, Eq. (7)-(8).
+  std::size_t k = 16;  ///< neighbours
+
+  // Covariance table, Sect. IV-B.3.
+  std::size_t covariance_min_samples = 10;  ///< a posterior bin with fewer borrows neighbours'
+  double covariance_min_sigma_m = 0.05;     ///< floor of each translational std [m]
+  double covariance_min_sigma_rad = deg_to_rad(2.0);  ///< floor of the rotational std [rad]
+
+  // Loop-closure candidates and screening, Sect. IV-C.
+  double min_loop_travel_m = 20.0;   ///< |d_i - d_j| >= this [m]
+  double posterior_threshold = 0.8;  ///< theta_p
+  double screening_window_m = 1.0;   ///< theta_w [m]
+  CandidateSearch search = CandidateSearch::kExhaustive;
+  std::size_t index_candidates_per_query = 16;  ///< inverted index: pairs kept per fingerprint
+  std::size_t index_max_posting = 256;          ///< inverted index: latest postings per tag
+
+  // Odometry edges: motion-model standard deviations, growing with sqrt of the increment.
+  double odometry_sigma_xy_per_sqrt_m = 0.05;      ///< [m / sqrt(m)]
+  double odometry_sigma_yaw_per_sqrt_m = 0.02;     ///< [rad / sqrt(m)]
+  double odometry_sigma_yaw_per_sqrt_rad = 0.05;   ///< [rad / sqrt(rad)]
+  double odometry_min_sigma_xy_m = 0.005;          ///< floor [m]
+  double odometry_min_sigma_yaw_rad = 0.002;       ///< floor [rad]
+
+  // Optimisation of the pose graph.
+  /// The graph back end's options. Paper: no kernel; a kernel set here acts on loop edges only
+  /// (odometry edges join consecutive ids, which odometry_exempt leaves plain).
+  graph::OptimizerConfig optimizer{
+      .robust = {.type = graph::RobustKernelType::kNone, .delta = 1.0, .odometry_exempt = true}};
+
+  /// Throws ConfigError naming every bad field.
+  void validate() const;
+};
+
+}  // namespace rfidslam::fingerprints

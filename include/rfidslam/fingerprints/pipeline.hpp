@@ -1,0 +1,103 @@
+// The whole Vorst & Zell (ICRA 2010) pipeline on one run: fingerprints, combination, the
+// self-supervised observation model (training set, k-NN, covariance table), loop-closure
+// candidates, screening, the pose graph and its optimisation by the graph back end.
+//
+//   const FingerprintSlamResult r = run_fingerprint_slam(run, FingerprintConfig{});
+//   r.estimate[k] is the corrected pose at inquiry k; r.loop_closures the edges added.
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rfidslam/core/run_data.hpp"
+#include "rfidslam/fingerprints/config.hpp"
+#include "rfidslam/fingerprints/covariance_table.hpp"
+#include "rfidslam/fingerprints/fingerprint.hpp"
+#include "rfidslam/fingerprints/knn.hpp"
+#include "rfidslam/fingerprints/loop_closure.hpp"
+#include "rfidslam/fingerprints/training.hpp"
+#include "rfidslam/graph/optimizer.hpp"
+#include "rfidslam/graph/pose_graph.hpp"
+
+namespace rfidslam::fingerprints {
+
+/// The observation model learnt from the run itself (Sect. IV-B).
+struct ObservationModel {
+  TrainingSet training;
+  std::optional<KnnClassifier> classifier;  ///< empty when there is no usable training data
+  CovarianceTable table;
+};
+
+/// A loop-closure edge: the screened candidate and the table entry that gives its covariance.
+struct LoopClosure {
+  LoopCandidate candidate;
+  Cov3 covariance = Cov3::Identity();  ///< of the zero relative pose, (x, y, yaw)
+};
+
+/// Wall-clock seconds of each step.
+struct StepTimes {
+  double fingerprints_s = 0.0;
+  double training_s = 0.0;
+  double model_s = 0.0;       ///< k-d tree and covariance table
+  double candidates_s = 0.0;  ///< pair enumeration
+  double classify_s = 0.0;
+  double screen_s = 0.0;
+  double optimize_s = 0.0;
+  double total() const;
+};
+
+/// The run turned into combined fingerprints, a model and every pair the model calls LC+ at
+/// the lowest allowed threshold (1/2); estimate() then needs only screening and optimisation,
+/// so a sweep over theta_p shares the expensive part.
+struct PreparedRun {
+  std::size_t antennas = 0;
+  std::size_t empty_inquiries = 0;  ///< inquiries without any detection
+  std::vector<Fingerprint> combined;
+  ObservationModel model;
+  std::size_t pairs_classified = 0;
+  std::vector<LoopCandidate> lc_positive;  ///< all classified pairs with p >= 1/2
+  StepTimes times;
+  std::vector<std::string> notes;  ///< diagnostics for the tool to show
+};
+
+/// The corrected trajectory and what produced it.
+struct FingerprintSlamResult {
+  std::vector<LoopCandidate> candidates;  ///< p >= theta_p, before screening
+  std::vector<LoopClosure> loop_closures; ///< after screening: the graph's loop edges
+  graph::PoseGraph graph;                 ///< optimised; vertex k = inquiry k
+  graph::OptimizeResult optimization;
+  std::vector<Pose2> odometry;  ///< odometric pose per inquiry
+  std::vector<Pose2> estimate;  ///< optimised pose per inquiry
+  std::vector<double> times_s;  ///< inquiry times
+  StepTimes times;
+};
+
+/// Motion-model covariance of the odometry increment `delta` (tangent order x, y, yaw).
+Cov3 odometry_covariance(const Pose2& delta, const FingerprintConfig& config);
+
+/// The k-NN classifier and covariance table on a training set (none without LC+ rows).
+ObservationModel fit_model(TrainingSet training, const FingerprintConfig& config);
+
+/// Trains the observation model on combined fingerprints (Sect. IV-B).
+ObservationModel train_model(const std::vector<Fingerprint>& combined,
+                             const FingerprintConfig& config);
+
+/// Pose graph: vertex k at the odometric pose of fingerprint k (vertex 0 fixed), odometry
+/// edges k -> k+1, and a zero-pose edge j -> i per loop closure with its table covariance.
+graph::PoseGraph build_pose_graph(const std::vector<Fingerprint>& combined,
+                                  const std::vector<LoopClosure>& loops,
+                                  const FingerprintConfig& config);
+
+/// Steps 1-7 on a run (all but screening and optimisation). Throws std::invalid_argument for
+/// unusable runs (no inquiries, no odometry, unknown antennas) and ConfigError for a bad config.
+PreparedRun prepare_run(const Run& run, const FingerprintConfig& config);
+
+/// Steps 7-9 at config.posterior_threshold: candidates, screening, pose graph, optimisation.
+FingerprintSlamResult estimate(const PreparedRun& prepared, const FingerprintConfig& config);
+
+/// prepare_run then estimate.
+FingerprintSlamResult run_fingerprint_slam(const Run& run, const FingerprintConfig& config);
+
+}  // namespace rfidslam::fingerprints

@@ -1,0 +1,104 @@
+// Pair features of combined fingerprints (Vorst & Zell 2010, Eq. 4-5) and their scaling.
+#include "rfidslam/fingerprints/features.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace rfidslam::fingerprints {
+namespace {
+
+double squared_norm(const SparseCounts& a) {
+  double s = 0.0;
+  for (const TagWeight& e : a) s += e.weight * e.weight;
+  return s;
+}
+
+}  // namespace
+
+double cosine_similarity(const SparseCounts& a, const SparseCounts& b) {
+  if (a.empty() || b.empty()) return 0.0;  // paper: cos := 0 when both are empty
+  double dot = 0.0;
+  std::size_t i = 0;
+  std::size_t j = 0;
+  while (i < a.size() && j < b.size()) {
+    if (a[i].tag < b[j].tag) {
+      ++i;
+    } else if (b[j].tag < a[i].tag) {
+      ++j;
+    } else {
+      dot += a[i++].weight * b[j++].weight;
+    }
+  }
+  return dot / (std::sqrt(squared_norm(a)) * std::sqrt(squared_norm(b)));  // Eq. (5)
+}
+
+std::size_t union_size(const SparseCounts& a, const SparseCounts& b) {
+  std::size_t common = 0;
+  std::size_t i = 0;
+  std::size_t j = 0;
+  while (i < a.size() && j < b.size()) {
+    if (a[i].tag < b[j].tag) {
+      ++i;
+    } else if (b[j].tag < a[i].tag) {
+      ++j;
+    } else {
+      ++common;
+      ++i;
+      ++j;
+    }
+  }
+  return a.size() + b.size() - common;
+}
+
+void pair_features(const Fingerprint& a, const Fingerprint& b, std::span<double> out) {
+  const std::size_t antennas = a.antennas.size();
+  if (b.antennas.size() != antennas || out.size() != 2 * antennas) {
+    throw std::invalid_argument("pair_features: antenna counts or output size differ");
+  }
+  for (std::size_t k = 0; k < antennas; ++k) {  // Eq. (4)
+    out[2 * k] = cosine_similarity(a.antennas[k], b.antennas[k]);
+    out[2 * k + 1] = std::log(double(union_size(a.antennas[k], b.antennas[k])) + 1.0);
+  }
+}
+
+std::vector<double> pair_features(const Fingerprint& a, const Fingerprint& b) {
+  std::vector<double> out(2 * a.antennas.size());
+  pair_features(a, b, out);
+  return out;
+}
+
+FeatureScaler::FeatureScaler(const FeatureMatrix& m) {
+  if (m.rows() == 0) throw std::invalid_argument("FeatureScaler: no rows to fit");
+  const std::span<const double> first = m.row(0);
+  min_.assign(first.begin(), first.end());
+  max_ = min_;
+  for (std::size_t r = 1; r < m.rows(); ++r) {
+    const std::span<const double> row = m.row(r);
+    for (std::size_t d = 0; d < m.dim; ++d) {
+      min_[d] = std::min(min_[d], row[d]);
+      max_[d] = std::max(max_[d], row[d]);
+    }
+  }
+}
+
+void FeatureScaler::apply(std::span<double> row) const {
+  if (row.size() != min_.size()) throw std::invalid_argument("FeatureScaler: dimension differs");
+  for (std::size_t d = 0; d < row.size(); ++d) {
+    const double range = max_[d] - min_[d];
+    row[d] = range > 0.0 ? -1.0 + 2.0 * (row[d] - min_[d]) / range : 0.0;
+  }
+}
+
+void FeatureScaler::apply(FeatureMatrix& m) const {
+  for (std::size_t r = 0; r < m.rows(); ++r) apply(m.row(r));
+}
+
+bool FeatureScaler::has_minimum(std::span<const double> row) const {
+  for (std::size_t d = 0; d < row.size(); ++d) {
+    if (max_[d] > min_[d] && row[d] <= min_[d]) return true;
+  }
+  return false;
+}
+
+}  // namespace rfidslam::fingerprints

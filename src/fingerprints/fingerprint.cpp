@@ -1,0 +1,221 @@
+// Fingerprints from UHF inquiries and their combination over short distances (Vorst & Zell
+// 2010, Sect. IV-A, Eq. 2-3).
+#include "rfidslam/fingerprints/fingerprint.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace rfidslam::fingerprints {
+namespace {
+
+// Inquiries this far outside the odometry stream are clamped to its ends; further is an error.
+constexpr double kClampTolerance_s = 1.0;
+
+/// Appends a pose to the odometry track, accumulating |translation| and |rotation|.
+void append_sample(std::vector<OdometrySample>& track, double t_s, const Pose2& pose) {
+  OdometrySample s{.t_s = t_s, .pose = pose};
+  if (!track.empty()) {
+    const OdometrySample& last = track.back();
+    s.travel_m = last.travel_m + (pose.translation() - last.pose.translation()).norm();
+    s.rotation_rad = last.rotation_rad + std::abs(wrap_angle(pose.yaw() - last.pose.yaw()));
+  }
+  track.push_back(s);
+}
+
+std::vector<OdometrySample> track_from_stream(const std::vector<StampedPose>& odometry) {
+  std::vector<OdometrySample> track;
+  track.reserve(odometry.size());
+  for (const StampedPose& p : odometry) append_sample(track, p.t_s, p.pose);
+  return track;
+}
+
+/// Differential-drive dead reckoning from cumulative wheel ticks (midpoint heading).
+std::vector<OdometrySample> track_from_ticks(const Run& run) {
+  const RobotDescription& robot = run.info.robot_description;
+  if (!(robot.ticks_per_metre > 0.0) || !(robot.track_width_m > 0.0)) {
+    throw std::invalid_argument(
+        "fingerprints: run has wheel ticks but no ticks_per_metre / track_width_m");
+  }
+  auto side_m = [&](const WheelTicks& w, Wheel front, Wheel rear) {
+    const auto f = w.ticks[static_cast<std::size_t>(front)];
+    const auto r = w.ticks[static_cast<std::size_t>(rear)];
+    return 0.5 * static_cast<double>(f + r) / robot.ticks_per_metre;
+  };
+  std::vector<OdometrySample> track;
+  Pose2 pose;
+  for (std::size_t k = 0; k < run.wheel_ticks.size(); ++k) {
+    const WheelTicks& w = run.wheel_ticks[k];
+    if (k > 0) {
+      const WheelTicks& prev = run.wheel_ticks[k - 1];
+      const double dl = side_m(w, Wheel::kFrontLeft, Wheel::kRearLeft) -
+                        side_m(prev, Wheel::kFrontLeft, Wheel::kRearLeft);
+      const double dr = side_m(w, Wheel::kFrontRight, Wheel::kRearRight) -
+                        side_m(prev, Wheel::kFrontRight, Wheel::kRearRight);
+      const double d = 0.5 * (dl + dr);
+      const double dyaw = (dr - dl) / robot.track_width_m;
+      const double mid = pose.yaw() + 0.5 * dyaw;
+      pose = Pose2(pose.x() + d * std::cos(mid), pose.y() + d * std::sin(mid), pose.yaw() + dyaw);
+    }
+    append_sample(track, w.t_s, pose);
+  }
+  return track;
+}
+
+/// Linear interpolation of the track at t (yaw along the shorter arc).
+OdometrySample interpolate(const std::vector<OdometrySample>& track, double t_s,
+                           std::size_t inquiry) {
+  if (t_s < track.front().t_s - kClampTolerance_s || t_s > track.back().t_s + kClampTolerance_s) {
+    throw std::invalid_argument("fingerprints: UHF inquiry " + std::to_string(inquiry) +
+                                " at t=" + std::to_string(t_s) +
+                                " s lies outside the odometry (" +
+                                std::to_string(track.front().t_s) + " to " +
+                                std::to_string(track.back().t_s) + " s)");
+  }
+  const auto it = std::lower_bound(track.begin(), track.end(), t_s,
+                                   [](const OdometrySample& s, double t) { return s.t_s < t; });
+  OdometrySample out;
+  if (it == track.begin()) {
+    out = track.front();
+  } else if (it == track.end()) {
+    out = track.back();
+  } else {
+    const OdometrySample& a = *(it - 1);
+    const OdometrySample& b = *it;
+    const double span = b.t_s - a.t_s;
+    const double u = span > 0.0 ? (t_s - a.t_s) / span : 1.0;
+    const Vec2 p = (1.0 - u) * a.pose.translation() + u * b.pose.translation();
+    const double yaw = a.pose.yaw() + u * wrap_angle(b.pose.yaw() - a.pose.yaw());
+    out.pose = Pose2(p, yaw);
+    out.travel_m = a.travel_m + u * (b.travel_m - a.travel_m);
+    out.rotation_rad = a.rotation_rad + u * (b.rotation_rad - a.rotation_rad);
+  }
+  out.t_s = t_s;
+  return out;
+}
+
+/// Sorts entries by tag and adds the weights of equal tags.
+SparseCounts merge_entries(SparseCounts entries) {
+  std::sort(entries.begin(), entries.end(),
+            [](const TagWeight& a, const TagWeight& b) { return a.tag < b.tag; });
+  SparseCounts out;
+  out.reserve(entries.size());
+  for (const TagWeight& e : entries) {
+    if (!out.empty() && out.back().tag == e.tag) {
+      out.back().weight += e.weight;
+    } else {
+      out.push_back(e);
+    }
+  }
+  return out;
+}
+
+std::string antenna_error(std::size_t inquiry, double t_s, std::uint32_t antenna,
+                          std::size_t antennas) {
+  return "fingerprints: UHF inquiry " + std::to_string(inquiry) + " at t=" +
+         std::to_string(t_s) + " s: antenna " + std::to_string(antenna) +
+         " is unknown: the robot has " + std::to_string(antennas) + " UHF antenna(s), 0.." +
+         std::to_string(antennas - 1);
+}
+
+}  // namespace
+
+std::vector<OdometrySample> odometry_at_inquiries(const Run& run) {
+  std::vector<OdometrySample> track;
+  if (!run.odometry.empty()) {
+    track = track_from_stream(run.odometry);
+  } else if (!run.wheel_ticks.empty()) {
+    track = track_from_ticks(run);
+  } else {
+    throw std::invalid_argument("fingerprints: run has neither an odometry stream nor wheel ticks");
+  }
+  std::vector<OdometrySample> out;
+  out.reserve(run.uhf_inquiries.size());
+  for (std::size_t k = 0; k < run.uhf_inquiries.size(); ++k) {
+    out.push_back(interpolate(track, run.uhf_inquiries[k].t_s, k));
+  }
+  return out;
+}
+
+std::size_t antenna_count(const Run& run) {
+  if (run.uhf_inquiries.empty()) {
+    throw std::invalid_argument("fingerprints: run has no UHF inquiries");
+  }
+  const std::size_t described = run.info.robot_description.T_robot_uhf_antennas.size();
+  if (described > 0) return described;
+  std::uint32_t largest = 0;
+  for (const UhfInquiry& q : run.uhf_inquiries) {
+    for (const UhfAntennaReads& a : q.antennas) largest = std::max(largest, a.antenna);
+  }
+  return std::size_t{largest} + 1;
+}
+
+std::vector<Fingerprint> make_fingerprints(const Run& run, std::size_t antennas,
+                                           const std::vector<OdometrySample>& odometry) {
+  if (antennas == 0) throw std::invalid_argument("fingerprints: antenna count must be > 0");
+  if (odometry.size() != run.uhf_inquiries.size()) {
+    throw std::invalid_argument("fingerprints: one odometry sample per inquiry required");
+  }
+  std::vector<Fingerprint> out(run.uhf_inquiries.size());
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    const UhfInquiry& q = run.uhf_inquiries[k];
+    std::vector<SparseCounts> per_antenna(antennas);
+    for (const UhfAntennaReads& reads : q.antennas) {
+      if (reads.antenna >= antennas) {
+        throw std::invalid_argument(antenna_error(k, q.t_s, reads.antenna, antennas));
+      }
+      for (const UhfTagCount& c : reads.tags) {
+        if (c.count > 0) per_antenna[reads.antenna].push_back({c.tag, double(c.count)});
+      }
+    }
+    for (SparseCounts& a : per_antenna) a = merge_entries(std::move(a));
+    out[k] = Fingerprint{.inquiry = k, .odometry = odometry[k], .antennas = std::move(per_antenna)};
+  }
+  return out;
+}
+
+double combination_weight(const OdometrySample& t, const OdometrySample& j,
+                          const FingerprintConfig& config) {
+  const double dd = t.travel_m - j.travel_m;
+  const double dr = t.rotation_rad - j.rotation_rad;
+  if (dd > config.combine_distance_m || dr > config.combine_rotation_rad) return 0.0;  // Eq. (2)
+  const double d = dd * dd / (config.combine_distance_m * config.combine_distance_m) +
+                   dr * dr / (config.combine_rotation_rad * config.combine_rotation_rad);  // (3)
+  return std::exp(-0.5 * d);
+}
+
+Fingerprint combine_one(const std::vector<Fingerprint>& raw, std::size_t t,
+                        const FingerprintConfig& config) {
+  const Fingerprint& ft = raw.at(t);
+  std::vector<SparseCounts> sums(ft.antennas.size());
+  // d and r only grow along the run, so the first j that fails Eq. (2) ends the window.
+  for (std::size_t j = t + 1; j-- > 0;) {
+    const double w = combination_weight(ft.odometry, raw[j].odometry, config);
+    if (w == 0.0) break;
+    for (std::size_t a = 0; a < sums.size(); ++a) {
+      for (const TagWeight& e : raw[j].antennas[a]) sums[a].push_back({e.tag, w * e.weight});
+    }
+  }
+  for (SparseCounts& a : sums) a = merge_entries(std::move(a));
+  return Fingerprint{.inquiry = ft.inquiry, .odometry = ft.odometry, .antennas = std::move(sums)};
+}
+
+std::vector<Fingerprint> combine_fingerprints(const std::vector<Fingerprint>& raw,
+                                              const FingerprintConfig& config) {
+  std::vector<Fingerprint> out;
+  out.reserve(raw.size());
+  for (std::size_t t = 0; t < raw.size(); ++t) out.push_back(combine_one(raw, t, config));
+  return out;
+}
+
+std::size_t distinct_tags(const Fingerprint& f) {
+  std::vector<TagId> ids;
+  for (const SparseCounts& a : f.antennas) {
+    for (const TagWeight& e : a) ids.push_back(e.tag);
+  }
+  std::sort(ids.begin(), ids.end());
+  return static_cast<std::size_t>(std::unique(ids.begin(), ids.end()) - ids.begin());
+}
+
+}  // namespace rfidslam::fingerprints

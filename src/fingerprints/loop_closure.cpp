@@ -1,0 +1,153 @@
+// Loop-closure candidates, their classification and screening (Vorst & Zell 2010, IV-C).
+#include "rfidslam/fingerprints/loop_closure.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include <tbb/parallel_for.h>
+
+namespace rfidslam::fingerprints {
+namespace {
+
+std::vector<TagId> tag_ids(const Fingerprint& f) {
+  std::vector<TagId> ids;
+  for (const SparseCounts& a : f.antennas) {
+    for (const TagWeight& e : a) ids.push_back(e.tag);
+  }
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  return ids;
+}
+
+/// Screening order: true if a beats b (higher posterior, more tag ids at i, smaller (i, j)).
+bool beats(const LoopCandidate& a, std::size_t tags_a, const LoopCandidate& b,
+           std::size_t tags_b) {
+  if (a.posterior != b.posterior) return a.posterior > b.posterior;
+  if (tags_a != tags_b) return tags_a > tags_b;
+  return std::pair(a.i, a.j) < std::pair(b.i, b.j);
+}
+
+}  // namespace
+
+std::size_t loop_horizon(const std::vector<Fingerprint>& combined, std::size_t i,
+                         double min_loop_travel_m) {
+  const double limit = combined.at(i).odometry.travel_m - min_loop_travel_m;
+  // travel_m never decreases along the run: the allowed partners are a prefix.
+  const auto it = std::upper_bound(
+      combined.begin(), combined.begin() + std::ptrdiff_t(i), limit,
+      [](double d, const Fingerprint& f) { return d < f.odometry.travel_m; });
+  return static_cast<std::size_t>(it - combined.begin());
+}
+
+void TagIndex::add(std::size_t index, const Fingerprint& f) {
+  if (index < next_) throw std::invalid_argument("TagIndex: fingerprints must be added in order");
+  next_ = index + 1;
+  for (const TagId id : tag_ids(f)) {
+    lists_[id].push_back(static_cast<std::uint32_t>(index));
+    ++postings_;
+  }
+}
+
+std::vector<std::size_t> TagIndex::query(const Fingerprint& f, std::size_t horizon,
+                                         std::size_t count, std::size_t max_posting) {
+  if (shared_.size() < next_) shared_.resize(next_, 0);
+  touched_.clear();
+  for (const TagId id : tag_ids(f)) {
+    const auto it = lists_.find(id);
+    if (it == lists_.end()) continue;
+    const std::vector<std::uint32_t>& list = it->second;
+    const auto end = std::lower_bound(list.begin(), list.end(), horizon);
+    const auto begin = end - std::min<std::ptrdiff_t>(end - list.begin(), std::ptrdiff_t(max_posting));
+    for (auto p = begin; p != end; ++p) {
+      if (shared_[*p]++ == 0) touched_.push_back(*p);
+    }
+  }
+  const auto better = [&](std::uint32_t a, std::uint32_t b) {
+    return shared_[a] != shared_[b] ? shared_[a] > shared_[b] : a < b;
+  };
+  const std::size_t keep = std::min(count, touched_.size());
+  std::partial_sort(touched_.begin(), touched_.begin() + std::ptrdiff_t(keep), touched_.end(),
+                    better);
+  std::vector<std::size_t> out(touched_.begin(), touched_.begin() + std::ptrdiff_t(keep));
+  for (const std::uint32_t j : touched_) shared_[j] = 0;
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::vector<std::size_t> candidate_partners(const std::vector<Fingerprint>& combined,
+                                            std::size_t i, TagIndex& index,
+                                            const FingerprintConfig& config) {
+  const std::size_t horizon = loop_horizon(combined, i, config.min_loop_travel_m);
+  if (config.search == CandidateSearch::kInvertedIndex) {
+    return index.query(combined[i], horizon, config.index_candidates_per_query,
+                       config.index_max_posting);
+  }
+  std::vector<std::size_t> out(horizon);
+  for (std::size_t j = 0; j < horizon; ++j) out[j] = j;
+  return out;
+}
+
+std::vector<std::pair<std::size_t, std::size_t>> candidate_pairs(
+    const std::vector<Fingerprint>& combined, const FingerprintConfig& config) {
+  std::vector<std::pair<std::size_t, std::size_t>> pairs;
+  TagIndex index;
+  for (std::size_t i = 0; i < combined.size(); ++i) {
+    for (const std::size_t j : candidate_partners(combined, i, index, config)) {
+      pairs.emplace_back(i, j);
+    }
+    if (config.search == CandidateSearch::kInvertedIndex) index.add(i, combined[i]);
+  }
+  return pairs;
+}
+
+std::vector<LoopCandidate> classify_pairs(
+    const std::vector<Fingerprint>& combined,
+    const std::vector<std::pair<std::size_t, std::size_t>>& pairs, const LoopModel& model,
+    const FingerprintConfig& config) {
+  std::vector<double> posterior(pairs.size(), 0.0);
+  const std::size_t dim = model.classifier.dim();
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pairs.size(), 256), [&](const auto& r) {
+    std::vector<double> m(dim);
+    for (std::size_t p = r.begin(); p != r.end(); ++p) {
+      pair_features(combined[pairs[p].first], combined[pairs[p].second], m);
+      model.scaler.apply(m);
+      posterior[p] = model.classifier.posterior(m);
+    }
+  });
+  std::vector<LoopCandidate> out;
+  for (std::size_t p = 0; p < pairs.size(); ++p) {
+    // LC+ must win the vote (a tie counts as LC+) and reach theta_p.
+    if (posterior[p] >= 0.5 && posterior[p] >= config.posterior_threshold) {
+      out.push_back({pairs[p].first, pairs[p].second, posterior[p]});
+    }
+  }
+  return out;
+}
+
+std::vector<LoopCandidate> screen_candidates(const std::vector<LoopCandidate>& candidates,
+                                             const std::vector<Fingerprint>& combined,
+                                             const FingerprintConfig& config) {
+  std::vector<LoopCandidate> sorted = candidates;
+  const auto travel = [&](const LoopCandidate& c) { return combined.at(c.i).odometry.travel_m; };
+  std::sort(sorted.begin(), sorted.end(), [&](const LoopCandidate& a, const LoopCandidate& b) {
+    return std::pair(travel(a), a) < std::pair(travel(b), b);
+  });
+  std::vector<std::size_t> tags(sorted.size());
+  for (std::size_t c = 0; c < sorted.size(); ++c) tags[c] = distinct_tags(combined[sorted[c].i]);
+  std::vector<LoopCandidate> kept;
+  std::size_t lo = 0;
+  for (std::size_t c = 0; c < sorted.size(); ++c) {
+    const double d = travel(sorted[c]);
+    while (d - travel(sorted[lo]) > config.screening_window_m) ++lo;
+    bool best = true;
+    for (std::size_t o = lo; o < sorted.size() && best; ++o) {
+      if (travel(sorted[o]) - d > config.screening_window_m) break;
+      if (o != c && !beats(sorted[c], tags[c], sorted[o], tags[o])) best = false;
+    }
+    if (best) kept.push_back(sorted[c]);
+  }
+  std::sort(kept.begin(), kept.end());
+  return kept;
+}
+
+}  // namespace rfidslam::fingerprints

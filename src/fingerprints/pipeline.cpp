@@ -1,0 +1,163 @@
+// The Vorst & Zell pipeline on one run, as a list of steps (DESIGN "Vorst 2010" 1-9).
+#include "rfidslam/fingerprints/pipeline.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include <Eigen/Cholesky>
+
+namespace rfidslam::fingerprints {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+std::size_t count_empty(const std::vector<Fingerprint>& raw) {
+  return static_cast<std::size_t>(std::count_if(raw.begin(), raw.end(), [](const Fingerprint& f) {
+    return distinct_tags(f) == 0;
+  }));
+}
+
+/// Loop closures for the screened candidates, with the covariance of their posterior's bin.
+std::vector<LoopClosure> to_loop_closures(const std::vector<LoopCandidate>& screened,
+                                          const CovarianceTable& table) {
+  std::vector<LoopClosure> out;
+  out.reserve(screened.size());
+  for (const LoopCandidate& c : screened) {
+    out.push_back({c, table.lookup(c.posterior).relative.cov});
+  }
+  return out;
+}
+
+Info3 information_of(const Cov3& cov) {
+  Info3 info = cov.ldlt().solve(Mat3::Identity());
+  return 0.5 * (info + info.transpose());
+}
+
+}  // namespace
+
+double StepTimes::total() const {
+  return fingerprints_s + training_s + model_s + candidates_s + classify_s + screen_s +
+         optimize_s;
+}
+
+Cov3 odometry_covariance(const Pose2& delta, const FingerprintConfig& config) {
+  const double d = delta.translation().norm();
+  const double a = std::abs(delta.yaw());
+  const double s_xy = std::max(config.odometry_min_sigma_xy_m,
+                               config.odometry_sigma_xy_per_sqrt_m * std::sqrt(d));
+  const double var_yaw = config.odometry_sigma_yaw_per_sqrt_m * config.odometry_sigma_yaw_per_sqrt_m * d +
+                         config.odometry_sigma_yaw_per_sqrt_rad *
+                             config.odometry_sigma_yaw_per_sqrt_rad * a;
+  const double s_yaw = std::max(config.odometry_min_sigma_yaw_rad, std::sqrt(var_yaw));
+  return Vec3(s_xy * s_xy, s_xy * s_xy, s_yaw * s_yaw).asDiagonal();
+}
+
+ObservationModel fit_model(TrainingSet training, const FingerprintConfig& config) {
+  ObservationModel model;
+  model.training = std::move(training);
+  if (model.training.positives() == 0) return model;
+  model.classifier.emplace(model.training.features, model.training.positive, config.k);
+  model.table = CovarianceTable(model.training, *model.classifier, config);
+  return model;
+}
+
+ObservationModel train_model(const std::vector<Fingerprint>& combined,
+                             const FingerprintConfig& config) {
+  return fit_model(make_training_set(combined, config), config);
+}
+
+graph::PoseGraph build_pose_graph(const std::vector<Fingerprint>& combined,
+                                  const std::vector<LoopClosure>& loops,
+                                  const FingerprintConfig& config) {
+  graph::PoseGraph g;
+  for (std::size_t k = 0; k < combined.size(); ++k) {
+    g.add_pose({.id = VertexId{std::int64_t(k)}, .pose = combined[k].odometry.pose,
+                .fixed = k == 0});
+  }
+  for (std::size_t k = 0; k + 1 < combined.size(); ++k) {
+    const Pose2 delta = combined[k].odometry.pose.between(combined[k + 1].odometry.pose);
+    g.add_edge(graph::PoseEdge{.from = VertexId{std::int64_t(k)},
+                               .to = VertexId{std::int64_t(k + 1)},
+                               .measurement = delta,
+                               .information = information_of(odometry_covariance(delta, config))});
+  }
+  for (const LoopClosure& loop : loops) {  // Sect. IV-C.3: expected relative pose 0
+    g.add_edge(graph::PoseEdge{.from = VertexId{std::int64_t(loop.candidate.j)},
+                               .to = VertexId{std::int64_t(loop.candidate.i)},
+                               .measurement = Pose2::identity(),
+                               .information = information_of(loop.covariance)});
+  }
+  return g;
+}
+
+PreparedRun prepare_run(const Run& run, const FingerprintConfig& config) {
+  config.validate();
+  PreparedRun p;
+  auto start = Clock::now();
+  p.antennas = antenna_count(run);
+  const std::vector<Fingerprint> raw = make_fingerprints(run, p.antennas, odometry_at_inquiries(run));
+  p.empty_inquiries = count_empty(raw);
+  p.combined = combine_fingerprints(raw, config);
+  p.times.fingerprints_s = seconds_since(start);
+
+  start = Clock::now();
+  TrainingSet training = make_training_set(p.combined, config);
+  p.times.training_s = seconds_since(start);
+  start = Clock::now();
+  p.model = fit_model(std::move(training), config);
+  p.times.model_s = seconds_since(start);
+  if (!p.model.classifier) {
+    p.notes.push_back("no LC+ training pairs: no loop closures can be inferred");
+    return p;
+  }
+
+  start = Clock::now();
+  const auto pairs = candidate_pairs(p.combined, config);
+  p.pairs_classified = pairs.size();
+  p.times.candidates_s = seconds_since(start);
+
+  start = Clock::now();
+  FingerprintConfig lowest = config;
+  lowest.posterior_threshold = 0.5;
+  p.lc_positive = classify_pairs(p.combined, pairs,
+                                 LoopModel{p.model.training.scaler, *p.model.classifier}, lowest);
+  p.times.classify_s = seconds_since(start);
+  return p;
+}
+
+FingerprintSlamResult estimate(const PreparedRun& prepared, const FingerprintConfig& config) {
+  config.validate();
+  FingerprintSlamResult r;
+  r.times = prepared.times;
+  auto start = Clock::now();
+  for (const LoopCandidate& c : prepared.lc_positive) {
+    if (c.posterior >= config.posterior_threshold) r.candidates.push_back(c);
+  }
+  const std::vector<LoopCandidate> screened =
+      screen_candidates(r.candidates, prepared.combined, config);
+  if (!screened.empty()) r.loop_closures = to_loop_closures(screened, prepared.model.table);
+  r.times.screen_s = seconds_since(start);
+
+  start = Clock::now();
+  r.graph = build_pose_graph(prepared.combined, r.loop_closures, config);
+  if (!r.loop_closures.empty()) r.optimization = graph::optimize(r.graph, config.optimizer);
+  r.times.optimize_s = seconds_since(start);
+  for (std::size_t k = 0; k < prepared.combined.size(); ++k) {
+    r.odometry.push_back(prepared.combined[k].odometry.pose);
+    r.estimate.push_back(r.graph.poses()[k].pose);
+    r.times_s.push_back(prepared.combined[k].odometry.t_s);
+  }
+  return r;
+}
+
+FingerprintSlamResult run_fingerprint_slam(const Run& run, const FingerprintConfig& config) {
+  return estimate(prepare_run(run, config), config);
+}
+
+}  // namespace rfidslam::fingerprints

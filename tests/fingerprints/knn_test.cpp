@@ -1,0 +1,88 @@
+// k-NN classifier (Eq. 7-8): nanoflann tree against a brute-force scan, and hand examples.
+#include "rfidslam/fingerprints/knn.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+
+namespace rfidslam::fingerprints {
+namespace {
+
+std::vector<Neighbour> brute_force(const FeatureMatrix& m, std::span<const double> q,
+                                   std::size_t k) {
+  std::vector<Neighbour> all;
+  for (std::size_t r = 0; r < m.rows(); ++r) {
+    double d = 0.0;
+    for (std::size_t c = 0; c < m.dim; ++c) d += (m.row(r)[c] - q[c]) * (m.row(r)[c] - q[c]);
+    all.push_back({r, d});
+  }
+  std::sort(all.begin(), all.end(), [](const Neighbour& a, const Neighbour& b) {
+    return a.distance_sq < b.distance_sq;
+  });
+  all.resize(std::min(k, all.size()));
+  return all;
+}
+
+TEST(KnnClassifier, MatchesBruteForceOnRandomEightDimensionalData) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  FeatureMatrix m{.dim = 8, .values = {}};
+  std::vector<std::uint8_t> labels;
+  for (int r = 0; r < 3000; ++r) {
+    for (int c = 0; c < 8; ++c) m.values.push_back(u(rng));
+    labels.push_back(m.values[m.values.size() - 8] + m.values[m.values.size() - 7] > 0.3);
+  }
+  const KnnClassifier knn(m, labels, 16);
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<double> q(8);
+    for (double& x : q) x = u(rng);
+    const auto expected = brute_force(m, q, 16);
+    const auto got = knn.neighbours(q, 16);
+    ASSERT_EQ(got.size(), expected.size());
+    std::size_t positives = 0;
+    for (std::size_t n = 0; n < got.size(); ++n) {
+      EXPECT_EQ(got[n].index, expected[n].index);  // continuous data: no ties
+      EXPECT_NEAR(got[n].distance_sq, expected[n].distance_sq, 1e-12);
+      positives += labels[expected[n].index];
+    }
+    EXPECT_DOUBLE_EQ(knn.posterior(q), double(positives) / 16.0);
+  }
+}
+
+TEST(KnnClassifier, PosteriorIsTheShareOfPositivesByHand) {
+  // 1-D rows 0..9; labels positive for rows >= 5. Query 5.2, k = 4: rows 5, 6, 4, 7 -> 3/4.
+  FeatureMatrix m{.dim = 1, .values = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9}};
+  const KnnClassifier knn(m, {0, 0, 0, 0, 0, 1, 1, 1, 1, 1}, 4);
+  const std::vector<double> q = {5.2};
+  EXPECT_DOUBLE_EQ(knn.posterior(q), 0.75);
+  // Leave-one-out of row 5: neighbours 4, 6, 3, 7 (or 4, 6, 7, 3) -> 2/4.
+  EXPECT_DOUBLE_EQ(knn.posterior_without(5), 0.5);
+  // Row 9: 8, 7, 6, 5 -> 1.
+  EXPECT_DOUBLE_EQ(knn.posterior_without(9), 1.0);
+}
+
+TEST(KnnClassifier, UsesAllRowsWhenFewerThanKAndRejectsBadInput) {
+  FeatureMatrix m{.dim = 2, .values = {0, 0, 1, 1}};
+  const KnnClassifier knn(m, {1, 0}, 16);
+  const std::vector<double> q = {0.1, 0.1};
+  EXPECT_EQ(knn.neighbours(q, 16).size(), 2u);
+  EXPECT_DOUBLE_EQ(knn.posterior(q), 0.5);
+  EXPECT_THROW(KnnClassifier(FeatureMatrix{.dim = 2, .values = {}}, {}, 16),
+               std::invalid_argument);
+  EXPECT_THROW(KnnClassifier(m, {1}, 16), std::invalid_argument);
+  EXPECT_THROW(KnnClassifier(m, {1, 0}, 0), std::invalid_argument);
+  const std::vector<double> wrong = {0.1};
+  EXPECT_THROW(knn.posterior(wrong), std::invalid_argument);
+}
+
+TEST(KnnClassifier, StaysValidAfterMove) {
+  FeatureMatrix m{.dim = 1, .values = {0, 1, 2}};
+  KnnClassifier a(m, {1, 1, 0}, 2);
+  const KnnClassifier b = std::move(a);
+  const std::vector<double> q = {0.4};
+  EXPECT_DOUBLE_EQ(b.posterior(q), 1.0);
+}
+
+}  // namespace
+}  // namespace rfidslam::fingerprints

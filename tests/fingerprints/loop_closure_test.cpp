@@ -1,0 +1,123 @@
+// Loop-closure candidates (travel rule, inverted index vs brute force) and screening.
+#include "rfidslam/fingerprints/loop_closure.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <random>
+#include <set>
+
+#include "test_data.hpp"
+
+namespace rfidslam::fingerprints {
+namespace {
+
+using testing::counts;
+using testing::fingerprint;
+
+std::vector<Fingerprint> tagged(const std::vector<std::pair<double, std::vector<std::uint64_t>>>& d) {
+  std::vector<Fingerprint> out;
+  for (const auto& [travel, tags] : d) {
+    SparseCounts c;
+    for (const auto t : tags) c.push_back({TagId{t}, 1.0});
+    out.push_back(fingerprint(travel, 0.0, {c}));
+  }
+  return out;
+}
+
+TEST(LoopHorizon, IsTheFirstFingerprintTooCloseInTravel) {
+  const auto f = tagged({{0, {}}, {5, {}}, {19.9, {}}, {20, {}}, {25.5, {}}, {40, {}}});
+  EXPECT_EQ(loop_horizon(f, 0, 20.0), 0u);
+  EXPECT_EQ(loop_horizon(f, 3, 20.0), 1u);   // 20 - 0 >= 20
+  EXPECT_EQ(loop_horizon(f, 4, 20.0), 2u);   // 25.5 - 5 >= 20, 25.5 - 19.9 < 20
+  EXPECT_EQ(loop_horizon(f, 5, 20.0), 4u);
+}
+
+TEST(CandidatePairs, ExhaustiveIsEveryPairFarEnoughApart) {
+  const auto f = tagged({{0, {1}}, {5, {2}}, {20, {3}}, {25.5, {4}}});
+  const auto pairs = candidate_pairs(f, {});
+  const std::vector<std::pair<std::size_t, std::size_t>> expected = {{2, 0}, {3, 0}, {3, 1}};
+  EXPECT_EQ(pairs, expected);
+}
+
+TEST(TagIndex, RanksEarlierFingerprintsBySharedTagsByHand) {
+  const auto f = tagged({{0, {1, 2, 3}}, {1, {2, 3}}, {2, {3}}, {3, {9}}, {30, {1, 2, 3}}});
+  TagIndex index;
+  for (std::size_t i = 0; i < 4; ++i) index.add(i, f[i]);
+  EXPECT_EQ(index.postings(), 7u);
+  EXPECT_EQ(index.query(f[4], 4, 2, 100), (std::vector<std::size_t>{0, 1}));
+  EXPECT_EQ(index.query(f[4], 4, 10, 100), (std::vector<std::size_t>{0, 1, 2}));
+  EXPECT_EQ(index.query(f[4], 1, 10, 100), (std::vector<std::size_t>{0}));
+  // Only the latest posting per tag below the horizon: tag 1 -> 0, tag 2 -> 1, tag 3 -> 2.
+  EXPECT_EQ(index.query(f[4], 4, 10, 1), (std::vector<std::size_t>{0, 1, 2}));
+  EXPECT_THROW(index.add(2, f[2]), std::invalid_argument);
+}
+
+TEST(TagIndex, MatchesBruteForceSharedTagCounts) {
+  std::mt19937_64 rng(3);
+  std::uniform_int_distribution<std::uint64_t> tag(0, 60);
+  std::vector<Fingerprint> f;
+  for (int i = 0; i < 300; ++i) {
+    std::set<std::uint64_t> ids;
+    for (int k = 0; k < 6; ++k) ids.insert(tag(rng));
+    SparseCounts c;
+    for (auto id : ids) c.push_back({TagId{id}, 1.0});
+    f.push_back(fingerprint(0.5 * i, 0.0, {c}));
+  }
+  TagIndex index;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    const std::size_t horizon = loop_horizon(f, i, 20.0);
+    std::vector<std::pair<int, std::size_t>> brute;  // (-shared, j)
+    for (std::size_t j = 0; j < horizon; ++j) {
+      int shared = 0;
+      for (const auto& a : f[i].antennas[0]) {
+        for (const auto& b : f[j].antennas[0]) shared += a.tag == b.tag;
+      }
+      if (shared > 0) brute.emplace_back(-shared, j);
+    }
+    std::sort(brute.begin(), brute.end());
+    brute.resize(std::min<std::size_t>(brute.size(), 5));
+    std::vector<std::size_t> expected;
+    for (const auto& b : brute) expected.push_back(b.second);
+    std::sort(expected.begin(), expected.end());
+    EXPECT_EQ(index.query(f[i], horizon, 5, 100000), expected) << "query " << i;
+    index.add(i, f[i]);
+  }
+}
+
+TEST(ScreenCandidates, KeepsTheBestWithinTheWindowByHand) {
+  // Outgoing nodes at travel 20, 20.8, 21.6, 30, 30.5; node 4 has more tag ids than node 3.
+  const auto f = tagged({{0, {1}},
+                         {20, {1}},
+                         {20.8, {1}},
+                         {21.6, {1}},
+                         {30, {1, 2}},
+                         {30.5, {1, 2, 3}}});
+  const std::vector<LoopCandidate> c = {
+      {1, 0, 0.9}, {2, 0, 0.85}, {3, 0, 0.8}, {4, 0, 0.8125}, {5, 0, 0.8125}};
+  const auto kept = screen_candidates(c, f, {});
+  // 2 loses to 1, 3 loses to 2 (within 0.8 m), 5 beats 4 on tag count.
+  const std::vector<LoopCandidate> expected = {{1, 0, 0.9}, {5, 0, 0.8125}};
+  EXPECT_EQ(kept, expected);
+  // Two candidates of the same outgoing node: the higher posterior survives.
+  const std::vector<LoopCandidate> same = {{4, 0, 0.9}, {4, 1, 1.0}};
+  EXPECT_EQ(screen_candidates(same, f, {}), (std::vector<LoopCandidate>{{4, 1, 1.0}}));
+}
+
+TEST(ClassifyPairs, KeepsPairsAtOrAboveThresholdOnly) {
+  // One antenna; training: identical fingerprints (cos 1) positive, disjoint ones negative.
+  FeatureMatrix m{.dim = 2, .values = {1, 0.5, 1, 0.6, 1, 0.7, 0, 0.5, 0, 0.6, 0, 0.7}};
+  const FeatureScaler scaler(m);
+  FeatureMatrix scaled = m;
+  scaler.apply(scaled);
+  const KnnClassifier knn(scaled, {1, 1, 1, 0, 0, 0}, 3);
+  const auto f = tagged({{0, {1}}, {5, {2}}, {25, {1}}, {26, {3}}});
+  const std::vector<std::pair<std::size_t, std::size_t>> pairs = {{2, 0}, {3, 0}, {3, 1}};
+  const auto out = classify_pairs(f, pairs, LoopModel{scaler, knn}, {});
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0], (LoopCandidate{2, 0, 1.0}));
+}
+
+}  // namespace
+}  // namespace rfidslam::fingerprints
