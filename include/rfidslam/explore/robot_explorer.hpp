@@ -1,0 +1,91 @@
+// One exploring robot's knowledge and decisions: its occupancy grid from its laser, frontier
+// cells kept incrementally, a planning cost grid with the footprint inflated (updated from the
+// same change lists), its tag memory (V_r, F_o), and target selection by Kleiner's Eq. 6,
+// f* = argmax U(f) - beta C(f), with C from Dijkstra (world::travel_cost_from).
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "rfidslam/core/grid_map.hpp"
+#include "rfidslam/core/ids.hpp"
+#include "rfidslam/core/pose2.hpp"
+#include "rfidslam/explore/explore_config.hpp"
+#include "rfidslam/explore/frontiers.hpp"
+#include "rfidslam/explore/tag_memory.hpp"
+#include "rfidslam/mapping/occupancy_grid.hpp"
+
+namespace rfidslam::explore {
+
+/// A selected target and the way there.
+struct Plan {
+  CellIndex target;
+  Vec2 target_m = Vec2::Zero();
+  std::vector<Vec2> waypoints;  ///< from the robot's cell to the target, shortcut where free
+  double cost_m = 0.0;          ///< C(f*) [m]
+  double utility = 0.0;         ///< U(f*)
+  std::size_t candidates = 0;   ///< frontier cells whose utility was evaluated
+};
+
+class RobotExplorer {
+ public:
+  /// `limits`: the grid of the robot's map. Throws ConfigError for an invalid config.
+  RobotExplorer(RobotId id, const MapLimits& limits, const ExploreConfig& config);
+
+  RobotId id() const { return id_; }
+  const mapping::OccupancyGrid& map() const { return map_; }
+  const FrontierTracker& frontiers() const { return frontiers_; }
+  const GridMap<float>& cost_grid() const { return cost_; }
+  const RobotMemory& memory() const { return memory_; }
+  RobotMemory& memory() { return memory_; }
+  /// Every cell whose state changed, in order (what a radio exchange sends on).
+  const std::vector<CellIndex>& change_log() const { return change_log_; }
+
+  /// Integrates one laser scan taken at T_world_laser; returns the cells whose state changed.
+  std::vector<CellIndex> insert_scan(const Pose2& T_world_laser, const LaserScan& scan);
+  /// The robot bumped into something at p (glass, low debris): never plan through that cell.
+  void mark_blocked(const Vec2& p);
+  /// Copies the given cells of another robot's map where they are unknown here. Returns how
+  /// many cells changed.
+  std::size_t merge_cells(const mapping::OccupancyGrid& other, const std::vector<CellIndex>& cells);
+  /// Copies every known cell of another map that is unknown here (same limits required).
+  std::size_t merge_map(const mapping::OccupancyGrid& other);
+
+  /// Frontiers within blacklist_radius_m of p are no longer selected.
+  void blacklist(const Vec2& p);
+  bool is_blacklisted(const CellIndex& cell) const;
+
+  /// Eq. 6 over the reachable, not blacklisted frontier cells; nullopt when there is none.
+  std::optional<Plan> select_target(const Vec2& position, double t_s) const;
+  /// True when a waypoint from index `from` on lies in a blocked cell now.
+  bool path_blocked(const std::vector<Vec2>& waypoints, std::size_t from) const;
+  /// Not yet explored by this robot: an unknown map cell within the memory bucket around p
+  /// (Algorithm 2's test, at the tags' resolution).
+  bool is_open(const Vec2& p) const;
+  /// This robot's frontier cells (centres) within radius of p.
+  std::vector<Vec2> frontiers_within(const Vec2& p, double radius) const;
+  /// Distance [m] from p to the nearest occupied map cell along direction angle, up to max_m.
+  double free_distance(const Vec2& p, double angle_rad, double max_m) const;
+
+ private:
+  void apply_changes(const std::vector<CellIndex>& changed);
+  void refresh_cost(const CellIndex& cell);
+  std::vector<Vec2> extract_path(const GridMap<float>& travel, const CellIndex& start,
+                                 const CellIndex& goal) const;
+
+  RobotId id_;
+  ExploreConfig config_;
+  mapping::OccupancyGrid map_;
+  FrontierTracker frontiers_;
+  GridMap<std::uint16_t> inflation_;  ///< occupied or bumped cells within the robot radius
+  static constexpr std::uint8_t kBumped = 1;   ///< the robot bumped into this cell
+  static constexpr std::uint8_t kCounted = 2;  ///< this cell is counted in inflation_
+  GridMap<std::uint8_t> flags_;
+  GridMap<std::uint8_t> blacklisted_;
+  GridMap<float> cost_;               ///< 1 = passable, +inf = blocked (grid planner model)
+  std::vector<CellIndex> disk_;       ///< offsets within the robot radius
+  RobotMemory memory_;
+  std::vector<CellIndex> change_log_;
+};
+
+}  // namespace rfidslam::explore

@@ -1,0 +1,114 @@
+// Kleiner's tag memory (IROS 2006, Section V): each robot's visited locations V_r (time-stamped,
+// including its planned path) and the frontier cells F_o it learnt from other robots; a tag's
+// content V_tag / F_tag as locations relative to the tag within radius epsilon; Algorithm 1
+// (synchronise V_r and V_tag) and Algorithm 2 (synchronise F_r and F_tag).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "rfidslam/core/grid_map.hpp"
+#include "rfidslam/core/ids.hpp"
+#include "rfidslam/core/types.hpp"
+
+namespace rfidslam::explore {
+
+/// Resolution and radius of the locations that robots remember and tags carry.
+struct TagMemoryConfig {
+  double resolution_m = 0.5;  ///< locations are kept on a grid of this cell size [m]
+  double epsilon_m = 5.0;     ///< a tag carries locations within this distance of itself [m]
+  void validate() const;      ///< throws ConfigError naming the bad fields
+};
+
+/// One visited (or planned) location l_i of V_r: absolute position and time stamp. A planned
+/// location carries the time the robot expects to get there (in the future when added).
+struct VisitedLocation {
+  Vec2 position = Vec2::Zero();
+  double t_s = 0.0;
+  RobotId robot;  ///< who was (or plans to be) there
+};
+
+/// A visited location on a tag, relative to the tag.
+struct TagVisited {
+  Vec2 offset_m = Vec2::Zero();
+  double t_s = 0.0;
+  RobotId robot;
+  bool operator==(const TagVisited&) const = default;
+};
+
+/// What a tag holds: V_tag and F_tag relative to the tag, who wrote it last and when.
+struct TagContent {
+  RobotId writer;
+  std::uint8_t sequence = 0;  ///< incremented by every write (wraps)
+  double t_s = 0.0;           ///< time of the write [s]
+  std::vector<TagVisited> visited;
+  std::vector<Vec2> frontiers;  ///< F_tag: frontier cells relative to the tag [m]
+};
+
+/// A robot's V_r and F_o, bucketed on a grid of TagMemoryConfig::resolution_m cells over the
+/// area: per bucket and robot only the latest time stamp is kept, so V_r stays bounded.
+class RobotMemory {
+ public:
+  RobotMemory() = default;
+  /// `area` bounds the locations kept (others are ignored). Throws ConfigError.
+  RobotMemory(RobotId self, const MapLimits& area, const TagMemoryConfig& config);
+
+  RobotId self() const { return self_; }
+  const TagMemoryConfig& config() const { return config_; }
+
+  /// Adds (or refreshes) a location of V_r; keeps the later time stamp per bucket and robot.
+  void add_visited(const Vec2& position, double t_s, RobotId robot);
+  /// Adds a frontier cell of another robot to F_o.
+  void add_other_frontier(const Vec2& position);
+  /// Removes the F_o cells for which `closed` is true (explored by this robot meanwhile).
+  void remove_other_frontiers_if(const std::function<bool(const Vec2&)>& closed);
+
+  /// V_r entries within `radius` of `center` (bucket centres as positions).
+  std::vector<VisitedLocation> visited_within(const Vec2& center, double radius) const;
+  /// F_o cells within `radius` of `center`.
+  std::vector<Vec2> other_frontiers_within(const Vec2& center, double radius) const;
+  /// True when an F_o cell lies within `radius` of p.
+  bool near_other_frontier(const Vec2& p, double radius) const;
+  /// Calls fn for each V_r entry of another robot within `radius` of p (for the utility).
+  void for_each_other_visited(const Vec2& p,
+                              double radius,
+                              const std::function<void(const VisitedLocation&)>& fn) const;
+
+  /// The memory bucket of a position (one tag entry per bucket).
+  CellIndex bucket_of(const Vec2& position) const { return visited_.limits().cell_of(position); }
+
+  std::size_t visited_count() const { return visited_count_; }
+  std::size_t other_frontier_count() const { return frontier_count_; }
+
+ private:
+  struct Stamp {
+    RobotId robot;
+    double t_s = 0.0;
+  };
+  template <typename Fn>
+  void for_each_bucket(const Vec2& center, double radius, Fn&& fn) const;
+
+  RobotId self_;
+  TagMemoryConfig config_;
+  GridMap<std::vector<Stamp>> visited_;
+  GridMap<std::uint8_t> frontiers_;  ///< 1 = an F_o cell lies in this bucket
+  std::vector<CellIndex> frontier_buckets_;
+  std::size_t visited_count_ = 0;
+  std::size_t frontier_count_ = 0;
+};
+
+/// Algorithm 1: adds every location of V_tag (made absolute with the tag's position) to V_r,
+/// then replaces V_tag by the locations of V_r within epsilon of the tag (made relative).
+void sync_visited(RobotMemory& memory, TagContent& tag, const Vec2& tag_position);
+
+/// Algorithm 2: each F_tag cell still open (`is_open`: not yet explored by this robot) is added
+/// to F_o and kept, the others are removed from F_tag; then this robot's frontier cells and its
+/// F_o cells within epsilon of the tag are added to F_tag (one per memory bucket).
+void sync_frontiers(RobotMemory& memory,
+                    TagContent& tag,
+                    const Vec2& tag_position,
+                    const std::function<bool(const Vec2&)>& is_open,
+                    const std::vector<Vec2>& own_frontiers);
+
+}  // namespace rfidslam::explore

@@ -1,0 +1,28 @@
+// Utility of a frontier cell f (Kleiner Eq. 7-8, interpreted; DESIGN step 9):
+//   U(f) = k(f) - gamma * sum_{l_i in V_o, |l_i - f| < eps} w(|l_i - f|, age(l_i)),
+//   w(d, a) = (1 - d / eps) * exp(-max(a, 0) / tau),
+// k(f) = 1 when an F_o cell (a frontier of another robot) lies within k_radius of f, else 0.
+// V_o: the locations of V_r visited or planned by other robots (own ones are already in the
+// robot's map). Planned locations (time stamp in the future) weigh fully. docs/exploration.md.
+#pragma once
+
+#include "rfidslam/core/types.hpp"
+#include "rfidslam/explore/tag_memory.hpp"
+
+namespace rfidslam::explore {
+
+struct UtilityConfig {
+  double gamma = 0.05;     ///< weight of visited locations against k(f) [-]
+  double tau_s = 600.0;    ///< age at which a visit weighs 1/e [s]
+  double k_radius_m = 0.75;  ///< an F_o cell this close makes k(f) = 1 [m]
+  void validate() const;   ///< throws ConfigError naming the bad fields
+};
+
+/// w(d, a) above; 0 for d >= eps.
+double visited_weight(double distance_m, double age_s, double epsilon_m, double tau_s);
+
+/// U(f) at time t_s from the robot's memory (its V_r and F_o).
+double frontier_utility(const Vec2& f, double t_s, const RobotMemory& memory,
+                        const UtilityConfig& config);
+
+}  // namespace rfidslam::explore

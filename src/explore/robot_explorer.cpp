@@ -1,0 +1,255 @@
+// One robot's map, frontiers, planning costs and target selection.
+#include "rfidslam/explore/robot_explorer.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "rfidslam/explore/utility.hpp"
+#include "rfidslam/world/grid_planner.hpp"
+
+namespace rfidslam::explore {
+namespace {
+
+using mapping::CellState;
+
+constexpr float kBlocked = std::numeric_limits<float>::infinity();
+constexpr std::array<CellIndex, 8> kNeighbours8{
+    {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {1, -1}, {-1, 1}, {-1, -1}}};
+/// How far ahead the path shortcut looks [waypoints].
+constexpr std::size_t kShortcutLookahead = 40;
+
+std::vector<CellIndex> disk_offsets(double radius_m, double resolution_m) {
+  const int r = static_cast<int>(std::ceil(radius_m / resolution_m));
+  std::vector<CellIndex> offsets;
+  for (int dy = -r; dy <= r; ++dy) {
+    for (int dx = -r; dx <= r; ++dx) {
+      if (std::hypot(dx, dy) * resolution_m <= radius_m) offsets.push_back({dx, dy});
+    }
+  }
+  return offsets;
+}
+
+bool passable(const GridMap<float>& cost, const CellIndex& c) {
+  return cost.limits().contains(c) && std::isfinite(cost.at(c));
+}
+
+}  // namespace
+
+RobotExplorer::RobotExplorer(RobotId id, const MapLimits& limits, const ExploreConfig& config)
+    : id_(id),
+      config_(config),
+      map_(limits, mapping::OccupancyGridConfig{.max_range_clear_m = config.laser_range_m}),
+      frontiers_(limits),
+      inflation_(limits, 0),
+      flags_(limits, 0),
+      blacklisted_(limits, 0),
+      cost_(limits, kBlocked),
+      disk_(disk_offsets(config.robot_radius_m, limits.resolution_m())),
+      memory_(id, limits, config.memory) {
+  config_.validate();
+}
+
+void RobotExplorer::refresh_cost(const CellIndex& cell) {
+  const bool free = map_.state(cell) == CellState::kFree && inflation_.at(cell) == 0;
+  cost_.at(cell) = free ? 1.0f : kBlocked;
+}
+
+void RobotExplorer::apply_changes(const std::vector<CellIndex>& changed) {
+  frontiers_.update(map_, changed);
+  for (const CellIndex& cell : changed) {
+    change_log_.push_back(cell);
+    // inflation_ counts the blocking cells around each cell; whether a cell's own contribution
+    // is in the counts is kept in flags_ (kCounted).
+    std::uint8_t& flags = flags_.at(cell);
+    const bool blocking = map_.state(cell) == CellState::kOccupied || (flags & kBumped);
+    const bool counted = (flags & kCounted) != 0;
+    if (blocking != counted) {
+      flags = static_cast<std::uint8_t>(blocking ? (flags | kCounted) : (flags & ~kCounted));
+      for (const CellIndex& d : disk_) {
+        const CellIndex n{cell.x + d.x, cell.y + d.y};
+        if (!inflation_.limits().contains(n)) continue;
+        inflation_.at(n) = static_cast<std::uint16_t>(inflation_.at(n) + (blocking ? 1 : -1));
+        refresh_cost(n);
+      }
+    }
+    refresh_cost(cell);
+  }
+}
+
+std::vector<CellIndex> RobotExplorer::insert_scan(const Pose2& T_world_laser,
+                                                  const LaserScan& scan) {
+  std::vector<CellIndex> changed = map_.insert_scan(T_world_laser, scan);
+  apply_changes(changed);
+  return changed;
+}
+
+void RobotExplorer::mark_blocked(const Vec2& p) {
+  const CellIndex cell = map_.limits().cell_of(p);
+  if (!map_.limits().contains(cell)) return;
+  flags_.at(cell) |= kBumped;
+  apply_changes({cell});
+}
+
+std::size_t RobotExplorer::merge_cells(const mapping::OccupancyGrid& other,
+                                       const std::vector<CellIndex>& cells) {
+  std::vector<CellIndex> changed;
+  for (const CellIndex& cell : cells) {
+    if (map_.is_known(cell) || !other.is_known(cell)) continue;
+    if (map_.set_log_odds(cell, other.log_odds().at(cell))) changed.push_back(cell);
+  }
+  apply_changes(changed);
+  return changed.size();
+}
+
+std::size_t RobotExplorer::merge_map(const mapping::OccupancyGrid& other) {
+  std::vector<CellIndex> known;
+  for (std::size_t i = 0; i < other.limits().cell_count(); ++i) {
+    const CellIndex cell = other.limits().unlinear(i);
+    if (other.is_known(cell)) known.push_back(cell);
+  }
+  return merge_cells(other, known);
+}
+
+void RobotExplorer::blacklist(const Vec2& p) {
+  const CellIndex center = map_.limits().cell_of(p);
+  for (const CellIndex& d : disk_offsets(config_.blacklist_radius_m, map_.limits().resolution_m())) {
+    const CellIndex c{center.x + d.x, center.y + d.y};
+    if (blacklisted_.limits().contains(c)) blacklisted_.at(c) = 1;
+  }
+}
+
+bool RobotExplorer::is_blacklisted(const CellIndex& cell) const {
+  return blacklisted_.limits().contains(cell) && blacklisted_.at(cell) != 0;
+}
+
+std::optional<Plan> RobotExplorer::select_target(const Vec2& position, double t_s) const {
+  const CellIndex start = map_.limits().cell_of(position);
+  if (!map_.limits().contains(start)) return std::nullopt;
+  // The robot's own cell is passable even when it stands close to a wall.
+  GridMap<float> cost = cost_;
+  cost.at(start) = 1.0f;
+  const GridMap<float> travel = world::travel_cost_from(cost, start);
+
+  std::vector<std::pair<float, CellIndex>> candidates;
+  for (const CellIndex& f : frontiers_.cells()) {
+    const float c = travel.at(f);
+    if (std::isfinite(c) && !is_blacklisted(f)) candidates.push_back({c, f});
+  }
+  if (candidates.empty()) return std::nullopt;
+  std::sort(candidates.begin(), candidates.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  // U(f) <= k(f) <= u_max, so once u_max - beta C cannot beat the best, stop (Eq. 6).
+  const double u_max = memory_.other_frontier_count() > 0 ? 1.0 : 0.0;
+  Plan best;
+  double best_score = -std::numeric_limits<double>::infinity();
+  for (const auto& [c, f] : candidates) {
+    if (u_max - config_.beta * c <= best_score) break;
+    const Vec2 f_m = map_.limits().center_of(f);
+    const double u = frontier_utility(f_m, t_s, memory_, config_.utility);
+    ++best.candidates;
+    const double score = u - config_.beta * c;
+    if (score > best_score) {
+      best_score = score;
+      best.target = f;
+      best.target_m = f_m;
+      best.cost_m = c;
+      best.utility = u;
+    }
+  }
+  best.waypoints = extract_path(travel, start, best.target);
+  return best;
+}
+
+std::vector<Vec2> RobotExplorer::extract_path(const GridMap<float>& travel,
+                                              const CellIndex& start,
+                                              const CellIndex& goal) const {
+  // Walk down the Dijkstra field from the goal: each step goes to the predecessor whose cost
+  // plus the step (the grid planner's model, unit cell costs) is smallest.
+  const double res = map_.limits().resolution_m();
+  std::vector<CellIndex> cells{goal};
+  CellIndex cur = goal;
+  const std::size_t max_steps = map_.limits().cell_count();
+  while (!(cur == start) && cells.size() <= max_steps) {
+    CellIndex next = cur;
+    double best = travel.at(cur);
+    for (const CellIndex& d : kNeighbours8) {
+      const CellIndex n{cur.x + d.x, cur.y + d.y};
+      if (!travel.limits().contains(n) || !std::isfinite(travel.at(n))) continue;
+      const bool diagonal = d.x != 0 && d.y != 0;
+      if (diagonal && !(passable(cost_, {cur.x + d.x, cur.y}) && passable(cost_, {cur.x, cur.y + d.y}))) {
+        if (!(n == start)) continue;
+      }
+      const double via = travel.at(n) + (diagonal ? std::sqrt(2.0) : 1.0) * res;
+      if (via < best - 1e-6 || (n == start && via <= best + 1e-4)) {
+        best = via;
+        next = n;
+      }
+    }
+    if (next == cur) break;  // numerical dead end: keep what we have
+    cur = next;
+    cells.push_back(cur);
+  }
+  std::reverse(cells.begin(), cells.end());
+  // Shortcut: from each kept waypoint jump to the farthest one in free line of sight.
+  std::vector<Vec2> waypoints{map_.limits().center_of(cells.front())};
+  std::size_t i = 0;
+  while (i + 1 < cells.size()) {
+    std::size_t j = std::min(cells.size() - 1, i + kShortcutLookahead);
+    for (; j > i + 1; --j) {
+      const auto line = mapping::cells_on_segment(map_.limits(), map_.limits().center_of(cells[i]),
+                                                  map_.limits().center_of(cells[j]));
+      if (std::all_of(line.begin() + 1, line.end(),
+                      [&](const CellIndex& c) { return passable(cost_, c); })) {
+        break;
+      }
+    }
+    waypoints.push_back(map_.limits().center_of(cells[j]));
+    i = j;
+  }
+  return waypoints;
+}
+
+bool RobotExplorer::path_blocked(const std::vector<Vec2>& waypoints, std::size_t from) const {
+  for (std::size_t i = from; i + 1 < waypoints.size(); ++i) {
+    const auto line = mapping::cells_on_segment(map_.limits(), waypoints[i], waypoints[i + 1]);
+    for (std::size_t k = (i == from ? 1 : 0); k < line.size(); ++k) {
+      if (!passable(cost_, line[k])) return true;
+    }
+  }
+  return false;
+}
+
+bool RobotExplorer::is_open(const Vec2& p) const {
+  const double half = 0.5 * config_.memory.resolution_m;
+  const CellIndex lo = map_.limits().cell_of(p - Vec2(half, half));
+  const CellIndex hi = map_.limits().cell_of(p + Vec2(half, half));
+  for (int y = lo.y; y <= hi.y; ++y) {
+    for (int x = lo.x; x <= hi.x; ++x) {
+      if (map_.limits().contains({x, y}) && map_.state({x, y}) == CellState::kUnknown) return true;
+    }
+  }
+  return false;
+}
+
+std::vector<Vec2> RobotExplorer::frontiers_within(const Vec2& p, double radius) const {
+  std::vector<Vec2> out;
+  for (const CellIndex& f : frontiers_.cells()) {
+    const Vec2 c = map_.limits().center_of(f);
+    if ((c - p).norm() < radius) out.push_back(c);
+  }
+  return out;
+}
+
+double RobotExplorer::free_distance(const Vec2& p, double angle_rad, double max_m) const {
+  const Vec2 end = p + max_m * Vec2(std::cos(angle_rad), std::sin(angle_rad));
+  for (const CellIndex& c : mapping::cells_on_segment(map_.limits(), p, end)) {
+    if (map_.state(c) == CellState::kOccupied) {
+      return (map_.limits().center_of(c) - p).norm();
+    }
+  }
+  return max_m;
+}
+
+}  // namespace rfidslam::explore

@@ -1,0 +1,37 @@
+// Frontier utility from other robots' frontier cells and visited locations.
+#include "rfidslam/explore/utility.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "rfidslam/core/errors.hpp"
+
+namespace rfidslam::explore {
+
+void UtilityConfig::validate() const {
+  std::string bad;
+  if (!(gamma >= 0.0) || !std::isfinite(gamma)) bad += " gamma";
+  if (!(tau_s > 0.0)) bad += " tau_s";
+  if (!(k_radius_m >= 0.0) || !std::isfinite(k_radius_m)) bad += " k_radius_m";
+  if (!bad.empty()) throw ConfigError("UtilityConfig: invalid" + bad);
+}
+
+double visited_weight(double distance_m, double age_s, double epsilon_m, double tau_s) {
+  if (!(distance_m < epsilon_m)) return 0.0;
+  return (1.0 - distance_m / epsilon_m) * std::exp(-std::max(age_s, 0.0) / tau_s);
+}
+
+double frontier_utility(const Vec2& f, double t_s, const RobotMemory& memory,
+                        const UtilityConfig& config) {
+  const double k = memory.near_other_frontier(f, config.k_radius_m) ? 1.0 : 0.0;  // Eq. 8
+  if (config.gamma == 0.0) return k;
+  const double eps = memory.config().epsilon_m;
+  double penalty = 0.0;
+  memory.for_each_other_visited(f, eps, [&](const VisitedLocation& l) {
+    penalty += visited_weight((l.position - f).norm(), t_s - l.t_s, eps, config.tau_s);
+  });
+  return k - config.gamma * penalty;  // Eq. 7
+}
+
+}  // namespace rfidslam::explore

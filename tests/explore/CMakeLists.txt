@@ -1,0 +1,6 @@
+rfidslam_add_test(explore_tests
+  SOURCES
+    frontiers_test.cpp
+    tag_memory_test.cpp
+    tag_codec_test.cpp
+  DEPS rfidslam::explore)

@@ -1,0 +1,100 @@
+// Algorithms 1 and 2 on hand-made cases, and the bucketing of V_r.
+#include "rfidslam/explore/tag_memory.hpp"
+
+#include <gtest/gtest.h>
+
+#include "rfidslam/core/errors.hpp"
+
+namespace rfidslam::explore {
+namespace {
+
+const MapLimits kArea(0.1, Vec2::Zero(), 200, 200);  // 20 m x 20 m
+const TagMemoryConfig kConfig{.resolution_m = 0.5, .epsilon_m = 3.0};
+
+TEST(RobotMemory, KeepsTheLatestStampPerBucketAndRobot) {
+  RobotMemory memory(RobotId{0}, kArea, kConfig);
+  memory.add_visited(Vec2(1.1, 1.1), 5.0, RobotId{0});
+  memory.add_visited(Vec2(1.2, 1.3), 9.0, RobotId{0});  // same bucket
+  memory.add_visited(Vec2(1.2, 1.3), 2.0, RobotId{0});  // older: ignored
+  memory.add_visited(Vec2(1.2, 1.3), 3.0, RobotId{1});  // other robot: own entry
+  memory.add_visited(Vec2(-5.0, 1.0), 3.0, RobotId{1});  // outside the area: ignored
+  EXPECT_EQ(memory.visited_count(), 2u);
+  const auto near = memory.visited_within(Vec2(1.0, 1.0), 1.0);
+  ASSERT_EQ(near.size(), 2u);
+  for (const VisitedLocation& l : near) {
+    EXPECT_DOUBLE_EQ(l.t_s, l.robot.value == 0 ? 9.0 : 3.0);
+    EXPECT_EQ(l.position, Vec2(1.25, 1.25));  // bucket centre
+  }
+  int others = 0;
+  memory.for_each_other_visited(Vec2(1.0, 1.0), 1.0, [&](const VisitedLocation&) { ++others; });
+  EXPECT_EQ(others, 1);
+}
+
+TEST(Algorithm1, RobotLearnsTagLocationsAndTagGetsRobotLocationsWithinEpsilon) {
+  RobotMemory memory(RobotId{2}, kArea, kConfig);
+  const Vec2 tag_position(10.0, 10.0);
+  memory.add_visited(Vec2(11.25, 10.25), 20.0, RobotId{2});  // 1.25 m from the tag
+  memory.add_visited(Vec2(16.25, 10.25), 21.0, RobotId{2});  // 6.25 m: beyond epsilon
+  TagContent tag;
+  tag.visited.push_back({Vec2(-2.0, 0.0), 7.0, RobotId{1}});  // robot 1 was 2 m west
+  sync_visited(memory, tag, tag_position);
+
+  // V_r gained robot 1's location as an absolute position.
+  const auto learnt = memory.visited_within(Vec2(8.0, 10.0), 0.5);
+  ASSERT_EQ(learnt.size(), 1u);
+  EXPECT_EQ(learnt[0].robot, RobotId{1});
+  EXPECT_DOUBLE_EQ(learnt[0].t_s, 7.0);
+  // V_tag: both locations within epsilon, relative to the tag; not the far one.
+  ASSERT_EQ(tag.visited.size(), 2u);
+  bool own = false, other = false;
+  for (const TagVisited& v : tag.visited) {
+    EXPECT_LT(v.offset_m.norm(), kConfig.epsilon_m);
+    own = own || (v.robot == RobotId{2} && (v.offset_m - Vec2(1.25, 0.25)).norm() < 1e-9);
+    other = other || (v.robot == RobotId{1} && (v.offset_m - Vec2(-1.75, 0.25)).norm() < 1e-9);
+  }
+  EXPECT_TRUE(own);
+  EXPECT_TRUE(other);
+}
+
+TEST(Algorithm2, ClosedTagFrontiersAreRemovedOpenOnesLearntAndOwnOnesAdded) {
+  RobotMemory memory(RobotId{0}, kArea, kConfig);
+  const Vec2 tag_position(5.0, 5.0);
+  TagContent tag;
+  tag.frontiers = {Vec2(1.0, 0.0), Vec2(-1.0, 0.0)};
+  // The robot has explored everything west of the tag.
+  auto is_open = [&](const Vec2& p) { return p.x() > tag_position.x(); };
+  const std::vector<Vec2> own = {Vec2(5.0, 7.0), Vec2(5.1, 7.1) /* same bucket */,
+                                 Vec2(5.0, 9.0) /* beyond epsilon */};
+  sync_frontiers(memory, tag, tag_position, is_open, own);
+
+  ASSERT_EQ(tag.frontiers.size(), 2u);
+  EXPECT_EQ(tag.frontiers[0], Vec2(1.0, 0.0));  // kept: still open
+  EXPECT_EQ(tag.frontiers[1], Vec2(0.0, 2.0));  // own frontier, relative
+  EXPECT_EQ(memory.other_frontier_count(), 1u);
+  EXPECT_TRUE(memory.near_other_frontier(Vec2(6.0, 5.0), 0.5));
+  EXPECT_FALSE(memory.near_other_frontier(Vec2(4.0, 5.0), 0.5));
+
+  // Once the robot explored it, F_o forgets it.
+  memory.remove_other_frontiers_if([](const Vec2&) { return true; });
+  EXPECT_EQ(memory.other_frontier_count(), 0u);
+  EXPECT_FALSE(memory.near_other_frontier(Vec2(6.0, 5.0), 0.5));
+}
+
+TEST(Algorithm2, LearntFrontiersOfOtherRobotsPropagateToTheNextTag) {
+  RobotMemory memory(RobotId{0}, kArea, kConfig);
+  TagContent first;
+  first.frontiers = {Vec2(2.0, 0.0)};
+  sync_frontiers(memory, first, Vec2(5.0, 5.0), [](const Vec2&) { return true; }, {});
+  TagContent second;  // 3 m east of the first tag: the learnt cell (7, 5) is 1 m away
+  sync_frontiers(memory, second, Vec2(8.0, 5.0), [](const Vec2&) { return true; }, {});
+  ASSERT_EQ(second.frontiers.size(), 1u);
+  EXPECT_NEAR((second.frontiers[0] - Vec2(-0.75, 0.25)).norm(), 0.0, 1e-9);  // bucket centre
+}
+
+TEST(TagMemoryConfig, RejectsEpsilonBelowResolution) {
+  EXPECT_THROW((TagMemoryConfig{.resolution_m = 1.0, .epsilon_m = 0.5}.validate()), ConfigError);
+  EXPECT_THROW((TagMemoryConfig{.resolution_m = 0.0}.validate()), ConfigError);
+}
+
+}  // namespace
+}  // namespace rfidslam::explore
