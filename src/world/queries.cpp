@@ -102,6 +102,16 @@ std::size_t free_cell_count(const World& world) {
   return static_cast<std::size_t>(std::count(cells.begin(), cells.end(), Material::kFree));
 }
 
+Components label_components(const GridMap<std::uint8_t>& mask) {
+  Components out;
+  std::vector<std::uint32_t> labels;
+  out.sizes = label_components(
+      mask.limits(), [&mask](std::size_t i) { return mask.data()[i] != 0; }, labels);
+  out.labels = GridMap<std::uint32_t>(mask.limits(), 0);
+  out.labels.data() = std::move(labels);
+  return out;
+}
+
 GridMap<std::uint8_t> largest_free_component(const World& world) {
   const MapLimits& limits = world.materials.limits();
   const auto& cells = world.materials.data();

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
 #include "rfidslam/core/grid_map.hpp"
 #include "rfidslam/core/types.hpp"
@@ -15,6 +16,13 @@ bool is_drivable(const World& world, const Vec2& p);
 
 /// Number of kFree cells.
 std::size_t free_cell_count(const World& world);
+
+/// 4-connected components of the cells with mask != 0.
+struct Components {
+  GridMap<std::uint32_t> labels;   ///< 0 outside the mask, else 1..n
+  std::vector<std::size_t> sizes;  ///< cells per label; sizes[0] = 0
+};
+Components label_components(const GridMap<std::uint8_t>& mask);
 
 /// Mask of the largest 4-connected component of kFree cells (1 = in it). Ties go to the
 /// component found first in row-major order.
