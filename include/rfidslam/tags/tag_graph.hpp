@@ -1,0 +1,60 @@
+// The graph of tags of Kleiner et al. (2006, Sec. IV): vertices are tags, an edge joins two
+// consecutively passed tags with the displacement the tracker measured between them and its
+// covariance; passing a known tag again closes a loop (the same vertex is reached twice).
+//
+// Linear variant (orientation known from the IMU): XY vertices per tag, XY-XY edges
+// D_ij = l_j - l_i with covariance C_ij = Sigma_since_previous(xy) + A_i + A_j, where A is the
+// antenna covariance of the tag's position under the robot, oriented with the robot's heading
+// (small along the heading, large across). Lu & Milios' W (Eq. 5) is then linear in l.
+// Non-linear variant (orientation estimated too): an SE(2) vertex per passage, SE(2) edges
+// between consecutive passages (relative pose and covariance in the earlier pose's frame), an
+// XY vertex per tag and an SE(2)-XY edge from each passage to its tag with the antenna
+// covariance in the robot frame.
+#pragma once
+
+#include <cstddef>
+#include <unordered_map>
+#include <vector>
+
+#include "rfidslam/graph/pose_graph.hpp"
+#include "rfidslam/tags/tag_passage.hpp"
+
+namespace rfidslam::tags {
+
+/// Uncertainty model of the tag graph.
+struct TagGraphConfig {
+  /// Std. dev. of the tag's position under the antenna along the robot's heading [m]
+  /// (Kleiner's antenna is flat and wide across the robot, narrow along it).
+  double antenna_along_sigma_m = 0.03;
+  double antenna_across_sigma_m = 0.10;  ///< ... and across the heading [m]
+  /// Antenna centre in the robot frame: the tag lies there when it is read [m].
+  Vec2 antenna_offset_m = Vec2::Zero();
+  double min_sigma_m = 0.005;       ///< floor on each displacement std. dev. [m]
+  double min_yaw_sigma_rad = 1e-3;  ///< floor on each relative yaw std. dev. [rad]
+  /// Throws ConfigError naming the bad fields.
+  void validate() const;
+};
+
+/// Covariance of a tag's position read by the antenna, in the world frame, for a robot
+/// heading `yaw_rad`: R diag(along^2, across^2) R^T.
+Cov2 antenna_covariance(double yaw_rad, const TagGraphConfig& config);
+
+/// The graph with the bookkeeping needed to read the solution back.
+struct TagGraph {
+  graph::PoseGraph graph;
+  std::unordered_map<TagId, VertexId> tag_vertex;  ///< the XY vertex of each tag
+  std::vector<TagId> tag_order;                    ///< tags in order of first passage
+  /// Non-linear variant: the SE(2) vertex of each passage (empty for the linear variant).
+  std::vector<VertexId> passage_vertex;
+  std::size_t loop_closures = 0;  ///< passages of a tag that had been passed before
+  std::size_t skipped_edges = 0;  ///< consecutive passages of one tag (no displacement)
+};
+
+/// Builds the linear tag graph; the first tag is fixed (gauge). Initial positions are the
+/// antenna positions at each tag's first passage.
+TagGraph build_linear_tag_graph(const TagPassages& passages, const TagGraphConfig& config);
+
+/// Builds the non-linear graph; the first passage's pose is fixed (gauge).
+TagGraph build_nonlinear_tag_graph(const TagPassages& passages, const TagGraphConfig& config);
+
+}  // namespace rfidslam::tags

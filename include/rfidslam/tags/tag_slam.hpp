@@ -1,0 +1,65 @@
+// RFID tag SLAM of one robot (Kleiner et al. 2006): build the tag graph from the tag
+// passages, optimise it with Lu & Milios (linear, orientation from the IMU; or non-linear),
+// and correct the tracked trajectory from the optimised tags.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "rfidslam/core/run_data.hpp"
+#include "rfidslam/graph/optimizer.hpp"
+#include "rfidslam/tags/correction.hpp"
+#include "rfidslam/tags/tag_graph.hpp"
+
+namespace rfidslam::tags {
+
+enum class Variant { kLinear, kNonlinear };
+
+struct TagSlamConfig {
+  Variant variant = Variant::kLinear;
+  TagGraphConfig graph;
+  /// Options of the non-linear optimisation (the linear variant is one sparse solve).
+  graph::OptimizerConfig optimizer;
+  bool tag_covariances = true;  ///< compute the marginal covariance of every tag
+  void validate() const;
+};
+
+/// A tag's estimated position.
+struct TagEstimate {
+  TagId tag;
+  Vec2 position = Vec2::Zero();
+  Cov2 cov = Cov2::Zero();  ///< marginal covariance (zero for the fixed gauge tag)
+  std::size_t passages = 0;
+};
+
+/// How the graph optimisation went (either variant).
+struct SolveSummary {
+  bool solved = false;
+  int iterations = 0;  ///< 1 for the linear variant
+  double initial_chi2 = 0.0;
+  double final_chi2 = 0.0;
+  double seconds = 0.0;  ///< optimisation only
+  std::string message;   ///< why not solved
+};
+
+struct TagSlamResult {
+  std::vector<TagEstimate> tags;          ///< in order of first passage
+  std::vector<StampedPose> corrected;     ///< the corrected trajectory
+  std::vector<PoseCorrection> corrections;  ///< per passage: tracked and corrected pose
+  TagGraph graph;                         ///< the graph, holding the optimised estimate
+  SolveSummary solve;
+  bool optimized = false;  ///< false when there was nothing to optimise (see notes)
+  std::vector<std::string> notes;  ///< e.g. "no tag was passed twice: no loop to close"
+};
+
+/// Runs tag SLAM on one robot's tracked trajectory and tag passages. Never throws for
+/// degenerate input (no tags, one tag, no loop): the tracked trajectory is returned and the
+/// notes say why. Throws ConfigError for an invalid config.
+TagSlamResult run_tag_slam(const std::vector<StampedPose>& tracked, const TagPassages& passages,
+                           const TagSlamConfig& config);
+
+/// The tag estimates held by an optimised tag graph (covariances if requested).
+std::vector<TagEstimate> read_tags(const TagGraph& graph, const TagPassages& passages,
+                                   bool covariances);
+
+}  // namespace rfidslam::tags

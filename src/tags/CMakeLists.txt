@@ -1,0 +1,3 @@
+rfidslam_add_module(tags
+  SOURCES tag_graph.cpp correction.cpp tag_slam.cpp
+  PUBLIC_DEPS rfidslam::core rfidslam::graph)
