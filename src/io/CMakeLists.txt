@@ -3,6 +3,9 @@ rfidslam_add_module(io
   SOURCES
     atomic_file.cpp
     graph_io.cpp
+    json_lines.cpp
+    run_io.cpp
     text_reader.cpp
+    yaml_fields.cpp
   PUBLIC_DEPS rfidslam::core rfidslam::graph nlohmann_json::nlohmann_json yaml-cpp
   PRIVATE_DEPS PkgConfig::CAIRO)

@@ -1,4 +1,6 @@
 rfidslam_add_test(io_tests
   SOURCES
     graph_io_test.cpp
+    run_io_test.cpp
+    yaml_fields_test.cpp
   DEPS rfidslam::io)
