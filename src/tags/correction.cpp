@@ -20,7 +20,8 @@ std::vector<double> travelled(const std::vector<StampedPose>& tracked) {
 }
 
 // Travelled distance at time t, by linear interpolation between samples.
-double travelled_at(const std::vector<StampedPose>& tracked, const std::vector<double>& d,
+double travelled_at(const std::vector<StampedPose>& tracked,
+                    const std::vector<double>& d,
                     double t) {
   const auto it = std::lower_bound(tracked.begin(), tracked.end(), t,
                                    [](const StampedPose& p, double time) { return p.t_s < time; });

@@ -15,7 +15,9 @@ std::size_t distinct_tags(const TagPassages& passages) {
   return seen.size();
 }
 
-SolveSummary solve_graph(TagGraph& g, const TagSlamConfig& config) {
+}  // namespace
+
+SolveSummary solve_tag_graph(TagGraph& g, const TagSlamConfig& config) {
   SolveSummary s;
   if (config.variant == Variant::kLinear) {
     const graph::LinearSolveResult r = graph::solve_linear_positions(g.graph);
@@ -27,11 +29,10 @@ SolveSummary solve_graph(TagGraph& g, const TagSlamConfig& config) {
   return s;
 }
 
-// The corrected robot pose at each passage. Linear: the optimised tag position minus the
-// antenna offset, with the tracked yaw (orientation is known). Non-linear: the optimised
-// passage pose.
-std::vector<PoseCorrection> passage_corrections(const TagGraph& g, const TagPassages& passages,
-                                                const TagSlamConfig& config) {
+std::vector<PoseCorrection> passage_corrections(const TagGraph& g,
+                                                const TagPassages& passages,
+                                                const TagSlamConfig& config,
+                                                std::size_t first_passage) {
   std::vector<PoseCorrection> out;
   for (std::size_t k = 0; k < passages.size(); ++k) {
     const Pose2& tracked = passages[k].pose.pose;
@@ -40,21 +41,20 @@ std::vector<PoseCorrection> passage_corrections(const TagGraph& g, const TagPass
       const Vec2 tag = g.graph.point(g.tag_vertex.at(passages[k].tag)).position;
       corrected = Pose2(tag - tracked.rotation() * config.graph.antenna_offset_m, tracked.yaw());
     } else {
-      corrected = g.graph.pose(g.passage_vertex[k]).pose;
+      corrected = g.graph.pose(g.passage_vertex[first_passage + k]).pose;
     }
     out.push_back({passages[k].t_s, tracked, corrected});
   }
   return out;
 }
 
-}  // namespace
-
 void TagSlamConfig::validate() const {
   graph.validate();
   optimizer.validate();
 }
 
-std::vector<TagEstimate> read_tags(const TagGraph& g, const TagPassages& passages,
+std::vector<TagEstimate> read_tags(const TagGraph& g,
+                                   const TagPassages& passages,
                                    bool covariances) {
   std::unordered_map<TagId, std::size_t> count;
   for (const TagPassage& p : passages) ++count[p.tag];
@@ -72,7 +72,8 @@ std::vector<TagEstimate> read_tags(const TagGraph& g, const TagPassages& passage
   return tags;
 }
 
-TagSlamResult run_tag_slam(const std::vector<StampedPose>& tracked, const TagPassages& passages,
+TagSlamResult run_tag_slam(const std::vector<StampedPose>& tracked,
+                           const TagPassages& passages,
                            const TagSlamConfig& config) {
   config.validate();
   TagSlamResult result;
@@ -95,7 +96,7 @@ TagSlamResult run_tag_slam(const std::vector<StampedPose>& tracked, const TagPas
         "no tag was passed twice: no loop to close, the correction leaves the trajectory as "
         "tracked");
   }
-  result.solve = solve_graph(result.graph, config);
+  result.solve = solve_tag_graph(result.graph, config);
   if (!result.solve.solved) {
     result.notes.push_back("graph optimisation failed: " + result.solve.message +
                            "; the tracked trajectory is returned");

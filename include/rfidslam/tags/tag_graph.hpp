@@ -57,4 +57,12 @@ TagGraph build_linear_tag_graph(const TagPassages& passages, const TagGraphConfi
 /// Builds the non-linear graph; the first passage's pose is fixed (gauge).
 TagGraph build_nonlinear_tag_graph(const TagPassages& passages, const TagGraphConfig& config);
 
+/// The same for several robots' passage sequences in one frame (team map merging): edges join
+/// consecutive passages within each sequence; tags passed by several robots are one vertex.
+/// Passage vertices (non-linear) are numbered across the sequences in order.
+TagGraph build_linear_tag_graph(const std::vector<TagPassages>& sequences,
+                                const TagGraphConfig& config);
+TagGraph build_nonlinear_tag_graph(const std::vector<TagPassages>& sequences,
+                                   const TagGraphConfig& config);
+
 }  // namespace rfidslam::tags

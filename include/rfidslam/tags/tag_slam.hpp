@@ -43,23 +43,37 @@ struct SolveSummary {
 };
 
 struct TagSlamResult {
-  std::vector<TagEstimate> tags;          ///< in order of first passage
-  std::vector<StampedPose> corrected;     ///< the corrected trajectory
+  std::vector<TagEstimate> tags;            ///< in order of first passage
+  std::vector<StampedPose> corrected;       ///< the corrected trajectory
   std::vector<PoseCorrection> corrections;  ///< per passage: tracked and corrected pose
-  TagGraph graph;                         ///< the graph, holding the optimised estimate
+  TagGraph graph;                           ///< the graph, holding the optimised estimate
   SolveSummary solve;
-  bool optimized = false;  ///< false when there was nothing to optimise (see notes)
+  bool optimized = false;          ///< false when there was nothing to optimise (see notes)
   std::vector<std::string> notes;  ///< e.g. "no tag was passed twice: no loop to close"
 };
 
 /// Runs tag SLAM on one robot's tracked trajectory and tag passages. Never throws for
 /// degenerate input (no tags, one tag, no loop): the tracked trajectory is returned and the
 /// notes say why. Throws ConfigError for an invalid config.
-TagSlamResult run_tag_slam(const std::vector<StampedPose>& tracked, const TagPassages& passages,
+TagSlamResult run_tag_slam(const std::vector<StampedPose>& tracked,
+                           const TagPassages& passages,
                            const TagSlamConfig& config);
 
+/// Optimises a tag graph in place with the configured variant.
+SolveSummary solve_tag_graph(TagGraph& graph, const TagSlamConfig& config);
+
+/// The tracked and corrected robot pose at each passage of one sequence, from an optimised
+/// graph. Linear: the optimised tag position minus the antenna offset, with the tracked yaw
+/// (orientation is known). Non-linear: the optimised passage pose; `first_passage` is the index
+/// of the sequence's first passage among the graph's passage vertices.
+std::vector<PoseCorrection> passage_corrections(const TagGraph& graph,
+                                                const TagPassages& passages,
+                                                const TagSlamConfig& config,
+                                                std::size_t first_passage = 0);
+
 /// The tag estimates held by an optimised tag graph (covariances if requested).
-std::vector<TagEstimate> read_tags(const TagGraph& graph, const TagPassages& passages,
+std::vector<TagEstimate> read_tags(const TagGraph& graph,
+                                   const TagPassages& passages,
                                    bool covariances);
 
 }  // namespace rfidslam::tags
