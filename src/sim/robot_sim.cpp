@@ -1,0 +1,268 @@
+// One simulated robot: follower, drive, encoders and sensors.
+#include "robot_sim.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+namespace rfidslam::sim {
+
+namespace {
+
+constexpr double kReverseSpeedShare = 0.3;       // of max speed, during a recovery
+constexpr int kRecoveriesBeforeSkip = 3;         // then skip the blocked part of the path
+constexpr double kSkipDistanceM = 1.0;           // skip waypoints closer than this
+constexpr double kFinalApproachGain = 0.8;       // [1/s]: slow down near the final waypoint
+constexpr double kFinalApproachMinSpeed = 0.05;  // [m/s]
+constexpr double kRotationSlipShare = 0.5;       // slipping loses this share of the loss in turning
+
+double step_toward(double from, double to, double max_change) {
+  return from + std::clamp(to - from, -max_change, max_change);
+}
+
+}  // namespace
+
+RobotSim::RobotSim(const RobotConfig& config,
+                   RobotId id,
+                   const Pose2& start,
+                   std::int64_t start_step,
+                   double step_s,
+                   SharedWorld& shared,
+                   std::uint64_t seed)
+    : config_(config),
+      start_step_(start_step),
+      step_s_(step_s),
+      motion_rng_(make_rng(seed, "motion")),
+      encoder_rng_(make_rng(seed, "encoders")),
+      imu_rng_(make_rng(seed, "imu")),
+      laser_rng_(make_rng(seed, "laser")),
+      hf_rng_(make_rng(seed, "hf")),
+      uhf_rng_(make_rng(seed, "uhf")),
+      encoder_timer_(config.encoders.rate_hz),
+      imu_timer_(config.imu.rate_hz),
+      laser_timer_(config.laser.rate_hz),
+      hf_timer_(config.hf.rate_hz),
+      uhf_timer_(config.uhf.rate_hz),
+      pose_(start),
+      unwrapped_yaw_(start.yaw()),
+      odometry_(config.encoders.ticks_per_metre, config.drive.track_width_m, start),
+      tags_left_(config.dropper.enabled ? config.dropper.magazine : 0) {
+  const OdometryNoise& noise = config.encoders.noise;
+  std::normal_distribution<double> unit(0.0, 1.0);
+  for (double& s : wheel_scale_) s = noise.scale_sigma * unit(encoder_rng_);
+  track_true_m_ = config.drive.track_width_m * (1.0 + noise.track_sigma * unit(encoder_rng_));
+  if (config.imu.enabled) imu_.emplace(config.imu, imu_rng_);
+  if (config.uhf.enabled) uhf_.emplace(config.uhf, shared.world, shared.fading_seed);
+  run_.info.robot = id;
+  run_.info.robot_description = config.description();
+}
+
+void RobotSim::set_path(std::vector<Vec2> waypoints) {
+  path_ = std::move(waypoints);
+  next_waypoint_ = 0;
+  recoveries_here_ = 0;
+}
+
+BodyVelocity RobotSim::command() {
+  const ControllerConfig& c = config_.controller;
+  const DriveConfig& d = config_.drive;
+  if (reverse_left_s_ > 0.0) return {-kReverseSpeedShare * d.max_speed_m_s, 0.0};
+  const Vec2 p = pose_.translation();
+  const std::size_t before = next_waypoint_;
+  while (next_waypoint_ + 1 < path_.size() && (path_[next_waypoint_] - p).norm() < c.lookahead_m) {
+    ++next_waypoint_;
+  }
+  if (next_waypoint_ + 1 == path_.size() && (path_.back() - p).norm() < c.goal_tolerance_m) {
+    next_waypoint_ = path_.size();
+  }
+  if (next_waypoint_ != before) recoveries_here_ = 0;
+  if (idle()) return {};
+  const Vec2 to = path_[next_waypoint_] - p;
+  const double error = wrap_angle(std::atan2(to.y(), to.x()) - pose_.yaw());
+  BodyVelocity u;
+  u.w_rad_s = std::clamp(c.heading_gain * error, -d.max_turn_rate_rad_s, d.max_turn_rate_rad_s);
+  if (std::abs(error) <= c.turn_in_place_rad) {
+    u.v_m_s = d.max_speed_m_s * std::max(0.0, std::cos(error));
+    if (next_waypoint_ + 1 == path_.size()) {
+      u.v_m_s = std::min(u.v_m_s, kFinalApproachMinSpeed + kFinalApproachGain * to.norm());
+    }
+  }
+  return u;
+}
+
+BodyVelocity RobotSim::limit(const BodyVelocity& wanted) const {
+  const DriveConfig& d = config_.drive;
+  BodyVelocity u;
+  u.v_m_s =
+      step_toward(velocity_.v_m_s, std::clamp(wanted.v_m_s, -d.max_speed_m_s, d.max_speed_m_s),
+                  d.max_accel_m_s2 * step_s_);
+  u.w_rad_s = step_toward(velocity_.w_rad_s,
+                          std::clamp(wanted.w_rad_s, -d.max_turn_rate_rad_s, d.max_turn_rate_rad_s),
+                          d.max_turn_accel_rad_s2 * step_s_);
+  return u;
+}
+
+void RobotSim::update_slip(const SharedWorld& shared) {
+  const SlipConfig& s = config_.slip;
+  const CellIndex cell = shared.world.slip.limits().cell_of(pose_.translation());
+  const bool loose = shared.world.slip.get(cell).value_or(0) != 0;
+  if (!loose) {
+    slipping_ = false;
+    return;
+  }
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  // Two-state Markov chain whose stationary share of slipping is time_fraction.
+  if (slipping_) {
+    if (uniform(motion_rng_) < step_s_ / s.mean_episode_s) slipping_ = false;
+  } else {
+    const double enter = step_s_ * s.time_fraction / ((1.0 - s.time_fraction) * s.mean_episode_s);
+    if (uniform(motion_rng_) < enter) {
+      slipping_ = true;
+      slip_loss_ = std::uniform_real_distribution<double>(s.min_loss, s.max_loss)(motion_rng_);
+    }
+  }
+}
+
+bool RobotSim::collides(const Vec2& p, const SharedWorld& shared) const {
+  const MapLimits& limits = shared.clearance_m.limits();
+  const CellIndex c = limits.cell_of(p);
+  if (!limits.contains(c)) return true;
+  return shared.clearance_m.at(c) - 0.5 * limits.resolution_m() < config_.drive.radius_m;
+}
+
+void RobotSim::move(const BodyVelocity& u, const SharedWorld& shared) {
+  BodyVelocity body = u;
+  if (slipping_) {
+    body.v_m_s *= 1.0 - slip_loss_;
+    body.w_rad_s *= 1.0 - kRotationSlipShare * slip_loss_;
+  }
+  const Pose2 next = integrate_arc(pose_, body, step_s_);
+  stuck_ = false;
+  if (collides(next.translation(), shared)) {
+    // Pushing against an obstacle: the wheels turn, the body only rotates (round footprint).
+    stuck_ = std::abs(u.v_m_s) > 1e-6;
+    pose_ = Pose2(pose_.translation(), next.yaw());
+  } else {
+    distance_m_ += (next.translation() - pose_.translation()).norm();
+    pose_ = next;
+  }
+  true_turn_rate_ = body.w_rad_s;
+  unwrapped_yaw_ += body.w_rad_s * step_s_;
+}
+
+void RobotSim::count_wheels(const BodyVelocity& u) {
+  const OdometryNoise& noise = config_.encoders.noise;
+  std::normal_distribution<double> unit(0.0, 1.0);
+  const WheelSpeeds speeds = wheel_speeds(u, track_true_m_);
+  const double skid = config_.drive.track_width_m * noise.turn_sigma_rad *
+                      std::sqrt(std::abs(u.w_rad_s) * step_s_) * unit(encoder_rng_);
+  for (std::size_t i = 0; i < 4; ++i) {
+    const double travel = speeds[i] * step_s_;
+    const bool right = i == static_cast<std::size_t>(Wheel::kFrontRight) ||
+                       i == static_cast<std::size_t>(Wheel::kRearRight);
+    wheel_travel_m_[i] += travel * (1.0 + wheel_scale_[i]) +
+                          noise.wheel_sigma_m * std::sqrt(std::abs(travel)) * unit(encoder_rng_) +
+                          (right ? 0.5 : -0.5) * skid;
+  }
+}
+
+void RobotSim::read_hf(double t_s, SharedWorld& shared) {
+  const HfReaderConfig& hf = config_.hf;
+  const Vec2 centre = (pose_ * hf.T_robot_antenna).translation();
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  shared.hf_index.within(centre, 0.5 * hf.antenna_size_m.norm(), nearby_);
+  for (const std::uint32_t i : nearby_) {
+    const world::HfTag& tag = shared.world.hf_tags[i];
+    if (!hf_antenna_covers(hf, pose_, tag.position) || uniform(hf_rng_) >= hf.read_p) continue;
+    run_.hf_reads.push_back({t_s, tag.id});
+    if (std::find(known_ids_.begin(), known_ids_.end(), tag.id.value) == known_ids_.end()) {
+      known_ids_.push_back(tag.id.value);
+      known_tags_.push_back(tag.position);
+    }
+  }
+}
+
+void RobotSim::maybe_drop(double t_s, SharedWorld& shared) {
+  const TagDropperConfig& dropper = config_.dropper;
+  if (tags_left_ <= 0 || !last_scan_) return;
+  int local = 0;
+  for (const Vec2& tag : known_tags_) {
+    const double d = (tag - pose_.translation()).norm();
+    if (d < dropper.min_spacing_m) return;
+    if (d < dropper.density_radius_m) ++local;
+  }
+  const SideObstacles sides =
+      side_obstacles(*last_scan_, config_.laser.T_robot_laser, dropper.side_range_m);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  if (uniform(hf_rng_) >= drop_probability(dropper, local, sides)) return;
+  const world::HfTag tag{TagId{shared.next_tag_id++},
+                         (pose_ * dropper.T_robot_dropper).translation()};
+  shared.world.hf_tags.push_back(tag);
+  shared.hf_index.insert(tag.position);
+  run_.hf_drops.push_back({t_s, tag.id});
+  known_ids_.push_back(tag.id.value);
+  known_tags_.push_back(tag.position);
+  --tags_left_;
+}
+
+void RobotSim::record(double t_s, SharedWorld& shared) {
+  if (encoder_timer_.fires(t_s)) {
+    WheelTicks ticks;
+    ticks.t_s = t_s;
+    for (std::size_t i = 0; i < 4; ++i) {
+      ticks.ticks[i] = std::llround(wheel_travel_m_[i] * config_.encoders.ticks_per_metre);
+    }
+    run_.wheel_ticks.push_back(ticks);
+    run_.odometry.push_back({t_s, odometry_.update(ticks)});
+    run_.truth.push_back({t_s, pose_, slipping_, stuck_});
+  }
+  if (imu_ && imu_timer_.fires(t_s)) {
+    run_.imu.push_back(imu_->read(t_s, unwrapped_yaw_, true_turn_rate_, imu_rng_));
+  }
+  if (config_.laser.enabled && laser_timer_.fires(t_s)) {
+    last_scan_ = simulate_scan(shared.world, pose_, config_.laser, t_s, laser_rng_);
+    run_.scans.push_back(*last_scan_);
+  }
+  if (config_.hf.enabled && hf_timer_.fires(t_s)) read_hf(t_s, shared);
+  if (uhf_ && uhf_timer_.fires(t_s)) {
+    run_.uhf_inquiries.push_back(uhf_->inquire(shared.world, pose_, t_s, uhf_rng_));
+  }
+}
+
+void RobotSim::step(std::int64_t step, SharedWorld& shared) {
+  if (!started(step)) return;
+  const std::int64_t k = step - start_step_;
+  const double t_s = static_cast<double>(k) * step_s_;
+  record(t_s, shared);
+  velocity_ = limit(command());
+  update_slip(shared);
+  const Vec2 before = pose_.translation();
+  move(velocity_, shared);
+  count_wheels(velocity_);
+  if (imu_) imu_->advance(step_s_, imu_rng_);
+  if (reverse_left_s_ > 0.0) reverse_left_s_ -= step_s_;
+  stuck_s_ = stuck_ ? stuck_s_ + step_s_ : 0.0;
+  if (stuck_s_ >= config_.controller.stuck_timeout_s) {
+    stuck_s_ = 0.0;
+    reverse_left_s_ = config_.controller.recovery_reverse_s;
+    if (++recoveries_here_ >= kRecoveriesBeforeSkip) {
+      while (next_waypoint_ + 1 < path_.size() &&
+             (path_[next_waypoint_] - pose_.translation()).norm() < kSkipDistanceM) {
+        ++next_waypoint_;
+      }
+      // Stuck at the end of the path: give up on the goal.
+      if (next_waypoint_ + 1 >= path_.size()) next_waypoint_ = path_.size();
+      recoveries_here_ = 0;
+    }
+  }
+  if (config_.dropper.enabled) {
+    since_drop_check_m_ += (pose_.translation() - before).norm();
+    if (since_drop_check_m_ >= config_.dropper.check_every_m) {
+      since_drop_check_m_ = 0.0;
+      maybe_drop(t_s, shared);
+    }
+  }
+}
+
+}  // namespace rfidslam::sim

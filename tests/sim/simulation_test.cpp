@@ -1,0 +1,199 @@
+// Whole-robot simulation: following waypoints, rates, slip zones, getting stuck, odometry noise
+// levels, determinism and several robots sharing dropped tags.
+#include "rfidslam/sim/simulation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "rfidslam/sim/odometry_error.hpp"
+#include "test_support.hpp"
+#include "test_worlds.hpp"
+
+namespace rfidslam::sim {
+namespace {
+
+using testing::make_room;
+using testing::paint;
+using testing::paint_slip;
+
+RobotConfig bare_robot(OdometryNoiseLevel level = OdometryNoiseLevel::kClean) {
+  RobotConfig r = robot_preset(std::string(to_string(level)));
+  r.laser.enabled = false;
+  r.uhf.enabled = false;
+  r.hf.enabled = false;
+  r.dropper.enabled = false;
+  return r;
+}
+
+// A rectangle loop inside a room, repeated `laps` times.
+std::vector<Vec2> laps(const Vec2& lo, const Vec2& hi, int n) {
+  std::vector<Vec2> path;
+  for (int i = 0; i < n; ++i) {
+    path.emplace_back(hi.x(), lo.y());
+    path.push_back(hi);
+    path.emplace_back(lo.x(), hi.y());
+    path.push_back(lo);
+  }
+  return path;
+}
+
+TEST(Simulation, ReachesWaypointsAtSensorRates) {
+  const world::World room = make_room(6.0, 6.0);
+  RobotConfig robot = robot_preset("default");
+  const rfidslam::Run run = simulate_robot(room, robot, Pose2(1.0, 1.0, 0.0),
+                                           {Vec2(5.0, 1.0), Vec2(5.0, 5.0)}, SimulationConfig{});
+  ASSERT_FALSE(run.truth.empty());
+  EXPECT_LT((run.truth.back().pose.translation() - Vec2(5.0, 5.0)).norm(), 0.2);
+  const double duration = run.truth.back().t_s;
+  EXPECT_GT(duration, 8.0 / robot.drive.max_speed_m_s);
+  EXPECT_NEAR(static_cast<double>(run.wheel_ticks.size()), duration * 50.0 + 1, 1.0);
+  EXPECT_NEAR(static_cast<double>(run.imu.size()), duration * 50.0 + 1, 1.0);
+  EXPECT_NEAR(static_cast<double>(run.scans.size()), duration * 10.0 + 1, 1.0);
+  EXPECT_NEAR(static_cast<double>(run.uhf_inquiries.size()), duration * 4.0 + 1, 1.0);
+  EXPECT_EQ(run.odometry.size(), run.truth.size());
+  EXPECT_EQ(run.info.robot_description.T_robot_uhf_antennas.size(), 4U);
+  for (std::size_t i = 1; i < run.truth.size(); ++i) {
+    const double step =
+        (run.truth[i].pose.translation() - run.truth[i - 1].pose.translation()).norm();
+    EXPECT_LE(step, robot.drive.max_speed_m_s * 0.02 * 1.0001);
+  }
+}
+
+TEST(Simulation, CleanOdometryFollowsTruth) {
+  const world::World room = make_room(8.0, 8.0);
+  const rfidslam::Run run =
+      simulate_robot(room, bare_robot(), Pose2(1.0, 1.0, 0.0),
+                     laps(Vec2(1.0, 1.0), Vec2(7.0, 7.0), 2), SimulationConfig{});
+  const std::vector<StampedPose> truth = truth_poses(run);
+  const OdometryDrift drift = odometry_drift(truth, run.odometry);
+  EXPECT_GT(drift.segments, 40);
+  EXPECT_LT(drift.translation_per_m, 0.005);
+  EXPECT_LT(drift.rotation_per_m, deg_to_rad(0.3));
+}
+
+TEST(Simulation, SlipZonesSlipAtTheDocumentedRate) {
+  world::World hall = make_room(40.0, 2.0);
+  paint_slip(hall, Vec2(0.0, 0.0), Vec2(41.0, 3.0));
+  const RobotConfig robot = bare_robot();
+  const rfidslam::Run run =
+      simulate_robot(hall, robot, Pose2(0.6, 1.05, 0.0), {Vec2(39.5, 1.05)}, SimulationConfig{});
+  int slipping = 0;
+  for (const TruthState& s : run.truth) slipping += s.slipping ? 1 : 0;
+  const double share = static_cast<double>(slipping) / static_cast<double>(run.truth.size());
+  // Episodes of 0.8 s over ~150 s: the share's standard error is about 0.06.
+  EXPECT_NEAR(share, robot.slip.time_fraction, 0.15);
+  // The encoders claim more travel than the body made.
+  const std::vector<StampedPose> truth = truth_poses(run);
+  const double odometry_m =
+      (run.odometry.back().pose.translation() - run.odometry.front().pose.translation()).norm();
+  EXPECT_GT(odometry_m, 38.9 * 1.2);
+  EXPECT_NEAR(truth.back().pose.x(), 39.5, 0.2);
+}
+
+TEST(Simulation, NoSlipOnFirmGround) {
+  const world::World hall = make_room(10.0, 2.0);
+  const rfidslam::Run run = simulate_robot(hall, bare_robot(), Pose2(0.6, 1.05, 0.0),
+                                           {Vec2(9.5, 1.05)}, SimulationConfig{});
+  for (const TruthState& s : run.truth) ASSERT_FALSE(s.slipping);
+}
+
+TEST(Simulation, PushingAgainstAnObstacleGetsStuck) {
+  world::World hall = make_room(10.0, 2.0);
+  paint(hall, Vec2(5.0, 0.0), Vec2(5.5, 2.1), world::Material::kObstacle);
+  SimulationConfig config;
+  config.max_time_s = 60.0;
+  const rfidslam::Run run =
+      simulate_robot(hall, bare_robot(), Pose2(1.0, 1.05, 0.0), {Vec2(9.0, 1.05)}, config);
+  int stuck = 0;
+  for (const TruthState& s : run.truth) {
+    stuck += s.stuck ? 1 : 0;
+    ASSERT_LT(s.pose.x(), 5.0 - 0.2);  // never inside the obstacle
+  }
+  EXPECT_GT(stuck, 50);
+  // While stuck the wheels keep turning: odometry claims to be past the obstacle.
+  const double odometry_x = run.odometry.back().pose.x();
+  EXPECT_GT(odometry_x, run.truth.back().pose.x() + 0.5);
+}
+
+TEST(Simulation, NoiseLevelsSpanCleanToWorseThanIntel) {
+  // Intel lab robot, raw vs corrected poses over 1 m segments (docs/simulation.md):
+  // 0.070 m/m and 3.5 deg/m. The worst level must be no better.
+  const world::World room = make_room(10.0, 10.0);
+  std::vector<OdometryDrift> drifts;
+  for (const OdometryNoiseLevel level : kOdometryNoiseLevels) {
+    const rfidslam::Run run =
+        simulate_robot(room, bare_robot(level), Pose2(1.0, 1.0, 0.0),
+                       laps(Vec2(1.0, 1.0), Vec2(9.0, 9.0), 3), SimulationConfig{});
+    drifts.push_back(odometry_drift(truth_poses(run), run.odometry));
+  }
+  for (std::size_t i = 1; i < drifts.size(); ++i) {
+    EXPECT_GT(drifts[i].translation_per_m, drifts[i - 1].translation_per_m) << i;
+    EXPECT_GT(drifts[i].rotation_per_m, drifts[i - 1].rotation_per_m) << i;
+  }
+  EXPECT_LT(drifts.front().translation_per_m, 0.005);
+  EXPECT_GE(drifts.back().translation_per_m, 0.070);
+  EXPECT_GE(drifts.back().rotation_per_m, deg_to_rad(3.5));
+}
+
+TEST(Simulation, SameSeedSameRun) {
+  world::World room = make_room(6.0, 6.0);
+  room.uhf_tags.push_back({TagId{1}, Vec2(3.0, 0.1), kPi / 2});
+  room.uhf_tags.push_back({TagId{2}, Vec2(0.1, 3.0), 0.0});
+  paint_slip(room, Vec2(2.0, 2.0), Vec2(4.0, 4.0));
+  auto simulate = [&](std::uint64_t seed) {
+    SimulationConfig config;
+    config.seed = seed;
+    return simulate_robot(room, robot_preset("bad"), Pose2(1.0, 1.0, 0.0),
+                          laps(Vec2(1.0, 1.0), Vec2(5.0, 5.0), 1), config);
+  };
+  const rfidslam::Run a = simulate(3);
+  const rfidslam::Run b = simulate(3);
+  const rfidslam::Run c = simulate(4);
+  ASSERT_EQ(a.wheel_ticks.size(), b.wheel_ticks.size());
+  for (std::size_t i = 0; i < a.wheel_ticks.size(); ++i) {
+    ASSERT_EQ(a.wheel_ticks[i].ticks, b.wheel_ticks[i].ticks);
+  }
+  for (std::size_t i = 0; i < a.scans.size(); ++i)
+    ASSERT_EQ(a.scans[i].ranges_m, b.scans[i].ranges_m);
+  ASSERT_EQ(a.uhf_inquiries.size(), b.uhf_inquiries.size());
+  for (std::size_t i = 0; i < a.uhf_inquiries.size(); ++i) {
+    for (std::size_t k = 0; k < 4; ++k) {
+      const auto& x = a.uhf_inquiries[i].antennas[k].tags;
+      const auto& y = b.uhf_inquiries[i].antennas[k].tags;
+      ASSERT_EQ(x.size(), y.size());
+      for (std::size_t j = 0; j < x.size(); ++j) ASSERT_EQ(x[j].count, y[j].count);
+    }
+  }
+  EXPECT_NE(a.wheel_ticks.back().ticks, c.wheel_ticks.back().ticks);
+}
+
+TEST(Simulation, RobotsShareDroppedTags) {
+  world::World corridor = make_room(20.0, 1.2);
+  Simulation sim(corridor, SimulationConfig{});
+  RobotConfig dropper = robot_preset("default");
+  dropper.uhf.enabled = false;
+  RobotConfig reader = dropper;
+  reader.dropper.enabled = false;
+  const RobotId first = sim.add_robot(dropper, Pose2(0.6, 0.65, 0.0));
+  const RobotId second = sim.add_robot(reader, Pose2(0.6, 0.65, 0.0), 60.0);
+  sim.set_path(first, {Vec2(19.5, 0.65)});
+  sim.set_path(second, {Vec2(19.5, 0.65)});
+  sim.run_until_idle();
+  const std::vector<rfidslam::Run> runs = sim.take_runs();
+  ASSERT_EQ(runs.size(), 2U);
+  EXPECT_GE(runs[0].hf_drops.size(), 3U);
+  EXPECT_LE(runs[0].hf_drops.size(), 20U);
+  EXPECT_TRUE(runs[1].hf_drops.empty());
+  // The second robot reads the first one's tags (read_p 0.95 per poll, several polls per pass).
+  std::set<std::uint64_t> read;
+  for (const HfTagRead& r : runs[1].hf_reads) read.insert(r.tag.value);
+  EXPECT_GE(read.size(), runs[0].hf_drops.size() - 1);
+  EXPECT_EQ(runs[0].tag_truth.size(), runs[0].hf_drops.size());
+  EXPECT_EQ(runs[1].info.robot.value, 1U);
+  EXPECT_THROW(sim.add_robot(reader, Pose2(-5.0, 0.0, 0.0)), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace rfidslam::sim
