@@ -4,8 +4,10 @@ rfidslam_add_module(io
     atomic_file.cpp
     graph_io.cpp
     json_lines.cpp
+    map_io.cpp
     run_io.cpp
     text_reader.cpp
+    tum_io.cpp
     yaml_fields.cpp
   PUBLIC_DEPS rfidslam::core rfidslam::graph nlohmann_json::nlohmann_json yaml-cpp
   PRIVATE_DEPS PkgConfig::CAIRO)

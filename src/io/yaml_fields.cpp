@@ -59,7 +59,9 @@ std::string YamlFields::path_of(const std::string& key) const {
 
 void YamlFields::fail(const YAML::Node& at, const std::string& key,
                       const std::string& message) const {
-  throw ConfigError(located(source_, at.Mark()) + ": " + path_of(key) + ": " + message);
+  // A key that is absent has no position: point at the mapping instead.
+  const YAML::Mark mark = at.IsDefined() ? at.Mark() : (node_ ? node_.Mark() : YAML::Mark::null_mark());
+  throw ConfigError(located(source_, mark) + ": " + path_of(key) + ": " + message);
 }
 
 void YamlFields::fail_missing(const std::string& key) const {
