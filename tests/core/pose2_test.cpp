@@ -160,7 +160,7 @@ TEST(Pose2, LogJacobianMatchesNumerical) {
     const Vec3 tau = A.log(&J);
     if (std::abs(A.yaw()) > 3.0) continue;  // log is discontinuous at yaw = pi
     const Mat3 num = numerical_jacobian<3, 3>(
-        [&](const Vec3& d) { return (A * Pose2::exp(d)).log() - tau; }, Vec3::Zero());
+        [&](const Vec3& d) -> Vec3 { return (A * Pose2::exp(d)).log() - tau; }, Vec3::Zero());
     EXPECT_MATRIX_NEAR(J, num, 1e-5);
   }
 }

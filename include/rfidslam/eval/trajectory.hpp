@@ -1,5 +1,4 @@
-// Trajectories as time-stamped poses: interpolation at a time (linear in position, yaw along
-// the shorter arc) and association of an estimate with ground truth by time.
+// Association of an estimated trajectory with ground truth by time.
 #pragma once
 
 #include <cstddef>
@@ -9,23 +8,15 @@
 
 #include "rfidslam/core/pose2.hpp"
 #include "rfidslam/core/run_data.hpp"
+#include "rfidslam/core/trajectory.hpp"
 
 namespace rfidslam::eval {
 
-/// Poses sorted by non-decreasing time.
-using Trajectory = std::vector<StampedPose>;
-
-/// The poses of a ground-truth stream.
-Trajectory to_trajectory(const std::vector<TruthState>& truth);
-
-/// Throws std::invalid_argument if times are not finite or decrease.
-void require_sorted(const Trajectory& trajectory, const char* what);
-
-/// The pose at time t_s, interpolated between the two samples around it: nullopt before the
-/// first or after the last sample, or when those two samples lie more than max_gap_s apart.
-std::optional<Pose2> interpolate(const Trajectory& trajectory,
-                                 double t_s,
-                                 double max_gap_s = std::numeric_limits<double>::infinity());
+// Trajectory, to_trajectory, require_sorted and interpolate live in core (core/trajectory.hpp).
+using rfidslam::interpolate;
+using rfidslam::require_sorted;
+using rfidslam::to_trajectory;
+using rfidslam::Trajectory;
 
 /// An estimated pose and the true pose at the same time.
 struct PosePair {
