@@ -1,4 +1,5 @@
 rfidslam_add_module(mapping
   SOURCES
     occupancy_grid.cpp
+    map_builder.cpp
   PUBLIC_DEPS rfidslam::core)
