@@ -42,6 +42,9 @@ void FingerprintConfig::validate() const {
           "must be >= 0", bad);
   require(non_negative(odometry_sigma_yaw_per_sqrt_rad), "odometry_sigma_yaw_per_sqrt_rad",
           "must be >= 0", bad);
+  require(std::isfinite(online_refit_growth) && online_refit_growth > 1.0,
+          "online_refit_growth", "must be > 1", bad);
+  require(non_negative(tag_boresight_range_m), "tag_boresight_range_m", "must be >= 0", bad);
   require(positive(odometry_min_sigma_xy_m), "odometry_min_sigma_xy_m", "must be > 0", bad);
   require(positive(odometry_min_sigma_yaw_rad), "odometry_min_sigma_yaw_rad", "must be > 0",
           bad);

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include <Eigen/Cholesky>
 
@@ -98,13 +99,33 @@ graph::PoseGraph build_pose_graph(const std::vector<Fingerprint>& combined,
 
 PreparedRun prepare_run(const Run& run, const FingerprintConfig& config) {
   config.validate();
+  const auto start = Clock::now();
+  const std::size_t antennas = antenna_count(run);
+  const std::vector<Fingerprint> raw =
+      make_fingerprints(run, antennas, odometry_at_inquiries(run));
+  const double raw_s = seconds_since(start);
+  PreparedRun p = prepare_fingerprints(raw, antennas, config);
+  p.times.fingerprints_s += raw_s;
+  return p;
+}
+
+PreparedRun prepare_fingerprints(const std::vector<Fingerprint>& raw, std::size_t antennas,
+                                 const FingerprintConfig& config) {
+  config.validate();
   PreparedRun p;
   auto start = Clock::now();
-  p.antennas = antenna_count(run);
-  const std::vector<Fingerprint> raw = make_fingerprints(run, p.antennas, odometry_at_inquiries(run));
+  p.antennas = antennas;
   p.empty_inquiries = count_empty(raw);
   p.combined = combine_fingerprints(raw, config);
   p.times.fingerprints_s = seconds_since(start);
+  if (p.empty_inquiries == raw.size()) {
+    p.notes.push_back("no inquiry detected any tag: no loop closures can be inferred");
+    return p;
+  }
+  if (p.empty_inquiries > 0) {
+    p.notes.push_back(std::to_string(p.empty_inquiries) + " of " + std::to_string(raw.size()) +
+                      " inquiries detected no tag");
+  }
 
   start = Clock::now();
   TrainingSet training = make_training_set(p.combined, config);

@@ -91,6 +91,39 @@ std::vector<std::pair<std::size_t, std::size_t>> training_pairs(
   return pairs;
 }
 
+void append_pair(TrainingSet& unscaled, const std::vector<Fingerprint>& combined, std::size_t i,
+                 std::size_t j, const FingerprintConfig& config) {
+  FeatureMatrix& m = unscaled.features;
+  m.dim = 2 * combined[i].antennas.size();
+  m.values.resize(m.values.size() + m.dim);
+  pair_features(combined[i], combined[j], m.row(m.rows() - 1));
+  const Pose2& a = combined[i].odometry.pose;
+  const Pose2& b = combined[j].odometry.pose;
+  unscaled.positive.push_back(is_positive_pair(a, b, config) ? 1 : 0);
+  unscaled.relative.push_back(a.between(b));
+  unscaled.first.push_back(i);
+  unscaled.second.push_back(j);
+  ++unscaled.pairs_considered;
+}
+
+TrainingSet scale_and_filter(TrainingSet set, const FingerprintConfig& config) {
+  if (set.size() == 0) return set;
+  set.scaler = FeatureScaler(set.features);
+  set.outliers_removed = 0;
+  if (config.remove_positive_outliers) {  // Sect. IV-B.2: LC+ rows with an entry at -1
+    std::vector<std::uint8_t> keep(set.size(), 1);
+    for (std::size_t r = 0; r < set.size(); ++r) {
+      if (set.positive[r] && set.scaler.has_minimum(set.features.row(r))) {
+        keep[r] = 0;
+        ++set.outliers_removed;
+      }
+    }
+    keep_rows(set, keep);
+  }
+  set.scaler.apply(set.features);
+  return set;
+}
+
 TrainingSet make_training_set(const std::vector<Fingerprint>& combined,
                               const FingerprintConfig& config) {
   TrainingSet set;
@@ -107,19 +140,7 @@ TrainingSet make_training_set(const std::vector<Fingerprint>& combined,
     set.first.push_back(i);
     set.second.push_back(j);
   }
-  set.scaler = FeatureScaler(set.features);
-  if (config.remove_positive_outliers) {  // Sect. IV-B.2: LC+ rows with an entry at -1
-    std::vector<std::uint8_t> keep(set.size(), 1);
-    for (std::size_t r = 0; r < set.size(); ++r) {
-      if (set.positive[r] && set.scaler.has_minimum(set.features.row(r))) {
-        keep[r] = 0;
-        ++set.outliers_removed;
-      }
-    }
-    keep_rows(set, keep);
-  }
-  set.scaler.apply(set.features);
-  return set;
+  return scale_and_filter(std::move(set), config);
 }
 
 }  // namespace rfidslam::fingerprints

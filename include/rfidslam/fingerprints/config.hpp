@@ -46,6 +46,12 @@ struct FingerprintConfig {
   std::size_t index_candidates_per_query = 16;  ///< inverted index: pairs kept per fingerprint
   std::size_t index_max_posting = 256;          ///< inverted index: latest postings per tag
 
+  // Online mode: re-train when the training rows have grown by this factor.
+  double online_refit_growth = 1.25;
+
+  // Tag mapping: a detection places the tag this far along the antenna's boresight.
+  double tag_boresight_range_m = 1.0;  ///< [m]
+
   // Odometry edges: motion-model standard deviations, growing with sqrt of the increment.
   double odometry_sigma_xy_per_sqrt_m = 0.05;      ///< [m / sqrt(m)]
   double odometry_sigma_yaw_per_sqrt_m = 0.02;     ///< [rad / sqrt(m)]

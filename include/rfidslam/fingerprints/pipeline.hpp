@@ -90,6 +90,10 @@ graph::PoseGraph build_pose_graph(const std::vector<Fingerprint>& combined,
                                   const std::vector<LoopClosure>& loops,
                                   const FingerprintConfig& config);
 
+/// Steps 2-7 on raw fingerprints F_t (in inquiry order) of a robot with `antennas` antennas.
+PreparedRun prepare_fingerprints(const std::vector<Fingerprint>& raw, std::size_t antennas,
+                                 const FingerprintConfig& config);
+
 /// Steps 1-7 on a run (all but screening and optimisation). Throws std::invalid_argument for
 /// unusable runs (no inquiries, no odometry, unknown antennas) and ConfigError for a bad config.
 PreparedRun prepare_run(const Run& run, const FingerprintConfig& config);

@@ -36,6 +36,13 @@ struct TrainingSet {
 std::vector<std::pair<std::size_t, std::size_t>> training_pairs(
     const std::vector<Fingerprint>& combined, const FingerprintConfig& config);
 
+/// Appends the unscaled row of pair (i, j), i < j, with its label and relative pose.
+void append_pair(TrainingSet& unscaled, const std::vector<Fingerprint>& combined, std::size_t i,
+                 std::size_t j, const FingerprintConfig& config);
+
+/// Fits the scaler to unscaled rows, removes LC+ outliers (if configured) and scales.
+TrainingSet scale_and_filter(TrainingSet unscaled, const FingerprintConfig& config);
+
 /// Builds the training set from combined fingerprints: features, labels, scaling, outliers.
 /// An empty set (fewer than two fingerprints) is returned as such.
 TrainingSet make_training_set(const std::vector<Fingerprint>& combined,

@@ -1,0 +1,67 @@
+// Online operation of the fingerprint pipeline (beyond the paper, which runs in batch): each
+// inquiry is turned into a fingerprint as it arrives, adds its training pairs, is checked for
+// loop closures against the model of the moment, and the graph is re-optimised when screened
+// loop closures settle. finish() re-runs the batch steps on everything seen, so the final
+// result equals run_fingerprint_slam on the same run.
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <vector>
+
+#include "rfidslam/fingerprints/config.hpp"
+#include "rfidslam/fingerprints/fingerprint.hpp"
+#include "rfidslam/fingerprints/pipeline.hpp"
+#include "rfidslam/graph/pose_graph.hpp"
+
+namespace rfidslam::fingerprints {
+
+/// What one add() did.
+struct OnlineStep {
+  std::size_t index = 0;               ///< fingerprint (= inquiry) index
+  std::size_t training_rows = 0;       ///< training pairs so far (before outlier removal)
+  bool refitted = false;               ///< the model was re-trained in this step
+  std::size_t pairs_classified = 0;
+  std::size_t new_loop_closures = 0;   ///< screened loop closures that settled in this step
+  bool optimized = false;
+  double seconds = 0.0;                ///< wall-clock latency of this step
+};
+
+class OnlineFingerprintSlam {
+ public:
+  /// Throws ConfigError for a bad config, std::invalid_argument for antennas == 0.
+  OnlineFingerprintSlam(const FingerprintConfig& config, std::size_t antennas);
+
+  /// Processes the next inquiry with the odometry at its time (odometry_at_inquiries).
+  /// Throws std::invalid_argument for an unknown antenna or travel that decreases.
+  OnlineStep add(const UhfInquiry& inquiry, const OdometrySample& odometry);
+
+  /// The current estimate, one pose per inquiry so far.
+  std::vector<Pose2> estimate() const;
+  /// Loop closures added to the online graph so far.
+  const std::vector<LoopClosure>& loop_closures() const { return loops_; }
+  /// The batch result on everything seen (equals run_fingerprint_slam on the same run).
+  FingerprintSlamResult finish() const;
+
+ private:
+  void add_training_rows(std::size_t t);
+  void maybe_refit();
+  void find_candidates(std::size_t t, OnlineStep& step);
+  void settle_candidates(OnlineStep& step);
+  void extend_graph(std::size_t t);
+
+  FingerprintConfig config_;
+  std::size_t antennas_;
+  std::vector<Fingerprint> raw_;
+  std::vector<Fingerprint> combined_;
+  TagIndex index_;
+  TrainingSet training_;  ///< unscaled rows, growing with each inquiry
+  std::size_t rows_at_fit_ = 0;
+  std::optional<ObservationModel> model_;
+  std::vector<LoopCandidate> candidates_;  ///< sorted by i
+  std::size_t settled_ = 0;                ///< candidates_[0, settled_) are decided
+  std::vector<LoopClosure> loops_;
+  graph::PoseGraph graph_;
+};
+
+}  // namespace rfidslam::fingerprints

@@ -1,0 +1,158 @@
+// Online fingerprint SLAM: one inquiry at a time (see online.hpp).
+#include "rfidslam/fingerprints/online.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <stdexcept>
+
+#include <Eigen/Cholesky>
+
+namespace rfidslam::fingerprints {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// A single-inquiry run, so that make_fingerprints checks its antennas.
+Fingerprint raw_fingerprint(const UhfInquiry& q, const OdometrySample& odometry,
+                            std::size_t antennas, std::size_t index) {
+  Run one;
+  one.uhf_inquiries = {q};
+  Fingerprint f = make_fingerprints(one, antennas, {odometry}).front();
+  f.inquiry = index;
+  return f;
+}
+
+/// First candidate whose outgoing node has travel >= d (candidates sorted by i).
+std::size_t first_at_or_after(const std::vector<LoopCandidate>& c,
+                              const std::vector<Fingerprint>& f, double d) {
+  const auto it = std::lower_bound(c.begin(), c.end(), d, [&](const LoopCandidate& x, double v) {
+    return f[x.i].odometry.travel_m < v;
+  });
+  return static_cast<std::size_t>(it - c.begin());
+}
+
+}  // namespace
+
+OnlineFingerprintSlam::OnlineFingerprintSlam(const FingerprintConfig& config,
+                                             std::size_t antennas)
+    : config_(config), antennas_(antennas) {
+  config_.validate();
+  if (antennas == 0) throw std::invalid_argument("OnlineFingerprintSlam: antennas must be > 0");
+}
+
+OnlineStep OnlineFingerprintSlam::add(const UhfInquiry& inquiry, const OdometrySample& odometry) {
+  const auto start = Clock::now();
+  const std::size_t t = raw_.size();
+  if (t > 0 && odometry.travel_m < raw_.back().odometry.travel_m) {
+    throw std::invalid_argument("OnlineFingerprintSlam: travelled distance decreased");
+  }
+  raw_.push_back(raw_fingerprint(inquiry, odometry, antennas_, t));
+  combined_.push_back(combine_one(raw_, t, config_));  // Eq. (2) uses only the past
+  OnlineStep step{.index = t};
+  add_training_rows(t);
+  step.training_rows = training_.size();
+  const std::size_t fitted = rows_at_fit_;
+  maybe_refit();
+  step.refitted = rows_at_fit_ != fitted;
+  find_candidates(t, step);
+  if (config_.search == CandidateSearch::kInvertedIndex) index_.add(t, combined_[t]);
+  extend_graph(t);
+  settle_candidates(step);
+  step.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  return step;
+}
+
+void OnlineFingerprintSlam::add_training_rows(std::size_t t) {
+  for (std::size_t i = t; i-- > 0;) {
+    if (combined_[t].odometry.travel_m - combined_[i].odometry.travel_m >=
+        config_.training_max_travel_m) {
+      break;
+    }
+    append_pair(training_, combined_, i, t, config_);
+  }
+}
+
+void OnlineFingerprintSlam::maybe_refit() {
+  const std::size_t rows = training_.size();
+  const bool first = rows_at_fit_ == 0 && rows >= 2 * config_.k;
+  const bool grown = rows_at_fit_ > 0 && double(rows) >= config_.online_refit_growth * double(rows_at_fit_);
+  if (!first && !grown) return;
+  ObservationModel m = fit_model(scale_and_filter(training_, config_), config_);
+  if (!m.classifier) return;  // no LC+ yet: keep waiting
+  model_ = std::move(m);
+  rows_at_fit_ = rows;
+}
+
+void OnlineFingerprintSlam::find_candidates(std::size_t t, OnlineStep& step) {
+  if (!model_) return;
+  const std::vector<std::size_t> partners = candidate_partners(combined_, t, index_, config_);
+  std::vector<std::pair<std::size_t, std::size_t>> pairs;
+  for (const std::size_t j : partners) pairs.emplace_back(t, j);
+  step.pairs_classified = pairs.size();
+  const LoopModel lm{model_->training.scaler, *model_->classifier};
+  for (const LoopCandidate& c : classify_pairs(combined_, pairs, lm, config_)) {
+    candidates_.push_back(c);
+  }
+}
+
+void OnlineFingerprintSlam::settle_candidates(OnlineStep& step) {
+  // A candidate's screening depends only on candidates within theta_w of its outgoing node,
+  // all of which are known once the robot has travelled theta_w beyond it.
+  const double now = combined_.back().odometry.travel_m;
+  const std::size_t end = first_at_or_after(candidates_, combined_, now - config_.screening_window_m);
+  if (end <= settled_) return;
+  const double d_first = combined_[candidates_[settled_].i].odometry.travel_m;
+  const double d_last = combined_[candidates_[end - 1].i].odometry.travel_m;
+  const std::size_t lo = first_at_or_after(candidates_, combined_, d_first - config_.screening_window_m);
+  const std::size_t hi = first_at_or_after(candidates_, combined_, std::nextafter(d_last + config_.screening_window_m, 1e300));
+  const std::vector<LoopCandidate> window(candidates_.begin() + std::ptrdiff_t(lo),
+                                          candidates_.begin() + std::ptrdiff_t(hi));
+  const std::size_t i_first = candidates_[settled_].i;
+  const std::size_t i_last = candidates_[end - 1].i;
+  for (const LoopCandidate& c : screen_candidates(window, combined_, config_)) {
+    if (c.i < i_first || c.i > i_last) continue;
+    const Cov3 cov = model_->table.lookup(c.posterior).relative.cov;
+    loops_.push_back({c, cov});
+    Info3 info = cov.ldlt().solve(Mat3::Identity());
+    graph_.add_edge(graph::PoseEdge{.from = VertexId{std::int64_t(c.j)},
+                                    .to = VertexId{std::int64_t(c.i)},
+                                    .measurement = Pose2::identity(),
+                                    .information = 0.5 * (info + info.transpose())});
+    ++step.new_loop_closures;
+  }
+  settled_ = end;
+  if (step.new_loop_closures > 0) {
+    graph::optimize(graph_, config_.optimizer);
+    step.optimized = true;
+  }
+}
+
+void OnlineFingerprintSlam::extend_graph(std::size_t t) {
+  const Pose2& odo = combined_[t].odometry.pose;
+  if (t == 0) {
+    graph_.add_pose({.id = VertexId{0}, .pose = odo, .fixed = true});
+    return;
+  }
+  const Pose2 delta = combined_[t - 1].odometry.pose.between(odo);
+  const Pose2 initial = graph_.poses().back().pose * delta;
+  graph_.add_pose({.id = VertexId{std::int64_t(t)}, .pose = initial, .fixed = false});
+  const Cov3 cov = odometry_covariance(delta, config_);
+  Info3 info = cov.ldlt().solve(Mat3::Identity());
+  graph_.add_edge(graph::PoseEdge{.from = VertexId{std::int64_t(t - 1)},
+                                  .to = VertexId{std::int64_t(t)},
+                                  .measurement = delta,
+                                  .information = 0.5 * (info + info.transpose())});
+}
+
+std::vector<Pose2> OnlineFingerprintSlam::estimate() const {
+  std::vector<Pose2> out;
+  out.reserve(graph_.poses().size());
+  for (const graph::PoseVertex& v : graph_.poses()) out.push_back(v.pose);
+  return out;
+}
+
+FingerprintSlamResult OnlineFingerprintSlam::finish() const {
+  return fingerprints::estimate(prepare_fingerprints(raw_, antennas_, config_), config_);
+}
+
+}  // namespace rfidslam::fingerprints

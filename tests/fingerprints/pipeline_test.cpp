@@ -1,0 +1,117 @@
+// End-to-end scenarios on fixed-seed synthetic warehouse runs: the pipeline finds true loop
+// closures and beats odometry clearly; online mode ends where batch does; the self-supervised
+// labels agree with ground truth; degenerate runs give clear errors or empty results.
+#include "rfidslam/fingerprints/pipeline.hpp"
+
+#include <gtest/gtest.h>
+
+#include "rfidslam/core/errors.hpp"
+#include "rfidslam/eval/ate.hpp"
+#include "rfidslam/fingerprints/online.hpp"
+#include "rfidslam/fingerprints/synthetic.hpp"
+
+namespace rfidslam::fingerprints {
+namespace {
+
+using RunData = rfidslam::Run;
+
+const RunData& scenario_run() {
+  static const RunData run = synthetic_uhf_run(SyntheticConfig{.seed = 5, .inquiries = 500});
+  return run;
+}
+
+const FingerprintConfig kIndexed{.search = CandidateSearch::kInvertedIndex};
+
+double mean_ate(const std::vector<Pose2>& est, const RunData& run) {
+  std::vector<eval::PosePair> pairs;
+  for (std::size_t k = 0; k < est.size(); ++k) {
+    pairs.push_back({run.truth[k].t_s, est[k], run.truth[k].pose});
+  }
+  return eval::absolute_trajectory_error(pairs).position_m.mean;
+}
+
+TEST(FingerprintSlam, BeatsOdometryWithTrueLoopClosuresOnAFixedSeedRun) {
+  const RunData& run = scenario_run();
+  const FingerprintSlamResult r = run_fingerprint_slam(run, kIndexed);
+  ASSERT_GE(r.loop_closures.size(), 3u);
+  for (const LoopClosure& loop : r.loop_closures) {  // every inferred constraint is true
+    const double gap = (run.truth[loop.candidate.i].pose.translation() -
+                        run.truth[loop.candidate.j].pose.translation()).norm();
+    EXPECT_LT(gap, 1.0) << loop.candidate.i << " - " << loop.candidate.j;
+  }
+  const double odo = mean_ate(r.odometry, run);
+  const double est = mean_ate(r.estimate, run);
+  EXPECT_GT(odo, 0.4);  // the scenario really needs correcting
+  EXPECT_LT(est, 0.6 * odo) << "odometry " << odo << " m";  // measured: 0.325 vs 0.618
+  EXPECT_LT(est, 0.4);
+}
+
+TEST(FingerprintSlam, SelfSupervisedLabelsAgreeWithGroundTruth) {
+  const RunData& run = scenario_run();
+  const PreparedRun p = prepare_run(run, kIndexed);
+  const TrainingSet& t = p.model.training;
+  ASSERT_GT(t.size(), 1000u);
+  std::size_t agree = 0;
+  std::size_t positives = 0;
+  for (std::size_t r = 0; r < t.size(); ++r) {
+    const bool truth = is_positive_pair(run.truth[t.first[r]].pose, run.truth[t.second[r]].pose,
+                                        kIndexed);
+    agree += truth == bool(t.positive[r]);
+    positives += t.positive[r];
+  }
+  EXPECT_GT(positives, 50u);
+  EXPECT_GT(double(agree) / double(t.size()), 0.97);
+}
+
+TEST(OnlineFingerprintSlam, FinishEqualsBatchAndCorrectsOnTheWay) {
+  const RunData& run = scenario_run();
+  const auto odometry = odometry_at_inquiries(run);
+  OnlineFingerprintSlam online(kIndexed, antenna_count(run));
+  std::size_t optimizations = 0;
+  for (std::size_t k = 0; k < run.uhf_inquiries.size(); ++k) {
+    const OnlineStep step = online.add(run.uhf_inquiries[k], odometry[k]);
+    EXPECT_EQ(step.index, k);
+    optimizations += step.optimized;
+  }
+  EXPECT_GT(optimizations, 0u);
+  EXPECT_EQ(online.estimate().size(), run.uhf_inquiries.size());
+  const FingerprintSlamResult batch = run_fingerprint_slam(run, kIndexed);
+  const FingerprintSlamResult final_online = online.finish();
+  ASSERT_EQ(final_online.loop_closures.size(), batch.loop_closures.size());
+  for (std::size_t k = 0; k < batch.estimate.size(); ++k) {
+    EXPECT_TRUE(is_near(final_online.estimate[k], batch.estimate[k], 1e-12)) << k;
+  }
+}
+
+TEST(FingerprintSlam, RunWithoutTagsHasNoLoopClosuresAndSaysWhy) {
+  RunData run = synthetic_uhf_run(SyntheticConfig{.seed = 2, .inquiries = 120});
+  for (UhfInquiry& q : run.uhf_inquiries) q.antennas.clear();
+  const PreparedRun p = prepare_run(run, {});
+  EXPECT_EQ(p.empty_inquiries, run.uhf_inquiries.size());
+  ASSERT_FALSE(p.notes.empty());
+  const FingerprintSlamResult r = estimate(p, {});
+  EXPECT_TRUE(r.loop_closures.empty());
+  EXPECT_TRUE(is_near(r.estimate.back(), r.odometry.back(), 1e-12));
+}
+
+TEST(FingerprintSlam, SingleAntennaRunWorks) {
+  SyntheticConfig c{.seed = 3, .inquiries = 300};
+  c.T_robot_antennas = {Pose2(0, 0, kPi / 2)};
+  const RunData run = synthetic_uhf_run(c);
+  const PreparedRun p = prepare_run(run, kIndexed);
+  EXPECT_EQ(p.antennas, 1u);
+  EXPECT_EQ(p.model.training.features.dim, 2u);
+  EXPECT_NO_THROW(estimate(p, kIndexed));
+}
+
+TEST(FingerprintSlam, UnknownAntennaAndEmptyRunAreClearErrors) {
+  RunData run = synthetic_uhf_run(SyntheticConfig{.seed = 2, .inquiries = 50});
+  run.uhf_inquiries[7].antennas.push_back({.antenna = 9, .tags = {}});
+  EXPECT_THROW(prepare_run(run, {}), std::invalid_argument);
+  run.uhf_inquiries.clear();
+  EXPECT_THROW(prepare_run(run, {}), std::invalid_argument);
+  EXPECT_THROW(prepare_run(scenario_run(), FingerprintConfig{.k = 0}), ConfigError);
+}
+
+}  // namespace
+}  // namespace rfidslam::fingerprints
