@@ -1,0 +1,125 @@
+// Pose tracking of one run (Kleiner et al., IROS 2006, Sec. IV, DESIGN steps 1-4): four-wheel
+// odometry (or a log's odometry poses) predicts, the IMU gives the turn, a slip detector sets
+// the travelled distance to zero on slip, and incremental scan matching corrects (Eq. 3-4).
+// Also the tag passages the tag graph is built from: track_tag_passages().
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rfidslam/core/gaussian.hpp"
+#include "rfidslam/core/run_data.hpp"
+#include "rfidslam/tracking/scan_matcher.hpp"
+#include "rfidslam/tracking/slip_detector.hpp"
+
+namespace rfidslam::tracking {
+
+/// Odometry noise. Variances grow linearly with distance, turn or time, so that splitting a
+/// step into parts gives the same covariance as the whole.
+struct MotionNoise {
+  double sigma_d_m_per_sqrt_m = 0.05;          ///< travelled distance: std after 1 m [m]
+  double sigma_lateral_m_per_sqrt_m = 0.02;    ///< pose odometry only: sideways drift after 1 m
+  double sigma_alpha_rad_per_sqrt_m = 0.05;    ///< encoder turn: std after 1 m travelled [rad]
+  double sigma_alpha_rad_per_sqrt_rad = 0.1;   ///< encoder turn: std after 1 rad turned [rad]
+  double sigma_imu_rad_per_sqrt_s = 0.003;     ///< IMU turn: std after 1 s [rad]
+  double slip_sigma_m_per_sqrt_m = 0.5;        ///< on slip: std of the true distance after 1 m
+                                               ///< of wheel travel (d itself is set to 0)
+  double min_sigma_d_m = 1e-4;                 ///< floor per step (keeps Sigma_u invertible)
+  double min_sigma_alpha_rad = 1e-5;
+  void validate() const;
+};
+
+/// Everything the tracker does, and with which settings.
+struct TrackerConfig {
+  MotionNoise motion;
+  ScanMatcherConfig scan_matcher;
+  bool use_scan_matching = true;
+  bool use_imu = true;              ///< turn from the IMU when the run has one
+  bool use_slip_detector = true;    ///< needs a SlipModel; without one nothing is detected
+  double track_width_scale = 1.0;   ///< effective / geometric track width (skid steering)
+  double tag_passage_gap_s = 1.0;   ///< reads of one tag closer in time are one passage
+  Cov3 initial_cov = Cov3::Zero();  ///< covariance of the start pose
+  void validate() const;            ///< throws ConfigError naming the field
+};
+
+/// The estimate at one instant (a scan, or an odometry step when there are no scans).
+struct TrackedPose {
+  double t_s = 0.0;
+  PoseWithCovariance estimate;      ///< world frame, covariance since the start
+  Cov3 cov_since_tag = Cov3::Zero();  ///< covariance accumulated since the last tag passage
+  Pose2 dead_reckoning;             ///< pure encoder (or log) odometry, for comparison
+};
+
+/// What happened to one scan.
+enum class ScanStatus {
+  kMatched,       ///< matched and fused
+  kMapStarted,    ///< first scan: starts the local map
+  kSkippedFar,    ///< too many max-range readings: odometry only (Kleiner's rule)
+  kRejected,      ///< match score too low or too few points
+  kDisabled,      ///< scan matching switched off
+};
+const char* to_string(ScanStatus status);
+
+struct ScanLogEntry {
+  double t_s = 0.0;
+  ScanStatus status = ScanStatus::kDisabled;
+  double score = 0.0;       ///< match score (kMatched)
+  double far_fraction = 0.0;
+  bool keyframe = false;    ///< inserted into the local map
+};
+
+/// A period the slip detector flagged: distance set to zero, translation covariance inflated.
+struct SlipInterval {
+  double t_begin_s = 0.0;
+  double t_end_s = 0.0;
+  double wheel_distance_m = 0.0;  ///< distance the wheels reported and the tracker ignored
+};
+
+/// One passage over an HF floor tag: what the tag graph (Kleiner step 6) consumes.
+/// The filter is reset at each passage, so `displacement_cov` is the uncertainty of the
+/// motion since the previous passage alone (Kleiner's C_ij for edge (i, j)).
+struct TagPassage {
+  TagId tag;
+  double t_s = 0.0;                    ///< middle of the reads of this passage
+  std::size_t reads = 0;               ///< HF reads grouped into this passage
+  PoseWithCovariance pose;             ///< tracked robot pose at t_s, covariance since start
+  std::optional<TagId> previous_tag;   ///< tag of the previous passage (nullopt for the first)
+  /// Robot pose at this passage minus the one at the previous passage, world frame
+  /// (x, y, wrapped yaw); zero for the first passage.
+  Vec3 displacement = Vec3::Zero();
+  Cov3 displacement_cov = Cov3::Zero();  ///< covariance of displacement (zero for the first)
+};
+
+/// Groups HF reads into passages: reads of the same tag with gaps below gap_s.
+struct TagReadGroup {
+  TagId tag;
+  double t_first_s = 0.0;
+  double t_last_s = 0.0;
+  std::size_t reads = 0;
+  double t_mid_s() const { return 0.5 * (t_first_s + t_last_s); }
+};
+std::vector<TagReadGroup> group_tag_reads(const std::vector<HfTagRead>& reads, double gap_s);
+
+struct TrackResult {
+  std::vector<TrackedPose> poses;    ///< one per scan; per odometry step without scans
+  std::vector<ScanLogEntry> scans;
+  std::vector<SlipInterval> slips;
+  std::vector<TagPassage> tag_passages;
+  std::string odometry_source;       ///< "wheel_ticks" or "odometry_poses"
+  std::string orientation_source;    ///< "imu", "encoders" or "odometry_poses"
+  std::size_t count(ScanStatus status) const;
+};
+
+/// Tracks a run. Uses run.wheel_ticks (with run.info.robot_description) when present, else
+/// run.odometry. slip_model may be null (no slip detection). Throws std::invalid_argument for a
+/// run without odometry or with streams whose times are not finite or go backwards.
+TrackResult track(const Run& run, const TrackerConfig& config, const SlipModel* slip_model = nullptr);
+
+/// The tag passages of a run, tracked with `config`: pose at each passage and the relative
+/// displacement and covariance since the previous one. Same as track(...).tag_passages.
+std::vector<TagPassage> track_tag_passages(const Run& run, const TrackerConfig& config,
+                                           const SlipModel* slip_model = nullptr);
+
+}  // namespace rfidslam::tracking

@@ -1,0 +1,467 @@
+#include "rfidslam/tracking/scan_matcher.hpp"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "rfidslam/core/errors.hpp"
+
+namespace rfidslam::tracking {
+namespace {
+
+// Points whose likelihood at the correlative pose is below this are left out of the
+// refinement (about 2.1 sigma from the nearest map point).
+constexpr double kInlierLikelihood = 0.1;
+
+// The lattice of the correlative search: yaw steps and whole-cell translation offsets.
+struct SearchLattice {
+  double angle_step_rad = 0.0;
+  int angle_steps = 0;   // yaw = guess + k * step, |k| <= angle_steps
+  int linear_cells = 0;  // offsets -linear_cells .. +linear_cells in x and y
+};
+
+SearchLattice make_lattice(const std::vector<Vec2>& points, const ScanMatcherConfig& config) {
+  double r = 0.0;
+  for (const Vec2& p : points) r = std::max(r, p.norm());
+  r = std::clamp(r, 1.0, 10.0);
+  const double res = config.resolution_m;
+  // Olson's step: the farthest point moves by about one cell per yaw step.
+  const double step = std::clamp(std::acos(1.0 - res * res / (2.0 * r * r)), deg_to_rad(0.1),
+                                 deg_to_rad(1.0));
+  SearchLattice lattice;
+  lattice.angle_steps = static_cast<int>(std::ceil(config.search_angular_rad / step - 1e-9));
+  lattice.angle_step_rad = lattice.angle_steps > 0 ? config.search_angular_rad / lattice.angle_steps : 0.0;
+  lattice.linear_cells = static_cast<int>(std::ceil(config.search_linear_m / res - 1e-9));
+  return lattice;
+}
+
+// A pose's action with its sine and cosine computed once (Pose2::act recomputes them).
+struct FastTransform {
+  explicit FastTransform(const Pose2& T)
+      : c(std::cos(T.yaw())), s(std::sin(T.yaw())), t(T.translation()) {}
+  Vec2 operator()(const Vec2& p) const { return {c * p.x() - s * p.y() + t.x(), s * p.x() + c * p.y() + t.y()}; }
+  double c;
+  double s;
+  Vec2 t;
+};
+
+// Cells of the points rotated by yaw and placed at `translation` (offset (0, 0) of the lattice).
+std::vector<CellIndex> rotated_cells(const LikelihoodField& field, const std::vector<Vec2>& points,
+                                     double yaw, const Vec2& translation) {
+  const FastTransform T(Pose2(translation, yaw));
+  std::vector<CellIndex> cells;
+  cells.reserve(points.size());
+  for (const Vec2& p : points) cells.push_back(field.limits().cell_of(T(p)));
+  return cells;
+}
+
+double fine_score(const LikelihoodField& field, const std::vector<CellIndex>& cells, int ox, int oy) {
+  double sum = 0.0;
+  for (const CellIndex& c : cells) sum += field.cell(c.x + ox, c.y + oy);
+  return sum / static_cast<double>(cells.size());
+}
+
+double coarse_score(const LikelihoodField& field, const std::vector<CellIndex>& cells, int ox,
+                    int oy) {
+  double sum = 0.0;
+  for (const CellIndex& c : cells) sum += field.coarse_cell(c.x + ox, c.y + oy);
+  return sum / static_cast<double>(cells.size());
+}
+
+Pose2 lattice_pose(const Pose2& guess, double yaw, int ox, int oy, double res) {
+  return {guess.translation() + res * Vec2(ox, oy), yaw};
+}
+
+struct Candidate {
+  double score = 0.0;
+  int angle = 0;
+  int ox = 0;
+  int oy = 0;
+};
+
+// Gauss-Newton on r_i = 1 - M(T p_i) (Hector SLAM): returns the refined pose, the Hessian
+// approximation H = sum g_i^T g_i and the final cost sum r_i^2.
+struct Refinement {
+  Pose2 pose;
+  Mat3 H = Mat3::Zero();
+  double cost = 0.0;
+  int iterations = 0;
+};
+
+Refinement evaluate(const LikelihoodField& field, const std::vector<Vec2>& points, const Pose2& T,
+                    Vec3* gradient_sum) {
+  Refinement out{.pose = T};
+  Vec3 b = Vec3::Zero();
+  const FastTransform F(T);
+  const double c = F.c;
+  const double s = F.s;
+  for (const Vec2& p : points) {
+    Vec2 grad;
+    const double m = field.interpolate(F(p), &grad);
+    const double r = 1.0 - m;
+    // dq/dyaw = dR/dyaw p
+    const Vec2 dq_dyaw(-s * p.x() - c * p.y(), c * p.x() - s * p.y());
+    const Vec3 g(grad.x(), grad.y(), grad.dot(dq_dyaw));
+    out.H += g * g.transpose();
+    b += g * r;
+    out.cost += r * r;
+  }
+  if (gradient_sum != nullptr) *gradient_sum = b;
+  return out;
+}
+
+Refinement refine(const LikelihoodField& field, const std::vector<Vec2>& points, const Pose2& start,
+                  int max_iterations) {
+  Vec3 b;
+  Refinement current = evaluate(field, points, start, &b);
+  for (int it = 0; it < max_iterations; ++it) {
+    Mat3 A = current.H;
+    A.diagonal() += 1e-6 * Vec3::Ones() + 1e-3 * current.H.diagonal();  // light damping
+    Vec3 step = A.ldlt().solve(b);
+    if (!step.allFinite()) break;
+    // Backtracking: halve the step until the cost falls (bilinear fields are only piecewise
+    // smooth, so a full Gauss-Newton step may overshoot).
+    Vec3 next_b;
+    Refinement candidate;
+    bool improved = false;
+    for (int halving = 0; halving < 5 && !improved; ++halving, step *= 0.5) {
+      const Pose2 next(current.pose.translation() + step.head<2>(), current.pose.yaw() + step.z());
+      candidate = evaluate(field, points, next, &next_b);
+      improved = candidate.cost < current.cost;
+    }
+    if (!improved) break;
+    candidate.iterations = it + 1;
+    current = candidate;
+    b = next_b;
+    if (step.head<2>().norm() < 1e-4 && std::abs(step.z()) < 1e-5) break;
+  }
+  return current;
+}
+
+Cov3 match_covariance(const Refinement& r, std::size_t points, const ScanMatcherConfig& config) {
+  const double dof = std::max(1.0, static_cast<double>(points) - 3.0);
+  const double sigma2 = std::max(r.cost / dof, 1e-4);  // residual variance of the likelihood
+  Mat3 H = r.H / sigma2;
+  H.diagonal() += 1e-9 * Vec3::Ones();
+  Cov3 cov = config.covariance_scale * H.ldlt().solve(Mat3::Identity());
+  cov.diagonal() += Vec3(config.min_sigma_xy_m * config.min_sigma_xy_m,
+                         config.min_sigma_xy_m * config.min_sigma_xy_m,
+                         config.min_sigma_yaw_rad * config.min_sigma_yaw_rad);
+  symmetrize(cov);
+  return cov;
+}
+
+}  // namespace
+
+void ScanMatcherConfig::validate() const {
+  const auto positive = [](double v, const char* name) {
+    if (!(v > 0.0) || !std::isfinite(v)) throw ConfigError(std::string("ScanMatcherConfig.") + name + " must be positive");
+  };
+  positive(resolution_m, "resolution_m");
+  positive(likelihood_sigma_m, "likelihood_sigma_m");
+  positive(point_spacing_m, "point_spacing_m");
+  positive(covariance_scale, "covariance_scale");
+  positive(max_point_range_m, "max_point_range_m");
+  if (window_keyframes < 1) throw ConfigError("ScanMatcherConfig.window_keyframes must be >= 1");
+  if (!(keyframe_distance_m >= 0.0)) throw ConfigError("ScanMatcherConfig.keyframe_distance_m must be >= 0");
+  if (!(keyframe_angle_rad >= 0.0)) throw ConfigError("ScanMatcherConfig.keyframe_angle_rad must be >= 0");
+  if (!(search_linear_m >= 0.0) || search_linear_m > 5.0) {
+    throw ConfigError("ScanMatcherConfig.search_linear_m must lie in [0, 5] m");
+  }
+  if (!(search_angular_rad >= 0.0) || search_angular_rad > kPi) {
+    throw ConfigError("ScanMatcherConfig.search_angular_rad must lie in [0, pi]");
+  }
+  if (coarse_factor < 1 || coarse_factor > 64) throw ConfigError("ScanMatcherConfig.coarse_factor must lie in [1, 64]");
+  if (!(min_range_m >= 0.0)) throw ConfigError("ScanMatcherConfig.min_range_m must be >= 0");
+  if (!(max_range_m >= 0.0)) throw ConfigError("ScanMatcherConfig.max_range_m must be >= 0 (0 = scan's)");
+  if (!(max_far_fraction >= 0.0 && max_far_fraction <= 1.0)) {
+    throw ConfigError("ScanMatcherConfig.max_far_fraction must lie in [0, 1]");
+  }
+  if (max_iterations < 0) throw ConfigError("ScanMatcherConfig.max_iterations must be >= 0");
+  if (!(min_score >= 0.0 && min_score <= 1.0)) throw ConfigError("ScanMatcherConfig.min_score must lie in [0, 1]");
+  if (!(min_sigma_xy_m >= 0.0) || !(min_sigma_yaw_rad >= 0.0)) {
+    throw ConfigError("ScanMatcherConfig.min_sigma_* must be >= 0");
+  }
+}
+
+ScanPoints scan_points(const LaserScan& scan, const Pose2& T_robot_laser,
+                       const ScanMatcherConfig& config) {
+  if (!(scan.angle_increment_rad > 0.0) || !std::isfinite(scan.angle_min_rad)) {
+    throw std::invalid_argument("scan at t = " + std::to_string(scan.t_s) +
+                                " s: angle increment must be positive and angles finite");
+  }
+  const double limit = config.max_range_m > 0.0 && config.max_range_m < scan.range_max_m
+                           ? config.max_range_m
+                           : scan.range_max_m;
+  ScanPoints out;
+  out.beams = scan.ranges_m.size();
+  out.points.reserve(scan.ranges_m.size());
+  for (std::size_t i = 0; i < scan.ranges_m.size(); ++i) {
+    const double r = scan.ranges_m[i];
+    if (std::isnan(r)) {
+      throw std::invalid_argument("scan at t = " + std::to_string(scan.t_s) + " s: beam " +
+                                  std::to_string(i) + ": range is NaN");
+    }
+    if (r >= limit - 1e-6 || !(limit > 0.0)) {
+      ++out.far_beams;
+      continue;
+    }
+    if (r < config.min_range_m || r > config.max_point_range_m) continue;
+    const double a = scan.angle_min_rad + static_cast<double>(i) * scan.angle_increment_rad;
+    const Vec2 p = T_robot_laser * Vec2(r * std::cos(a), r * std::sin(a));
+    if (!out.points.empty() && (p - out.points.back()).norm() < config.point_spacing_m) continue;
+    out.points.push_back(p);
+    out.max_point_range_m = std::max(out.max_point_range_m, r);
+  }
+  return out;
+}
+
+LikelihoodField::LikelihoodField(const std::vector<Vec2>& points_world, double resolution_m,
+                                 double sigma_m, double margin_m, int coarse_factor)
+    : coarse_factor_(std::max(1, coarse_factor)) {
+  Vec2 lo = Vec2::Zero();
+  Vec2 hi = Vec2::Zero();
+  if (!points_world.empty()) {
+    lo = hi = points_world.front();
+    for (const Vec2& p : points_world) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+  }
+  lo -= Vec2::Constant(margin_m);
+  hi += Vec2::Constant(margin_m);
+  const int width = static_cast<int>(std::ceil((hi.x() - lo.x()) / resolution_m)) + 1;
+  const int height = static_cast<int>(std::ceil((hi.y() - lo.y()) / resolution_m)) + 1;
+  const MapLimits limits(resolution_m, lo, width, height);
+  // Squared distance to the nearest point within the kernel radius, then the Gaussian of it.
+  const double radius = 3.0 * sigma_m;
+  const int radius_cells = static_cast<int>(std::ceil(radius / resolution_m));
+  GridMap<float> d2(limits, std::numeric_limits<float>::infinity());
+  std::vector<std::uint8_t> seen(limits.cell_count(), 0);
+  for (const Vec2& p : points_world) {
+    const CellIndex c = limits.cell_of(p);
+    if (!limits.contains(c) || seen[limits.linear(c)] != 0) continue;  // one point per cell
+    seen[limits.linear(c)] = 1;
+    for (int y = std::max(0, c.y - radius_cells); y <= std::min(height - 1, c.y + radius_cells); ++y) {
+      for (int x = std::max(0, c.x - radius_cells); x <= std::min(width - 1, c.x + radius_cells); ++x) {
+        const Vec2 d = limits.center_of({x, y}) - p;
+        float& cell = d2.at({x, y});
+        cell = std::min(cell, static_cast<float>(d.squaredNorm()));
+      }
+    }
+  }
+  fine_ = GridMap<float>(limits, 0.0f);
+  const double inv = 1.0 / (2.0 * sigma_m * sigma_m);
+  const double cutoff = radius * radius;
+  for (std::size_t i = 0; i < limits.cell_count(); ++i) {
+    const double v = d2.data()[i];
+    fine_.data()[i] = v <= cutoff ? static_cast<float>(std::exp(-v * inv)) : 0.0f;
+  }
+  // Max-pooling over [x, x + f) x [y, y + f), separably.
+  GridMap<float> rows(limits, 0.0f);
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      float m = 0.0f;
+      for (int i = 0; i < coarse_factor_ && x + i < width; ++i) m = std::max(m, fine_.at({x + i, y}));
+      rows.at({x, y}) = m;
+    }
+  }
+  coarse_ = GridMap<float>(limits, 0.0f);
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      float m = 0.0f;
+      for (int j = 0; j < coarse_factor_ && y + j < height; ++j) m = std::max(m, rows.at({x, y + j}));
+      coarse_.at({x, y}) = m;
+    }
+  }
+}
+
+float LikelihoodField::cell(int x, int y) const {
+  if (x < 0 || y < 0 || x >= fine_.width() || y >= fine_.height()) return 0.0f;
+  return fine_.at({x, y});
+}
+
+float LikelihoodField::coarse_cell(int x, int y) const {
+  // Windows reaching left of or below the grid: the bound over the part inside.
+  if (x >= coarse_.width() || y >= coarse_.height()) return 0.0f;
+  const int f = coarse_factor_;
+  if (x <= -f || y <= -f) return 0.0f;
+  if (x >= 0 && y >= 0) return coarse_.at({x, y});
+  float m = 0.0f;
+  for (int j = std::max(0, y); j < y + f && j < fine_.height(); ++j) {
+    for (int i = std::max(0, x); i < x + f && i < fine_.width(); ++i) m = std::max(m, fine_.at({i, j}));
+  }
+  return m;
+}
+
+double LikelihoodField::interpolate(const Vec2& p, Vec2* gradient) const {
+  const MapLimits& l = fine_.limits();
+  // Continuous cell coordinates relative to cell centres.
+  const double gx = (p.x() - l.origin_m().x()) / l.resolution_m() - 0.5;
+  const double gy = (p.y() - l.origin_m().y()) / l.resolution_m() - 0.5;
+  const int x0 = static_cast<int>(std::floor(gx));
+  const int y0 = static_cast<int>(std::floor(gy));
+  const double fx = gx - x0;
+  const double fy = gy - y0;
+  const double v00 = cell(x0, y0);
+  const double v10 = cell(x0 + 1, y0);
+  const double v01 = cell(x0, y0 + 1);
+  const double v11 = cell(x0 + 1, y0 + 1);
+  if (gradient != nullptr) {
+    const double inv = 1.0 / l.resolution_m();
+    gradient->x() = ((v10 - v00) * (1.0 - fy) + (v11 - v01) * fy) * inv;
+    gradient->y() = ((v01 - v00) * (1.0 - fx) + (v11 - v10) * fx) * inv;
+  }
+  return (v00 * (1.0 - fx) + v10 * fx) * (1.0 - fy) + (v01 * (1.0 - fx) + v11 * fx) * fy;
+}
+
+std::pair<Pose2, double> correlative_search_brute_force(const LikelihoodField& field,
+                                                        const std::vector<Vec2>& points_robot,
+                                                        const Pose2& guess,
+                                                        const ScanMatcherConfig& config) {
+  if (points_robot.empty()) return {guess, 0.0};
+  const SearchLattice lattice = make_lattice(points_robot, config);
+  const double res = field.limits().resolution_m();
+  Pose2 best_pose = guess;
+  double best = -1.0;
+  for (int k = -lattice.angle_steps; k <= lattice.angle_steps; ++k) {
+    const double yaw = guess.yaw() + k * lattice.angle_step_rad;
+    const std::vector<CellIndex> cells = rotated_cells(field, points_robot, yaw, guess.translation());
+    for (int oy = -lattice.linear_cells; oy <= lattice.linear_cells; ++oy) {
+      for (int ox = -lattice.linear_cells; ox <= lattice.linear_cells; ++ox) {
+        const double s = fine_score(field, cells, ox, oy);
+        if (s > best) {
+          best = s;
+          best_pose = lattice_pose(guess, yaw, ox, oy, res);
+        }
+      }
+    }
+  }
+  return {best_pose, best};
+}
+
+std::pair<Pose2, double> correlative_search(const LikelihoodField& field,
+                                            const std::vector<Vec2>& points_robot,
+                                            const Pose2& guess, const ScanMatcherConfig& config) {
+  if (points_robot.empty()) return {guess, 0.0};
+  const SearchLattice lattice = make_lattice(points_robot, config);
+  const double res = field.limits().resolution_m();
+  const int f = field.coarse_factor();
+  const int w = lattice.linear_cells;
+  std::vector<std::vector<CellIndex>> cells_per_angle;
+  std::vector<Candidate> coarse;
+  for (int k = -lattice.angle_steps; k <= lattice.angle_steps; ++k) {
+    const double yaw = guess.yaw() + k * lattice.angle_step_rad;
+    cells_per_angle.push_back(rotated_cells(field, points_robot, yaw, guess.translation()));
+    const int angle = static_cast<int>(cells_per_angle.size()) - 1;
+    for (int oy = -w; oy <= w; oy += f) {
+      for (int ox = -w; ox <= w; ox += f) {
+        coarse.push_back({coarse_score(field, cells_per_angle.back(), ox, oy), angle, ox, oy});
+      }
+    }
+  }
+  std::sort(coarse.begin(), coarse.end(),
+            [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
+  // Branch and bound: a coarse score bounds its f x f children, so stop at the first coarse
+  // candidate that cannot beat the best fine score found.
+  Candidate best{.score = -1.0};
+  for (const Candidate& c : coarse) {
+    if (c.score <= best.score) break;
+    for (int j = 0; j < f && c.oy + j <= w; ++j) {
+      for (int i = 0; i < f && c.ox + i <= w; ++i) {
+        const double s = fine_score(field, cells_per_angle[static_cast<std::size_t>(c.angle)],
+                                    c.ox + i, c.oy + j);
+        if (s > best.score) best = {s, c.angle, c.ox + i, c.oy + j};
+      }
+    }
+  }
+  const double yaw = guess.yaw() + (best.angle - lattice.angle_steps) * lattice.angle_step_rad;
+  return {lattice_pose(guess, yaw, best.ox, best.oy, res), best.score};
+}
+
+std::optional<ScanMatch> match_scan(const LikelihoodField& field,
+                                    const std::vector<Vec2>& points_robot, const Pose2& guess,
+                                    const ScanMatcherConfig& config) {
+  if (points_robot.size() < config.min_points) return std::nullopt;
+  const auto [coarse_pose, coarse_score] = correlative_search(field, points_robot, guess, config);
+  // Refine on the inliers at the search's pose: points far from any map point (newly seen
+  // walls) sit on the tails of the field and would pull the pose towards the map's edges.
+  std::vector<Vec2> inliers;
+  inliers.reserve(points_robot.size());
+  const FastTransform at_coarse(coarse_pose);
+  for (const Vec2& p : points_robot) {
+    if (field.interpolate(at_coarse(p)) >= kInlierLikelihood) inliers.push_back(p);
+  }
+  if (inliers.size() < config.min_points) return std::nullopt;
+  Refinement r = refine(field, inliers, coarse_pose, config.max_iterations);
+  // The refinement must stay in the basin the search found: about one lattice cell.
+  const double moved = (r.pose.translation() - coarse_pose.translation()).norm();
+  if (moved > 2.0 * config.resolution_m ||
+      std::abs(wrap_angle(r.pose.yaw() - coarse_pose.yaw())) > deg_to_rad(2.0)) {
+    r = evaluate(field, inliers, coarse_pose, nullptr);
+  }
+  const double n = static_cast<double>(points_robot.size());
+  double score = 0.0;
+  const FastTransform at_match(r.pose);
+  for (const Vec2& p : points_robot) score += field.interpolate(at_match(p));
+  score /= n;
+  if (score < config.min_score) return std::nullopt;
+  ScanMatch match;
+  match.pose = {r.pose, match_covariance(r, inliers.size(), config)};
+  match.score = score;
+  match.correlative_score = coarse_score;
+  match.iterations = r.iterations;
+  return match;
+}
+
+ScanMatcher::ScanMatcher(const ScanMatcherConfig& config) : config_(config) { config_.validate(); }
+
+std::optional<ScanMatch> ScanMatcher::match(const std::vector<Vec2>& points_robot,
+                                            const Pose2& guess) const {
+  if (!field_) return std::nullopt;
+  return match_scan(*field_, points_robot, guess, config_);
+}
+
+bool ScanMatcher::wants_keyframe(const Pose2& pose) const {
+  if (keyframes_.empty()) return true;
+  const Pose2& last = keyframes_.back().pose;
+  return (pose.translation() - last.translation()).norm() >= config_.keyframe_distance_m ||
+         std::abs(wrap_angle(pose.yaw() - last.yaw())) >= config_.keyframe_angle_rad;
+}
+
+void ScanMatcher::insert(const std::vector<Vec2>& points_robot, const Pose2& pose) {
+  Keyframe k{.pose = pose};
+  k.points_world.reserve(points_robot.size());
+  const FastTransform T(pose);
+  for (const Vec2& p : points_robot) k.points_world.push_back(T(p));
+  keyframes_.push_back(std::move(k));
+  while (keyframes_.size() > config_.window_keyframes) keyframes_.pop_front();
+  const double margin = config_.search_linear_m + 3.0 * config_.likelihood_sigma_m +
+                        (config_.coarse_factor + 2) * config_.resolution_m;
+  field_.emplace(map_points(), config_.resolution_m, config_.likelihood_sigma_m, margin,
+                 config_.coarse_factor);
+}
+
+void ScanMatcher::clear() {
+  keyframes_.clear();
+  field_.reset();
+}
+
+const Pose2& ScanMatcher::last_keyframe_pose() const {
+  if (keyframes_.empty()) throw std::logic_error("ScanMatcher: the map is empty");
+  return keyframes_.back().pose;
+}
+
+std::vector<Vec2> ScanMatcher::map_points() const {
+  std::vector<Vec2> points;
+  // Newest first, so that the one-point-per-cell thinning keeps the freshest points.
+  for (auto it = keyframes_.rbegin(); it != keyframes_.rend(); ++it) {
+    points.insert(points.end(), it->points_world.begin(), it->points_world.end());
+  }
+  return points;
+}
+
+}  // namespace rfidslam::tracking

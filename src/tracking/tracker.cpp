@@ -1,0 +1,378 @@
+#include "rfidslam/tracking/tracker.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "rfidslam/core/errors.hpp"
+#include "rfidslam/tracking/pose_filter.hpp"
+
+namespace rfidslam::tracking {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// One odometry increment between t0 and t1: encoder (d, alpha) or a log's relative pose.
+struct Increment {
+  double t0 = 0.0;
+  double t1 = 0.0;
+  bool from_pose = false;
+  double d = 0.0;             // encoders: travelled distance [m]
+  double alpha = 0.0;         // encoders: turn [rad]
+  Pose2 motion;               // pose odometry: motion in the start frame
+  bool slip = false;          // slip detector's verdict for this increment
+};
+
+template <typename T>
+void require_sorted(const std::vector<T>& stream, const char* name) {
+  for (std::size_t i = 0; i < stream.size(); ++i) {
+    if (!std::isfinite(stream[i].t_s)) {
+      throw std::invalid_argument(std::string(name) + ": record " + std::to_string(i) +
+                                  ": time not finite");
+    }
+    if (i > 0 && stream[i].t_s < stream[i - 1].t_s) {
+      throw std::invalid_argument(std::string(name) + ": record " + std::to_string(i) +
+                                  ": time goes backwards (" + std::to_string(stream[i].t_s) +
+                                  " s after " + std::to_string(stream[i - 1].t_s) + " s)");
+    }
+  }
+}
+
+std::vector<Increment> wheel_increments(const Run& run, const TrackerConfig& config,
+                                        const SlipModel* model) {
+  const RobotDescription& robot = run.info.robot_description;
+  const std::vector<OdometryStep> steps =
+      wheel_odometry_steps(run.wheel_ticks, robot, config.track_width_scale);
+  std::vector<SlipFeatures> features;
+  const bool detect = config.use_slip_detector && model != nullptr;
+  if (detect) features = slip_features(run.wheel_ticks, robot, model->window_s);
+  std::vector<Increment> out;
+  out.reserve(steps.size());
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    Increment inc{.t0 = steps[i].t0_s, .t1 = steps[i].t1_s, .d = steps[i].d_m,
+                  .alpha = steps[i].alpha_rad};
+    inc.slip = detect && model->is_slip(features[i]);
+    out.push_back(inc);
+  }
+  return out;
+}
+
+std::vector<Increment> pose_increments(const std::vector<StampedPose>& odometry) {
+  std::vector<Increment> out;
+  for (std::size_t i = 1; i < odometry.size(); ++i) {
+    out.push_back({.t0 = odometry[i - 1].t_s, .t1 = odometry[i].t_s, .from_pose = true,
+                   .motion = odometry[i - 1].pose.between(odometry[i].pose)});
+  }
+  return out;
+}
+
+// Yaw of the IMU at t, interpolated along the shorter arc; clamped at the ends.
+class ImuYaw {
+ public:
+  explicit ImuYaw(const std::vector<ImuReading>& imu) : imu_(imu) {}
+  double at(double t) {
+    if (t <= imu_.front().t_s) return imu_.front().yaw_rad;
+    if (t >= imu_.back().t_s) return imu_.back().yaw_rad;
+    while (hint_ > 0 && imu_[hint_].t_s > t) --hint_;
+    while (hint_ + 1 < imu_.size() && imu_[hint_ + 1].t_s <= t) ++hint_;
+    const ImuReading& a = imu_[hint_];
+    const ImuReading& b = imu_[hint_ + 1];
+    const double f = b.t_s > a.t_s ? (t - a.t_s) / (b.t_s - a.t_s) : 0.0;
+    return a.yaw_rad + f * wrap_angle(b.yaw_rad - a.yaw_rad);
+  }
+
+ private:
+  const std::vector<ImuReading>& imu_;
+  std::size_t hint_ = 0;
+};
+
+class Tracker {
+ public:
+  Tracker(const Run& run, const TrackerConfig& config)
+      : run_(run), config_(config), matcher_(config.scan_matcher),
+        filter_(PoseWithCovariance{Pose2(), config.initial_cov}), imu_(run.imu) {
+    use_imu_ = config.use_imu && run.imu.size() >= 2;
+  }
+
+  // Applies the part [from, to] of an increment.
+  void advance(const Increment& inc, double from, double to) {
+    const double f = inc.t1 > inc.t0 ? (to - from) / (inc.t1 - inc.t0) : 1.0;
+    if (inc.from_pose) {
+      advance_pose(inc, f, from, to);
+    } else {
+      advance_encoders(inc, f, from, to);
+    }
+  }
+
+  void on_scan(const LaserScan& scan) {
+    ScanLogEntry entry{.t_s = scan.t_s};
+    if (config_.use_scan_matching) match_scan(scan, entry);
+    result_.scans.push_back(entry);
+    record(scan.t_s);
+  }
+
+  void on_tag(const TagReadGroup& group) {
+    TagPassage p{.tag = group.tag, .t_s = group.t_mid_s(), .reads = group.reads};
+    p.pose = filter_.estimate();
+    if (!result_.tag_passages.empty()) {
+      const TagPassage& prev = result_.tag_passages.back();
+      p.previous_tag = prev.tag;
+      p.displacement = p.pose.pose.vector() - prev.pose.pose.vector();
+      p.displacement.z() = wrap_angle(p.displacement.z());
+      p.displacement_cov = filter_.covariance_since_tag();
+    }
+    result_.tag_passages.push_back(p);
+    filter_.reset_tag();
+  }
+
+  void record(double t) {
+    const PoseWithCovariance e = filter_.estimate();
+    result_.poses.push_back({.t_s = t, .estimate = e, .cov_since_tag = filter_.covariance_since_tag(),
+                             .dead_reckoning = dead_reckoning_});
+  }
+
+  TrackResult finish(std::string odometry_source) {
+    result_.odometry_source = std::move(odometry_source);
+    result_.orientation_source = use_imu_ ? "imu"
+                                 : result_.odometry_source == "wheel_ticks" ? "encoders"
+                                                                            : "odometry_poses";
+    return std::move(result_);
+  }
+
+ private:
+  double imu_turn(double from, double to) { return wrap_angle(imu_.at(to) - imu_.at(from)); }
+
+  void advance_encoders(const Increment& inc, double f, double from, double to) {
+    const MotionNoise& n = config_.motion;
+    const double d = f * inc.d;
+    const double alpha_enc = f * inc.alpha;
+    dead_reckoning_ = dead_reckoning_ * Pose2(d, 0.0, alpha_enc);  // Eq. 1 as a composition
+    double var_d = n.sigma_d_m_per_sqrt_m * n.sigma_d_m_per_sqrt_m * std::abs(d) +
+                   n.min_sigma_d_m * n.min_sigma_d_m;
+    double alpha = alpha_enc;
+    double var_alpha = n.min_sigma_alpha_rad * n.min_sigma_alpha_rad;
+    if (use_imu_) {
+      alpha = imu_turn(from, to);
+      var_alpha += n.sigma_imu_rad_per_sqrt_s * n.sigma_imu_rad_per_sqrt_s * std::max(0.0, to - from);
+    } else {
+      var_alpha += n.sigma_alpha_rad_per_sqrt_m * n.sigma_alpha_rad_per_sqrt_m * std::abs(d) +
+                   n.sigma_alpha_rad_per_sqrt_rad * n.sigma_alpha_rad_per_sqrt_rad * std::abs(alpha);
+    }
+    double d_used = d;
+    if (inc.slip) {
+      // Kleiner: on slip the travelled distance is set to zero and Sigma_u inflated.
+      d_used = 0.0;
+      const double s2 = n.slip_sigma_m_per_sqrt_m * n.slip_sigma_m_per_sqrt_m;
+      var_d += s2 * std::abs(d);
+      // Without the IMU the encoders' turn is as unreliable as their distance.
+      if (!use_imu_) var_alpha += s2 * std::abs(alpha);
+      note_slip(from, to, std::abs(d));
+    }
+    Cov2 Sigma_u = Cov2::Zero();
+    Sigma_u(0, 0) = var_d;
+    Sigma_u(1, 1) = var_alpha;
+    filter_.predict(Vec2(d_used, alpha), Sigma_u);
+  }
+
+  void advance_pose(const Increment& inc, double f, double from, double to) {
+    const MotionNoise& n = config_.motion;
+    Pose2 motion = f >= 1.0 ? inc.motion : Pose2::exp(f * inc.motion.log());
+    dead_reckoning_ = dead_reckoning_ * motion;
+    const double dist = motion.translation().norm();
+    if (use_imu_) motion = Pose2(motion.translation(), imu_turn(from, to));
+    Cov3 cov = Cov3::Zero();
+    cov(0, 0) = n.sigma_d_m_per_sqrt_m * n.sigma_d_m_per_sqrt_m * dist + n.min_sigma_d_m * n.min_sigma_d_m;
+    cov(1, 1) = n.sigma_lateral_m_per_sqrt_m * n.sigma_lateral_m_per_sqrt_m * dist +
+                n.min_sigma_d_m * n.min_sigma_d_m;
+    cov(2, 2) = n.min_sigma_alpha_rad * n.min_sigma_alpha_rad +
+                (use_imu_ ? n.sigma_imu_rad_per_sqrt_s * n.sigma_imu_rad_per_sqrt_s * std::max(0.0, to - from)
+                          : n.sigma_alpha_rad_per_sqrt_m * n.sigma_alpha_rad_per_sqrt_m * dist +
+                                n.sigma_alpha_rad_per_sqrt_rad * n.sigma_alpha_rad_per_sqrt_rad *
+                                    std::abs(motion.yaw()));
+    filter_.predict(motion, cov);
+  }
+
+  void note_slip(double from, double to, double wheel_distance) {
+    if (!result_.slips.empty() && result_.slips.back().t_end_s >= from - 1e-9) {
+      result_.slips.back().t_end_s = to;
+      result_.slips.back().wheel_distance_m += wheel_distance;
+    } else {
+      result_.slips.push_back({from, to, wheel_distance});
+    }
+  }
+
+  void insert_keyframe(const ScanPoints& points, ScanLogEntry& entry) {
+    matcher_.insert(points.points, filter_.estimate().pose);
+    filter_.rebase();
+    entry.keyframe = true;
+  }
+
+  void match_scan(const LaserScan& scan, ScanLogEntry& entry) {
+    const ScanPoints points = scan_points(scan, run_.info.robot_description.T_robot_laser,
+                                          config_.scan_matcher);
+    entry.far_fraction = points.far_fraction();
+    if (points.far_fraction() > config_.scan_matcher.max_far_fraction ||
+        points.points.size() < config_.scan_matcher.min_points) {
+      entry.status = points.far_fraction() > config_.scan_matcher.max_far_fraction
+                         ? ScanStatus::kSkippedFar
+                         : ScanStatus::kRejected;
+      return;
+    }
+    if (matcher_.empty()) {
+      entry.status = ScanStatus::kMapStarted;
+      insert_keyframe(points, entry);
+      return;
+    }
+    const std::optional<ScanMatch> match = matcher_.match(points.points, filter_.estimate().pose);
+    if (!match) {
+      entry.status = ScanStatus::kRejected;
+      restart_map_if_lost(points, entry);
+      return;
+    }
+    entry.status = ScanStatus::kMatched;
+    entry.score = match->score;
+    filter_.fuse_relative_to_anchor(match->pose);  // Eq. 3-4
+    if (matcher_.wants_keyframe(filter_.estimate().pose)) insert_keyframe(points, entry);
+  }
+
+  // After travelling far beyond the search window without a match, the local map no longer
+  // overlaps the scans at the predicted pose: start a new one here.
+  void restart_map_if_lost(const ScanPoints& points, ScanLogEntry& entry) {
+    const Pose2 pose = filter_.estimate().pose;
+    const double gap = (pose.translation() - matcher_.last_keyframe_pose().translation()).norm();
+    if (gap < 4.0 * config_.scan_matcher.keyframe_distance_m + config_.scan_matcher.search_linear_m) return;
+    matcher_.clear();
+    entry.status = ScanStatus::kMapStarted;
+    insert_keyframe(points, entry);
+  }
+
+  const Run& run_;
+  const TrackerConfig& config_;
+  ScanMatcher matcher_;
+  PoseFilter filter_;
+  ImuYaw imu_;
+  bool use_imu_ = false;
+  Pose2 dead_reckoning_;
+  TrackResult result_;
+};
+
+void check_positive(double v, const char* name) {
+  if (!(v >= 0.0) || !std::isfinite(v)) throw ConfigError(std::string(name) + " must be finite and >= 0");
+}
+
+}  // namespace
+
+void MotionNoise::validate() const {
+  check_positive(sigma_d_m_per_sqrt_m, "MotionNoise.sigma_d_m_per_sqrt_m");
+  check_positive(sigma_lateral_m_per_sqrt_m, "MotionNoise.sigma_lateral_m_per_sqrt_m");
+  check_positive(sigma_alpha_rad_per_sqrt_m, "MotionNoise.sigma_alpha_rad_per_sqrt_m");
+  check_positive(sigma_alpha_rad_per_sqrt_rad, "MotionNoise.sigma_alpha_rad_per_sqrt_rad");
+  check_positive(sigma_imu_rad_per_sqrt_s, "MotionNoise.sigma_imu_rad_per_sqrt_s");
+  check_positive(slip_sigma_m_per_sqrt_m, "MotionNoise.slip_sigma_m_per_sqrt_m");
+  if (!(min_sigma_d_m > 0.0)) throw ConfigError("MotionNoise.min_sigma_d_m must be > 0");
+  if (!(min_sigma_alpha_rad > 0.0)) throw ConfigError("MotionNoise.min_sigma_alpha_rad must be > 0");
+}
+
+void TrackerConfig::validate() const {
+  motion.validate();
+  scan_matcher.validate();
+  if (!(track_width_scale > 0.0) || !std::isfinite(track_width_scale)) {
+    throw ConfigError("TrackerConfig.track_width_scale must be positive");
+  }
+  check_positive(tag_passage_gap_s, "TrackerConfig.tag_passage_gap_s");
+  if (!initial_cov.allFinite() || !initial_cov.isApprox(initial_cov.transpose()) ||
+      initial_cov.diagonal().minCoeff() < 0.0) {
+    throw ConfigError("TrackerConfig.initial_cov must be a finite symmetric covariance");
+  }
+}
+
+const char* to_string(ScanStatus status) {
+  switch (status) {
+    case ScanStatus::kMatched: return "matched";
+    case ScanStatus::kMapStarted: return "map_started";
+    case ScanStatus::kSkippedFar: return "skipped_far";
+    case ScanStatus::kRejected: return "rejected";
+    case ScanStatus::kDisabled: return "disabled";
+  }
+  return "unknown";
+}
+
+std::size_t TrackResult::count(ScanStatus status) const {
+  return static_cast<std::size_t>(std::count_if(
+      scans.begin(), scans.end(), [&](const ScanLogEntry& e) { return e.status == status; }));
+}
+
+std::vector<TagReadGroup> group_tag_reads(const std::vector<HfTagRead>& reads, double gap_s) {
+  std::vector<TagReadGroup> groups;
+  for (const HfTagRead& r : reads) {
+    if (!groups.empty() && groups.back().tag == r.tag && r.t_s - groups.back().t_last_s <= gap_s) {
+      groups.back().t_last_s = r.t_s;
+      ++groups.back().reads;
+    } else {
+      groups.push_back({r.tag, r.t_s, r.t_s, 1});
+    }
+  }
+  return groups;
+}
+
+TrackResult track(const Run& run, const TrackerConfig& config, const SlipModel* slip_model) {
+  config.validate();
+  require_sorted(run.imu, "imu");
+  require_sorted(run.scans, "scans");
+  require_sorted(run.hf_reads, "hf_reads");
+  require_sorted(run.odometry, "odometry");
+  std::vector<Increment> increments;
+  std::string source;
+  if (run.wheel_ticks.size() >= 2) {
+    increments = wheel_increments(run, config, slip_model);
+    source = "wheel_ticks";
+  } else if (run.odometry.size() >= 2) {
+    increments = pose_increments(run.odometry);
+    source = "odometry_poses";
+  } else {
+    throw std::invalid_argument("track: the run has neither wheel ticks nor odometry poses");
+  }
+  const std::vector<TagReadGroup> tags = group_tag_reads(run.hf_reads, config.tag_passage_gap_s);
+  Tracker tracker(run, config);
+  std::size_t next_scan = 0;
+  std::size_t next_tag = 0;
+  const auto next_event_time = [&] {
+    const double ts = next_scan < run.scans.size() ? run.scans[next_scan].t_s : kInf;
+    const double tt = next_tag < tags.size() ? tags[next_tag].t_mid_s() : kInf;
+    return std::min(ts, tt);
+  };
+  const auto handle_next_event = [&] {
+    const double ts = next_scan < run.scans.size() ? run.scans[next_scan].t_s : kInf;
+    const double tt = next_tag < tags.size() ? tags[next_tag].t_mid_s() : kInf;
+    if (tt <= ts) {
+      tracker.on_tag(tags[next_tag++]);
+    } else {
+      tracker.on_scan(run.scans[next_scan++]);
+    }
+  };
+  const bool record_steps = run.scans.empty();
+  for (const Increment& inc : increments) {
+    double from = inc.t0;
+    while (next_event_time() <= inc.t1) {
+      const double te = std::max(next_event_time(), from);
+      if (te > from) {
+        tracker.advance(inc, from, te);
+        from = te;
+      }
+      handle_next_event();
+    }
+    if (inc.t1 > from || inc.t1 <= inc.t0) tracker.advance(inc, from, std::max(from, inc.t1));
+    if (record_steps) tracker.record(inc.t1);
+  }
+  while (next_event_time() < kInf) handle_next_event();
+  return tracker.finish(source);
+}
+
+std::vector<TagPassage> track_tag_passages(const Run& run, const TrackerConfig& config,
+                                           const SlipModel* slip_model) {
+  return track(run, config, slip_model).tag_passages;
+}
+
+}  // namespace rfidslam::tracking

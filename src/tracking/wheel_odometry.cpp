@@ -1,0 +1,96 @@
+#include "rfidslam/tracking/wheel_odometry.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace rfidslam::tracking {
+namespace {
+
+constexpr auto kFL = static_cast<std::size_t>(Wheel::kFrontLeft);
+constexpr auto kFR = static_cast<std::size_t>(Wheel::kFrontRight);
+constexpr auto kRL = static_cast<std::size_t>(Wheel::kRearLeft);
+constexpr auto kRR = static_cast<std::size_t>(Wheel::kRearRight);
+
+void check_robot(const RobotDescription& robot) {
+  if (!(robot.ticks_per_metre > 0.0) || !std::isfinite(robot.ticks_per_metre)) {
+    throw std::invalid_argument("wheel odometry: robot ticks_per_metre must be positive");
+  }
+  if (!(robot.track_width_m > 0.0) || !std::isfinite(robot.track_width_m)) {
+    throw std::invalid_argument("wheel odometry: robot track_width_m must be positive");
+  }
+}
+
+void check_times(const std::vector<WheelTicks>& ticks) {
+  for (std::size_t i = 0; i < ticks.size(); ++i) {
+    if (!std::isfinite(ticks[i].t_s)) {
+      throw std::invalid_argument("wheel ticks: record " + std::to_string(i) + ": time not finite");
+    }
+    if (i > 0 && ticks[i].t_s < ticks[i - 1].t_s) {
+      throw std::invalid_argument("wheel ticks: record " + std::to_string(i) +
+                                  ": time goes backwards (" + std::to_string(ticks[i].t_s) +
+                                  " s after " + std::to_string(ticks[i - 1].t_s) + " s)");
+    }
+  }
+}
+
+std::array<double, 4> wheel_travel(const WheelTicks& a, const WheelTicks& b, double ticks_per_m) {
+  std::array<double, 4> d{};
+  for (std::size_t w = 0; w < 4; ++w) {
+    d[w] = static_cast<double>(b.ticks[w] - a.ticks[w]) / ticks_per_m;
+  }
+  return d;
+}
+
+}  // namespace
+
+std::vector<OdometryStep> wheel_odometry_steps(const std::vector<WheelTicks>& ticks,
+                                               const RobotDescription& robot,
+                                               double track_width_scale) {
+  check_robot(robot);
+  check_times(ticks);
+  if (!(track_width_scale > 0.0)) {
+    throw std::invalid_argument("wheel odometry: track_width_scale must be positive");
+  }
+  const double track = robot.track_width_m * track_width_scale;
+  std::vector<OdometryStep> steps;
+  steps.reserve(ticks.size());
+  for (std::size_t i = 1; i < ticks.size(); ++i) {
+    OdometryStep s{.t0_s = ticks[i - 1].t_s, .t1_s = ticks[i].t_s};
+    s.wheel_distance_m = wheel_travel(ticks[i - 1], ticks[i], robot.ticks_per_metre);
+    const auto& w = s.wheel_distance_m;
+    const double left = 0.5 * (w[kFL] + w[kRL]);
+    const double right = 0.5 * (w[kFR] + w[kRR]);
+    s.d_m = 0.5 * (left + right);
+    s.alpha_rad = (right - left) / track;
+    steps.push_back(s);
+  }
+  return steps;
+}
+
+SlipFeatures slip_features_from_velocities(const std::array<double, 4>& v) {
+  return {v[kFL] - v[kRL], v[kFR] - v[kRR], v[kFL] - v[kFR], v[kRL] - v[kRR]};
+}
+
+std::vector<SlipFeatures> slip_features(const std::vector<WheelTicks>& ticks,
+                                        const RobotDescription& robot, double window_s) {
+  check_robot(robot);
+  check_times(ticks);
+  std::vector<SlipFeatures> out;
+  if (ticks.size() < 2) return out;
+  out.reserve(ticks.size() - 1);
+  std::size_t start = 0;  // latest record at least window_s before the current one
+  for (std::size_t i = 1; i < ticks.size(); ++i) {
+    while (start + 1 < i && ticks[i].t_s - ticks[start + 1].t_s >= window_s) ++start;
+    const double dt = ticks[i].t_s - ticks[start].t_s;
+    std::array<double, 4> v{};
+    if (dt > 0.0) {
+      const std::array<double, 4> d = wheel_travel(ticks[start], ticks[i], robot.ticks_per_metre);
+      for (std::size_t w = 0; w < 4; ++w) v[w] = d[w] / dt;
+    }
+    out.push_back(slip_features_from_velocities(v));
+  }
+  return out;
+}
+
+}  // namespace rfidslam::tracking

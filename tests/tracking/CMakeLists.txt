@@ -1,0 +1,4 @@
+rfidslam_add_test(tracking_tests
+  SOURCES decision_tree_test.cpp pose_filter_test.cpp slip_detector_test.cpp
+          scan_matcher_test.cpp tracker_test.cpp
+  DEPS rfidslam::tracking)

@@ -1,0 +1,173 @@
+#include "rfidslam/tracking/scan_matcher.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "rfidslam/core/errors.hpp"
+#include "synthetic_world.hpp"
+#include "test_support.hpp"
+
+namespace rfidslam::tracking {
+namespace {
+
+using testing::make_scan;
+using testing::test_room;
+
+std::vector<Vec2> points_of(const LaserScan& scan, const RobotDescription& robot,
+                            const ScanMatcherConfig& config) {
+  return scan_points(scan, robot.T_robot_laser, config).points;
+}
+
+TEST(ScanPoints, CountsFarBeamsAndRejectsNaN) {
+  LaserScan scan{.angle_min_rad = -0.5, .angle_increment_rad = 0.25, .range_max_m = 4.0,
+                 .ranges_m = {1.0f, 4.0f, 5.0f, 2.0f, 0.01f}};
+  const ScanMatcherConfig config{.point_spacing_m = 0.001};
+  const ScanPoints p = scan_points(scan, Pose2(), config);
+  EXPECT_EQ(p.beams, 5u);
+  EXPECT_EQ(p.far_beams, 2u);   // at and beyond max range
+  EXPECT_EQ(p.points.size(), 2u);  // 0.01 m is below min range
+  EXPECT_NEAR(p.points[0].x(), std::cos(-0.5), 1e-6);
+  scan.ranges_m[3] = std::nanf("");
+  try {
+    scan_points(scan, Pose2(), config);
+    FAIL() << "NaN accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("beam 3: range is NaN"), std::string::npos) << e.what();
+  }
+  // Clipping the sensor to 1.5 m makes the 2 m beam far too.
+  EXPECT_EQ(scan_points(LaserScan{.angle_min_rad = 0, .angle_increment_rad = 0.1, .range_max_m = 4,
+                                  .ranges_m = {1.0f, 2.0f}},
+                        Pose2(), ScanMatcherConfig{.max_range_m = 1.5})
+                .far_beams,
+            1u);
+}
+
+TEST(LikelihoodField, GradientMatchesFiniteDifferences) {
+  const std::vector<Vec2> pts{{0.0, 0.0}, {0.3, 0.1}, {0.5, -0.2}};
+  const LikelihoodField field(pts, 0.05, 0.08, 0.5, 4);
+  EXPECT_GT(field.interpolate(Vec2(0.0, 0.0)), 0.8);
+  EXPECT_EQ(field.interpolate(Vec2(3.0, 3.0)), 0.0);
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> u(-0.2, 0.6);
+  for (int i = 0; i < 200; ++i) {
+    // Stay off cell-centre lines, where bilinear interpolation has a kink.
+    const Vec2 p(u(rng), u(rng));
+    Vec2 g;
+    field.interpolate(p, &g);
+    const double h = 1e-6;
+    const double gx = (field.interpolate(p + Vec2(h, 0)) - field.interpolate(p - Vec2(h, 0))) / (2 * h);
+    const double gy = (field.interpolate(p + Vec2(0, h)) - field.interpolate(p - Vec2(0, h))) / (2 * h);
+    EXPECT_NEAR(g.x(), gx, 1e-3);
+    EXPECT_NEAR(g.y(), gy, 1e-3);
+  }
+}
+
+TEST(LikelihoodField, CoarseCellBoundsItsFineCells) {
+  std::mt19937_64 rng(2);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<Vec2> pts;
+  for (int i = 0; i < 50; ++i) pts.emplace_back(u(rng), u(rng));
+  const LikelihoodField field(pts, 0.05, 0.06, 0.3, 4);
+  const int w = field.limits().width();
+  const int h = field.limits().height();
+  for (int y = -5; y < h + 2; y += 3) {
+    for (int x = -5; x < w + 2; x += 3) {
+      float m = 0.0f;
+      for (int j = 0; j < 4; ++j) {
+        for (int i = 0; i < 4; ++i) m = std::max(m, field.cell(x + i, y + j));
+      }
+      EXPECT_EQ(field.coarse_cell(x, y), m) << x << "," << y;
+    }
+  }
+}
+
+TEST(CorrelativeSearch, BranchAndBoundFindsTheBruteForceOptimum) {
+  const RobotDescription robot = testing::test_robot();
+  const ScanMatcherConfig config{.search_linear_m = 0.3, .search_angular_rad = deg_to_rad(8.0)};
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> x(-3.5, -0.5), y(-2.0, 2.0), yaw(-kPi, kPi), off(-0.25, 0.25);
+  for (int trial = 0; trial < 8; ++trial) {
+    const Pose2 truth(x(rng), y(rng), yaw(rng));
+    ScanMatcher matcher(config);
+    matcher.insert(points_of(make_scan(test_room(), truth, robot.T_robot_laser), robot, config), truth);
+    const Pose2 moved = truth * Pose2(0.1, 0.05, 0.05);
+    const std::vector<Vec2> pts = points_of(make_scan(test_room(), moved, robot.T_robot_laser), robot, config);
+    const Pose2 guess(moved.x() + off(rng), moved.y() + off(rng), moved.yaw() + 0.3 * off(rng));
+    const std::vector<Vec2> map = matcher.map_points();
+    const LikelihoodField field(map, config.resolution_m, config.likelihood_sigma_m, 1.0, config.coarse_factor);
+    const auto [bb_pose, bb_score] = correlative_search(field, pts, guess, config);
+    const auto [bf_pose, bf_score] = correlative_search_brute_force(field, pts, guess, config);
+    EXPECT_NEAR(bb_score, bf_score, 1e-12) << "trial " << trial;
+    EXPECT_POSE_NEAR(bb_pose, bf_pose, 0.08);
+  }
+}
+
+// The matcher recovers offsets up to +-0.3 m and +-10 deg between the prediction and truth.
+TEST(ScanMatcher, RecoversKnownOffsets) {
+  const RobotDescription robot = testing::test_robot();
+  const ScanMatcherConfig config{.search_linear_m = 0.35, .search_angular_rad = deg_to_rad(11.0)};
+  std::mt19937_64 rng(4);
+  const std::vector<Pose2> places{{-3.0, 0.0, 0.2}, {-1.0, -1.5, 1.6}, {3.5, -1.5, 2.8}, {0.0, 2.0, -0.7}};
+  int trials = 0;
+  for (const Pose2& place : places) {
+    ScanMatcher matcher(config);
+    matcher.insert(points_of(make_scan(test_room(), place, robot.T_robot_laser, 682, 4.0, 0.01, &rng), robot, config), place);
+    for (const Vec3& offset : {Vec3(0.3, 0.0, 0.0), Vec3(-0.3, 0.3, 0.0), Vec3(0.0, -0.3, deg_to_rad(10.0)),
+                              Vec3(0.3, 0.3, deg_to_rad(-10.0)), Vec3(-0.2, -0.3, deg_to_rad(7.0))}) {
+      const Pose2 truth = place * Pose2(0.2, 0.05, 0.03);  // the robot moved a bit
+      const LaserScan scan = make_scan(test_room(), truth, robot.T_robot_laser, 682, 4.0, 0.01, &rng);
+      const Pose2 guess(truth.x() + offset.x(), truth.y() + offset.y(), truth.yaw() + offset.z());
+      const std::optional<ScanMatch> m = matcher.match(points_of(scan, robot, config), guess);
+      ASSERT_TRUE(m.has_value()) << "offset " << offset.transpose();
+      EXPECT_NEAR(m->pose.pose.x(), truth.x(), 0.035) << "offset " << offset.transpose();
+      EXPECT_NEAR(m->pose.pose.y(), truth.y(), 0.035) << "offset " << offset.transpose();
+      EXPECT_NEAR(wrap_angle(m->pose.pose.yaw() - truth.yaw()), 0.0, deg_to_rad(0.5));
+      EXPECT_GT(m->score, 0.6);
+      ++trials;
+    }
+  }
+  EXPECT_EQ(trials, 20);
+}
+
+// Along a corridor the scan says little about x: the match's x variance is far larger there
+// than in a room with walls in every direction.
+TEST(ScanMatcher, CovarianceShowsTheCorridorAmbiguity) {
+  const RobotDescription robot = testing::test_robot();
+  const ScanMatcherConfig config;
+  const auto x_variance = [&](const std::vector<testing::Segment>& walls, const Pose2& place) {
+    ScanMatcher matcher(config);
+    matcher.insert(points_of(make_scan(walls, place, robot.T_robot_laser), robot, config), place);
+    const Pose2 truth = place * Pose2(0.1, 0.0, 0.0);
+    const std::optional<ScanMatch> m = matcher.match(
+        points_of(make_scan(walls, truth, robot.T_robot_laser), robot, config), truth * Pose2(0.02, 0.03, 0.01));
+    EXPECT_TRUE(m.has_value());
+    if (m) EXPECT_NEAR(m->pose.pose.y(), truth.y(), 0.03);
+    return m ? m->pose.cov(0, 0) : 0.0;
+  };
+  const double corridor = x_variance(testing::test_corridor(), Pose2(0.0, 0.2, 0.0));
+  const double room = x_variance(test_room(), Pose2(-3.0, 0.0, 0.0));
+  EXPECT_GT(corridor, 3.0 * room);
+}
+
+TEST(ScanMatcher, RejectsAScanOfAnotherPlace) {
+  const RobotDescription robot = testing::test_robot();
+  const ScanMatcherConfig config;
+  ScanMatcher matcher(config);
+  matcher.insert(points_of(make_scan(testing::test_corridor(), Pose2(), robot.T_robot_laser), robot, config), Pose2());
+  const std::optional<ScanMatch> m = matcher.match(
+      points_of(make_scan(test_room(), Pose2(-4.0, 2.5, 0.0), robot.T_robot_laser), robot, config), Pose2());
+  EXPECT_FALSE(m.has_value());
+}
+
+TEST(ScanMatcherConfig, ValidateNamesTheField) {
+  try {
+    ScanMatcherConfig{.resolution_m = -1.0}.validate();
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("resolution_m"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace rfidslam::tracking
