@@ -6,4 +6,5 @@ rfidslam_add_module(explore
     utility.cpp
     explore_config.cpp
     robot_explorer.cpp
+    team_exploration.cpp
   PUBLIC_DEPS rfidslam::core rfidslam::world rfidslam::mapping)

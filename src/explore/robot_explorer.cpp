@@ -15,6 +15,12 @@ namespace {
 using mapping::CellState;
 
 constexpr float kBlocked = std::numeric_limits<float>::infinity();
+constexpr double kInfDistance = std::numeric_limits<double>::infinity();
+
+/// Row-major order of cells: a deterministic tie-break.
+bool map_order(const CellIndex& a, const CellIndex& b) {
+  return a.y < b.y || (a.y == b.y && a.x < b.x);
+}
 constexpr std::array<CellIndex, 8> kNeighbours8{
     {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {1, -1}, {-1, 1}, {-1, -1}}};
 /// How far ahead the path shortcut looks [waypoints].
@@ -124,22 +130,72 @@ bool RobotExplorer::is_blacklisted(const CellIndex& cell) const {
   return blacklisted_.limits().contains(cell) && blacklisted_.at(cell) != 0;
 }
 
+RobotExplorer::TravelField RobotExplorer::travel_field(const CellIndex& start,
+                                                       int half_width) const {
+  const MapLimits& full = map_.limits();
+  const CellIndex lo{std::max(0, start.x - half_width), std::max(0, start.y - half_width)};
+  const CellIndex hi{std::min(full.width() - 1, start.x + half_width),
+                     std::min(full.height() - 1, start.y + half_width)};
+  const MapLimits window(full.resolution_m(),
+                         full.origin_m() + full.resolution_m() * Vec2(lo.x, lo.y),
+                         hi.x - lo.x + 1, hi.y - lo.y + 1);
+  GridMap<float> cost(window, kBlocked);
+  for (int y = lo.y; y <= hi.y; ++y) {
+    const auto row = cost_.data().begin() + static_cast<std::ptrdiff_t>(full.linear({lo.x, y}));
+    std::copy(row, row + window.width(),
+              cost.data().begin() + static_cast<std::ptrdiff_t>(window.linear({0, y - lo.y})));
+  }
+  // The robot can always leave where it stands: within its radius the inflation is ignored
+  // (cells known free and not bumped stay passable), so a bump or a wall seen late next to it
+  // cannot trap it.
+  const CellIndex local{start.x - lo.x, start.y - lo.y};
+  cost.at(local) = 1.0f;
+  for (const CellIndex& d : disk_) {
+    const CellIndex c{start.x + d.x, start.y + d.y};
+    const CellIndex cl{local.x + d.x, local.y + d.y};
+    if (window.contains(cl) && map_.state(c) == CellState::kFree && !(flags_.at(c) & kBumped)) {
+      cost.at(cl) = 1.0f;
+    }
+  }
+  TravelField field{world::travel_cost_from(cost, local), lo, kInfDistance};
+  // Anything outside the window is at least this far (sides at the grid edge have no outside).
+  const double res = full.resolution_m();
+  if (lo.x > 0) field.outside_m = std::min(field.outside_m, (start.x - lo.x + 0.5) * res);
+  if (lo.y > 0) field.outside_m = std::min(field.outside_m, (start.y - lo.y + 0.5) * res);
+  if (hi.x < full.width() - 1) field.outside_m = std::min(field.outside_m, (hi.x - start.x + 0.5) * res);
+  if (hi.y < full.height() - 1) field.outside_m = std::min(field.outside_m, (hi.y - start.y + 0.5) * res);
+  return field;
+}
+
+float RobotExplorer::TravelField::at(const CellIndex& c) const {
+  const CellIndex local{c.x - offset.x, c.y - offset.y};
+  return travel.limits().contains(local) ? travel.at(local) : kBlocked;
+}
+
 std::optional<Plan> RobotExplorer::select_target(const Vec2& position, double t_s) const {
   const CellIndex start = map_.limits().cell_of(position);
   if (!map_.limits().contains(start)) return std::nullopt;
-  // The robot's own cell is passable even when it stands close to a wall.
-  GridMap<float> cost = cost_;
-  cost.at(start) = 1.0f;
-  const GridMap<float> travel = world::travel_cost_from(cost, start);
+  const int full_width = std::max(map_.limits().width(), map_.limits().height());
+  const int window = config_.plan_window_m > 0.0
+                         ? static_cast<int>(std::ceil(config_.plan_window_m /
+                                                      map_.limits().resolution_m()))
+                         : full_width;
+  std::optional<Plan> plan = best_target(travel_field(start, window), start, t_s);
+  if (window < full_width && !plan) plan = best_target(travel_field(start, full_width), start, t_s);
+  return plan;
+}
 
+std::optional<Plan> RobotExplorer::best_target(const TravelField& field, const CellIndex& start,
+                                               double t_s) const {
   std::vector<std::pair<float, CellIndex>> candidates;
   for (const CellIndex& f : frontiers_.cells()) {
-    const float c = travel.at(f);
+    const float c = field.at(f);
     if (std::isfinite(c) && !is_blacklisted(f)) candidates.push_back({c, f});
   }
   if (candidates.empty()) return std::nullopt;
-  std::sort(candidates.begin(), candidates.end(),
-            [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) {
+    return a.first < b.first || (a.first == b.first && map_order(a.second, b.second));
+  });
   // U(f) <= k(f) <= u_max, so once u_max - beta C cannot beat the best, stop (Eq. 6).
   const double u_max = memory_.other_frontier_count() > 0 ? 1.0 : 0.0;
   Plan best;
@@ -158,11 +214,13 @@ std::optional<Plan> RobotExplorer::select_target(const Vec2& position, double t_
       best.utility = u;
     }
   }
-  best.waypoints = extract_path(travel, start, best.target);
+  // A frontier outside a window could still score better: then the caller uses the full grid.
+  if (u_max - config_.beta * field.outside_m > best_score) return std::nullopt;
+  best.waypoints = extract_path(field, start, best.target);
   return best;
 }
 
-std::vector<Vec2> RobotExplorer::extract_path(const GridMap<float>& travel,
+std::vector<Vec2> RobotExplorer::extract_path(const TravelField& travel,
                                               const CellIndex& start,
                                               const CellIndex& goal) const {
   // Walk down the Dijkstra field from the goal: each step goes to the predecessor whose cost
@@ -173,16 +231,16 @@ std::vector<Vec2> RobotExplorer::extract_path(const GridMap<float>& travel,
   const std::size_t max_steps = map_.limits().cell_count();
   while (!(cur == start) && cells.size() <= max_steps) {
     CellIndex next = cur;
-    double best = travel.at(cur);
+    double best = std::numeric_limits<double>::infinity();
     for (const CellIndex& d : kNeighbours8) {
       const CellIndex n{cur.x + d.x, cur.y + d.y};
-      if (!travel.limits().contains(n) || !std::isfinite(travel.at(n))) continue;
+      if (!(travel.at(n) < travel.at(cur))) continue;
       const bool diagonal = d.x != 0 && d.y != 0;
       if (diagonal && !(passable(cost_, {cur.x + d.x, cur.y}) && passable(cost_, {cur.x, cur.y + d.y}))) {
-        if (!(n == start)) continue;
+        continue;
       }
       const double via = travel.at(n) + (diagonal ? std::sqrt(2.0) : 1.0) * res;
-      if (via < best - 1e-6 || (n == start && via <= best + 1e-4)) {
+      if (via < best) {
         best = via;
         next = n;
       }

@@ -3,4 +3,5 @@ rfidslam_add_test(explore_tests
     frontiers_test.cpp
     tag_memory_test.cpp
     tag_codec_test.cpp
+    team_exploration_test.cpp
   DEPS rfidslam::explore)

@@ -56,6 +56,8 @@ class RobotExplorer {
   bool is_blacklisted(const CellIndex& cell) const;
 
   /// Eq. 6 over the reachable, not blacklisted frontier cells; nullopt when there is none.
+  /// Dijkstra runs in a window of plan_window_m around the robot first and on the whole grid
+  /// only when a frontier outside the window could score better (or none is inside).
   std::optional<Plan> select_target(const Vec2& position, double t_s) const;
   /// True when a waypoint from index `from` on lies in a blocked cell now.
   bool path_blocked(const std::vector<Vec2>& waypoints, std::size_t from) const;
@@ -70,7 +72,17 @@ class RobotExplorer {
  private:
   void apply_changes(const std::vector<CellIndex>& changed);
   void refresh_cost(const CellIndex& cell);
-  std::vector<Vec2> extract_path(const GridMap<float>& travel, const CellIndex& start,
+  /// Dijkstra travel costs in a window of the cost grid around start.
+  struct TravelField {
+    GridMap<float> travel;  ///< [m], window-local
+    CellIndex offset;       ///< map cell of the window's cell (0, 0)
+    double outside_m;       ///< every cell outside the window is at least this far [m]
+    float at(const CellIndex& map_cell) const;  ///< +inf outside the window
+  };
+  TravelField travel_field(const CellIndex& start, int half_width) const;
+  std::optional<Plan> best_target(const TravelField& field, const CellIndex& start,
+                                  double t_s) const;
+  std::vector<Vec2> extract_path(const TravelField& travel, const CellIndex& start,
                                  const CellIndex& goal) const;
 
   RobotId id_;
