@@ -159,3 +159,4 @@ void BM_TravelCostFrom(benchmark::State& state) {
 BENCHMARK(BM_TravelCostFrom)->Arg(200)->Arg(2000)->Arg(20000)->Unit(benchmark::kMillisecond);
 
 }  // namespace
+BENCHMARK_MAIN();

@@ -8,6 +8,7 @@ rfidslam_add_module(io
     run_io.cpp
     text_reader.cpp
     tum_io.cpp
+    world_io.cpp
     yaml_fields.cpp
-  PUBLIC_DEPS rfidslam::core rfidslam::graph nlohmann_json::nlohmann_json yaml-cpp
+  PUBLIC_DEPS rfidslam::core rfidslam::graph rfidslam::world nlohmann_json::nlohmann_json yaml-cpp
   PRIVATE_DEPS PkgConfig::CAIRO)

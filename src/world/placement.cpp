@@ -72,6 +72,27 @@ std::vector<std::size_t> shuffled_cells(const GridMap<std::uint8_t>& mask,
   return first;
 }
 
+/// Draws `budget` cells at random (with replacement) from the mask cells with preferred != 0,
+/// then `budget` from all mask cells, calling visit(cell) until it returns true (done). Cheaper
+/// than shuffling millions of cells when only a few hundred are wanted.
+template <typename Visit>
+void draw_cells(const GridMap<std::uint8_t>& mask, const GridMap<std::uint8_t>* preferred,
+                std::size_t budget, Rng& rng, Visit&& visit) {
+  std::vector<std::size_t> first, all;
+  for (std::size_t i = 0; i < mask.data().size(); ++i) {
+    if (!mask.data()[i]) continue;
+    all.push_back(i);
+    if (preferred && preferred->data()[i]) first.push_back(i);
+  }
+  for (const std::vector<std::size_t>* cells : {&first, &all}) {
+    if (cells->empty()) continue;
+    std::uniform_int_distribution<std::size_t> pick(0, cells->size() - 1);
+    for (std::size_t k = 0; k < budget; ++k) {
+      if (visit((*cells)[pick(rng)])) return;
+    }
+  }
+}
+
 void check_zones(const World& world, const GridMap<std::uint8_t>* zones) {
   if (zones && zones->data().size() != world.materials.data().size()) {
     throw std::invalid_argument("placement: preferred mask must have the world's size");
@@ -227,13 +248,18 @@ int place_obstacles(World& world, const ObstaclePlacement& config, Rng& rng) {
   const double reach = 2.0 * config.radius_max_m + config.passage_m;
   SpacedPoints placed(L, reach);
   std::uniform_real_distribution<double> radius(config.radius_min_m, config.radius_max_m);
+  // Only cells with room for the smallest disc are candidates.
+  GridMap<std::uint8_t> candidates = mask;
+  for (std::size_t i = 0; i < candidates.data().size(); ++i) {
+    if (clearance.data()[i] < config.radius_min_m + config.passage_m) candidates.data()[i] = 0;
+  }
   int count = 0;
-  for (const std::size_t cell : shuffled_cells(mask, nullptr, rng)) {
-    if (static_cast<std::size_t>(count) >= wanted) break;
+  if (wanted == 0) return 0;
+  draw_cells(candidates, nullptr, 50 * wanted + 100, rng, [&](std::size_t cell) {
     const double r = radius(rng);
-    if (clearance.data()[cell] < r + config.passage_m) continue;
+    if (clearance.data()[cell] < r + config.passage_m) return false;
     const Vec2 centre = L.center_of(L.unlinear(cell));
-    if (!placed.far_enough(centre, reach)) continue;
+    if (!placed.far_enough(centre, reach)) return false;
     placed.add(centre);
     const int span = static_cast<int>(std::ceil(r / L.resolution_m()));
     const CellIndex c = L.unlinear(cell);
@@ -244,8 +270,8 @@ int place_obstacles(World& world, const ObstaclePlacement& config, Rng& rng) {
         }
       }
     }
-    ++count;
-  }
+    return static_cast<std::size_t>(++count) >= wanted;
+  });
   return count;
 }
 
@@ -263,13 +289,14 @@ std::vector<Victim> place_victims(const World& world, const VictimPlacement& con
   }
   SpacedPoints placed(L, config.min_spacing_m);
   std::vector<Victim> victims;
-  for (const std::size_t cell : shuffled_cells(mask, preferred, rng)) {
-    if (victims.size() >= wanted) break;
+  if (wanted == 0) return victims;
+  draw_cells(mask, preferred, 50 * wanted + 100, rng, [&](std::size_t cell) {
     const Vec2 p = L.center_of(L.unlinear(cell));
-    if (!placed.far_enough(p, config.min_spacing_m)) continue;
+    if (!placed.far_enough(p, config.min_spacing_m)) return false;
     placed.add(p);
     victims.push_back({static_cast<std::uint32_t>(victims.size() + 1), p});
-  }
+    return victims.size() >= wanted;
+  });
   return victims;
 }
 

@@ -168,6 +168,28 @@ GridMap<float> obstacle_distance(const World& world) {
   return distance_to_mask(mask);
 }
 
+WorldSummary summarize(const World& world) {
+  const MapLimits& L = world.materials.limits();
+  const double cell_m2 = L.resolution_m() * L.resolution_m();
+  WorldSummary s;
+  s.width = L.width();
+  s.height = L.height();
+  s.resolution_m = L.resolution_m();
+  s.extent_m2 = double(L.cell_count()) * cell_m2;
+  s.free_area_m2 = free_area_m2(world);
+  for (std::size_t i = 0; i < world.materials.data().size(); ++i) {
+    const auto code = static_cast<std::size_t>(world.materials.data()[i]);
+    if (code < s.material_cells.size()) ++s.material_cells[code];
+    const bool slip = i < world.slip.data().size() && world.slip.data()[i] != 0;
+    if (slip && world.materials.data()[i] == Material::kFree) s.slip_area_m2 += cell_m2;
+  }
+  s.all_free_m2 = double(s.material_cells[0]) * cell_m2;
+  s.uhf_tags = world.uhf_tags.size();
+  s.hf_tags = world.hf_tags.size();
+  s.victims = world.victims.size();
+  return s;
+}
+
 void TraversalCostConfig::validate() const {
   std::string bad;
   if (!(robot_radius_m >= 0.0) || !std::isfinite(robot_radius_m)) bad += " robot_radius_m";

@@ -2,6 +2,7 @@
 // traversal cost grid used by planners.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -39,6 +40,19 @@ GridMap<float> obstacle_distance(const World& world);
 /// Exact Euclidean distance transform of a mask: distance [m] from each cell centre to the
 /// nearest cell with mask != 0 (+inf when the mask is empty).
 GridMap<float> distance_to_mask(const GridMap<std::uint8_t>& mask);
+
+/// Sizes and counts of a world, for reports (`rfidslam world info`).
+struct WorldSummary {
+  int width = 0, height = 0;         ///< cells
+  double resolution_m = 0.0;
+  double extent_m2 = 0.0;            ///< grid area
+  double free_area_m2 = 0.0;         ///< largest free component
+  double all_free_m2 = 0.0;          ///< every kFree cell
+  double slip_area_m2 = 0.0;         ///< slip cells that are free
+  std::array<std::size_t, 6> material_cells{};  ///< cells per Material code
+  std::size_t uhf_tags = 0, hf_tags = 0, victims = 0;
+};
+WorldSummary summarize(const World& world);
 
 /// How a World becomes a cost grid for the grid planner.
 struct TraversalCostConfig {
