@@ -37,7 +37,7 @@ void validate_controller(const ControllerConfig& c) {
           "must be in (0, pi]");
   require_positive(c.heading_gain, "controller.heading_gain");
   require_positive(c.stuck_timeout_s, "controller.stuck_timeout_s");
-  require(c.recovery_reverse_s >= 0.0, "controller.recovery_reverse_s", "must be >= 0");
+  require(c.recovery_s >= 0.0, "controller.recovery_s", "must be >= 0");
 }
 
 void validate_sensors(const RobotConfig& r) {
@@ -115,7 +115,7 @@ RobotConfig vorst_preset() {
   // Calibrated: mean residual after rigid alignment over the 13 Vorst tours ~1.27 m
   // (test VorstPreset.OdometryResidualMatchesPaper, docs/simulation.md).
   r.encoders.noise = {
-      .scale_sigma = 0.004, .track_sigma = 0.01, .wheel_sigma_m = 0.004, .turn_sigma_rad = 0.015};
+      .scale_sigma = 0.001, .track_sigma = 0.005, .wheel_sigma_m = 0.006, .turn_sigma_rad = 0.02};
   return r;
 }
 

@@ -10,7 +10,8 @@ namespace rfidslam::sim {
 
 namespace {
 
-constexpr double kReverseSpeedShare = 0.3;       // of max speed, during a recovery
+constexpr double kRecoverySpeedShare = 0.3;      // of max speed, during a recovery
+constexpr double kRecoveryAlignRad = 0.5;        // move only when this well aligned
 constexpr int kRecoveriesBeforeSkip = 3;         // then skip the blocked part of the path
 constexpr double kSkipDistanceM = 1.0;           // skip waypoints closer than this
 constexpr double kFinalApproachGain = 0.8;       // [1/s]: slow down near the final waypoint
@@ -67,7 +68,6 @@ void RobotSim::set_path(std::vector<Vec2> waypoints) {
 BodyVelocity RobotSim::command() {
   const ControllerConfig& c = config_.controller;
   const DriveConfig& d = config_.drive;
-  if (reverse_left_s_ > 0.0) return {-kReverseSpeedShare * d.max_speed_m_s, 0.0};
   const Vec2 p = pose_.translation();
   const std::size_t before = next_waypoint_;
   while (next_waypoint_ + 1 < path_.size() && (path_[next_waypoint_] - p).norm() < c.lookahead_m) {
@@ -88,6 +88,27 @@ BodyVelocity RobotSim::command() {
       u.v_m_s = std::min(u.v_m_s, kFinalApproachMinSpeed + kFinalApproachGain * to.norm());
     }
   }
+  return u;
+}
+
+BodyVelocity RobotSim::back_off(const SharedWorld& shared) const {
+  // Move up the clearance gradient, forwards or backwards, whichever needs less turning.
+  const GridMap<float>& clearance = shared.clearance_m;
+  const CellIndex c = clearance.limits().cell_of(pose_.translation());
+  auto at = [&](int dx, int dy) {
+    return static_cast<double>(clearance.get({c.x + dx, c.y + dy}).value_or(0.0f));
+  };
+  const Vec2 gradient(at(2, 0) - at(-2, 0), at(0, 2) - at(0, -2));
+  if (gradient.norm() < 1e-9) return {};
+  const Vec2 heading(std::cos(pose_.yaw()), std::sin(pose_.yaw()));
+  const double sign = gradient.dot(heading) >= 0.0 ? 1.0 : -1.0;
+  const Vec2 way = sign * gradient;
+  const double error = wrap_angle(std::atan2(way.y(), way.x()) - pose_.yaw());
+  const DriveConfig& d = config_.drive;
+  BodyVelocity u;
+  u.w_rad_s = std::clamp(config_.controller.heading_gain * error, -d.max_turn_rate_rad_s,
+                         d.max_turn_rate_rad_s);
+  if (std::abs(error) < kRecoveryAlignRad) u.v_m_s = sign * kRecoverySpeedShare * d.max_speed_m_s;
   return u;
 }
 
@@ -235,17 +256,17 @@ void RobotSim::step(std::int64_t step, SharedWorld& shared) {
   const std::int64_t k = step - start_step_;
   const double t_s = static_cast<double>(k) * step_s_;
   record(t_s, shared);
-  velocity_ = limit(command());
+  velocity_ = limit(recovery_left_s_ > 0.0 ? back_off(shared) : command());
   update_slip(shared);
   const Vec2 before = pose_.translation();
   move(velocity_, shared);
   count_wheels(velocity_);
   if (imu_) imu_->advance(step_s_, imu_rng_);
-  if (reverse_left_s_ > 0.0) reverse_left_s_ -= step_s_;
+  if (recovery_left_s_ > 0.0) recovery_left_s_ -= step_s_;
   stuck_s_ = stuck_ ? stuck_s_ + step_s_ : 0.0;
   if (stuck_s_ >= config_.controller.stuck_timeout_s) {
     stuck_s_ = 0.0;
-    reverse_left_s_ = config_.controller.recovery_reverse_s;
+    recovery_left_s_ = config_.controller.recovery_s;
     if (++recoveries_here_ >= kRecoveriesBeforeSkip) {
       while (next_waypoint_ + 1 < path_.size() &&
              (path_[next_waypoint_] - pose_.translation()).norm() < kSkipDistanceM) {

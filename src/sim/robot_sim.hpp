@@ -67,6 +67,7 @@ class RobotSim {
 
  private:
   BodyVelocity command();
+  BodyVelocity back_off(const SharedWorld& shared) const;
   BodyVelocity limit(const BodyVelocity& wanted) const;
   void update_slip(const SharedWorld& shared);
   void move(const BodyVelocity& u, const SharedWorld& shared);
@@ -92,7 +93,7 @@ class RobotSim {
   double slip_loss_ = 0.0;
   bool stuck_ = false;
   double stuck_s_ = 0.0;
-  double reverse_left_s_ = 0.0;
+  double recovery_left_s_ = 0.0;
   int recoveries_here_ = 0;
   double distance_m_ = 0.0;
   // Encoders: systematic errors and cumulative measured travel per wheel.

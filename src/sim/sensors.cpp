@@ -128,7 +128,14 @@ UhfReader::UhfReader(const UhfReaderConfig& config,
       index_(world_box(world, 1.0).first, world_box(world, 1.0).second, 2.0),
       fading_(fading_seed, config.model.fading_correlation_m),
       query_radius_m_(config.model.max_read_range_m(config.power_dbm) + 0.5) {
-  for (const world::UhfTag& tag : tags_) index_.insert(tag.position);
+  for (const world::UhfTag& tag : tags_) {
+    index_.insert(tag.position);
+    // A Gaussian per tag from its id, like the fading field a property of the world.
+    const double g =
+        FadingField(fading_seed ^ 0x6d6f756e74ULL, 1.0).value(tag.id.value, Vec2(0.5, 0.5));
+    const UhfModelConfig& m = config.model;
+    tag_loss_db_.push_back(std::max(0.0, m.mounting_loss_db + m.mounting_sigma_db * g));
+  }
 }
 
 double UhfReader::fading_db(std::uint32_t tag, std::uint32_t antenna, const Vec2& p) const {
@@ -158,6 +165,7 @@ UhfInquiry UhfReader::inquire(const world::World& world,
       g.distance_m = to_tag.norm();
       g.bearing_rad = std::atan2(to_tag.y(), to_tag.x()) - T_world_antenna.yaw();
       g.incidence_rad = std::atan2(-to_tag.y(), -to_tag.x()) - tag.facing_rad;
+      g.tag_loss_db = tag_loss_db_[i];
       const double fading = fading_db(i, reads.antenna, T_world_antenna.translation());
       // Walls are only traced where the tag could be read without them (they only lower p).
       double p = detection_probability(model, g, config_.power_dbm, fading);

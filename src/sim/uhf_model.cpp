@@ -81,6 +81,8 @@ void UhfModelConfig::validate() const {
   require(fading_correlation_m > 0.0, "fading_correlation_m", "must be positive");
   require(wall_loss_db >= 0.0, "wall_loss_db", "must be >= 0");
   require(facing_loss_db >= 0.0, "facing_loss_db", "must be >= 0");
+  require(mounting_loss_db >= 0.0, "mounting_loss_db", "must be >= 0");
+  require(mounting_sigma_db >= 0.0, "mounting_sigma_db", "must be >= 0");
   require(reflection_p >= 0.0 && reflection_p <= 1.0, "reflection_p", "must be in [0, 1]");
   require(reflection_range_m >= 0.0, "reflection_range_m", "must be >= 0");
   require(rounds >= 1 && rounds <= 100, "rounds", "must be in [1, 100]");
@@ -102,9 +104,9 @@ double detection_probability(const UhfModelConfig& model,
   const double theta = std::abs(wrap_angle(geometry.bearing_rad));
   const double psi = std::abs(wrap_angle(geometry.incidence_rad));
   const double cos_theta = std::cos(theta);
-  const double offset_db = (power_dbm - model.reference_power_dbm) + fading_db -
-                           geometry.walls * model.wall_loss_db -
-                           model.facing_loss_db * 0.5 * (1.0 - std::cos(psi));
+  const double offset_db =
+      (power_dbm - model.reference_power_dbm) + fading_db - geometry.walls * model.wall_loss_db -
+      model.facing_loss_db * 0.5 * (1.0 - std::cos(psi)) - geometry.tag_loss_db;
   const double d = geometry.distance_m;
   if (d > model.read_limit_m(power_dbm)) return 0.0;
   const double r_main =

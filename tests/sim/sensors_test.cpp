@@ -159,6 +159,8 @@ TEST(UhfReader, CountsMatchConfiguredModelAtOnePlace) {
   UhfReaderConfig reader;
   reader.T_robot_antennas = {Pose2(0.0, 0.0, 0.0)};
   reader.model.reflection_p = 0.0;
+  reader.model.mounting_loss_db = 0.0;
+  reader.model.mounting_sigma_db = 0.0;
   const Vec2 robot(3.0, 5.0);
   room.uhf_tags.push_back({TagId{7}, robot + Vec2(3.2, 0.5), kPi});
   UhfReader uhf(reader, room, 42);
@@ -197,6 +199,8 @@ TEST(UhfReader, WallBetweenLowersDetection) {
   reader.T_robot_antennas = {Pose2(0.0, 0.0, 0.0)};
   reader.model.reflection_p = 0.0;
   reader.model.fading_sigma_db = 0.0;
+  reader.model.mounting_loss_db = 0.0;
+  reader.model.mounting_sigma_db = 0.0;
   room.uhf_tags.push_back({TagId{1}, Vec2(6.0, 5.0), kPi});
   auto share = [&](const world::World& w) {
     UhfReader uhf(reader, w, 1);

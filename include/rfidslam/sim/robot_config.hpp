@@ -28,12 +28,12 @@ struct DriveConfig {
 
 /// Waypoint follower (pure pursuit with turning on the spot) and stuck recovery.
 struct ControllerConfig {
-  double lookahead_m = 0.6;                     ///< pursuit point distance along the path [m]
+  double lookahead_m = 0.35;                    ///< pursuit point distance along the path [m]
   double goal_tolerance_m = 0.15;               ///< waypoint reached within this distance [m]
   double turn_in_place_rad = deg_to_rad(60.0);  ///< turn on the spot above this heading error
   double heading_gain = 2.0;                    ///< turn rate per rad of heading error [1/s]
-  double stuck_timeout_s = 1.5;     ///< pushing this long without progress starts a recovery
-  double recovery_reverse_s = 1.0;  ///< recovery: drive backwards this long [s]
+  double stuck_timeout_s = 1.5;  ///< pushing this long without progress starts a recovery
+  double recovery_s = 1.5;       ///< recovery: back away from the obstacle this long [s]
 };
 
 /// Wheel encoders: resolution, rate and error model.

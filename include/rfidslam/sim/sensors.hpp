@@ -70,10 +70,13 @@ class UhfReader {
   UhfInquiry inquire(const world::World& world, const Pose2& T_world_robot, double t_s, Rng& rng);
   /// The fading [dB] that antenna `antenna` sees of tag index `tag` at world point p.
   double fading_db(std::uint32_t tag, std::uint32_t antenna, const Vec2& p) const;
+  /// The mounting loss [dB] of tag index `tag` (fixed per tag).
+  double tag_loss_db(std::uint32_t tag) const { return tag_loss_db_[tag]; }
 
  private:
   UhfReaderConfig config_;
   std::vector<world::UhfTag> tags_;
+  std::vector<double> tag_loss_db_;
   TagIndex index_;
   FadingField fading_;
   double query_radius_m_;

@@ -4,7 +4,7 @@
 // per-inquiry detection counts of Gen2 inventory rounds.
 //
 // Link margin [dB] of a lobe with range r(theta) at reference power:
-//   m = 10 n log10(r(theta) / d) + (P - P_ref) + fading - walls * L_wall - L_face(psi)
+//   m = 10 n log10(r(theta) / d) + (P - P_ref) + fading - walls * L_wall - L_face(psi) - L_tag
 // and the lobe detects with probability p_lobe * logistic(m / edge_db). Lobes:
 //   main  r = R0 (a + (1 - a) cos theta), p = p_max        (cardioid, Vorst/LAAS antennas)
 //   tail  r = R_tail, p = p_tail cos(theta)^k for theta < 90 deg   (the noisy far field)
@@ -24,22 +24,24 @@ namespace rfidslam::sim {
 /// Parameters of the detection model (defaults: fit to datasets/rfid, see docs/simulation.md).
 struct UhfModelConfig {
   double reference_power_dbm = 30.0;   ///< power at which the ranges below hold (1 W)
-  double main_range_m = 4.03;          ///< R0: main-lobe range on boresight [m]
-  double cardioid_a = 0.33;            ///< a in R0 (a + (1 - a) cos theta) [-]
-  double p_max = 0.95;                 ///< detection probability well inside the main lobe [-]
+  double main_range_m = 3.99;          ///< R0: main-lobe range on boresight [m]
+  double cardioid_a = 0.337;           ///< a in R0 (a + (1 - a) cos theta) [-]
+  double p_max = 0.944;                ///< detection probability well inside the main lobe [-]
   double tail_range_m = 10.0;          ///< range of the far tail on boresight [m]
-  double tail_p = 0.70;                ///< detection probability in the far tail [-]
-  double tail_cos_exponent = 2.66;     ///< k: the tail narrows as cos(theta)^k [-]
-  double back_range_m = 1.55;          ///< range of the back lobe [m]
-  double back_p = 0.43;                ///< detection probability in the back lobe [-]
+  double tail_p = 0.691;               ///< detection probability in the far tail [-]
+  double tail_cos_exponent = 2.51;     ///< k: the tail narrows as cos(theta)^k [-]
+  double back_range_m = 1.57;          ///< range of the back lobe [m]
+  double back_p = 0.422;               ///< detection probability in the back lobe [-]
   double max_range_m = 10.0;           ///< no reads beyond this at reference power [m]
-  double path_loss_exponent = 2.5;     ///< n: range scales by 10^(dP / (10 n)) [-]
-  double edge_db = 0.1;                ///< softness of each lobe's edge, logistic scale [dB]
+  double path_loss_exponent = 2.8;     ///< n: range scales by 10^(dP / (10 n)) [-]
+  double edge_db = 0.24;               ///< softness of each lobe's edge, logistic scale [dB]
   double fading_sigma_db = 4.0;        ///< log-normal shadowing per tag and place, std [dB]
   double fading_correlation_m = 0.15;  ///< correlation length of the fading field [m]
-  double wall_loss_db = 6.0;           ///< attenuation per wall or shelf crossed [dB]
-  double facing_loss_db = 10.0;        ///< loss when the antenna is right behind the tag [dB]
-  double reflection_p = 0.003;         ///< chance of a read through a reflection [-/inquiry]
+  double wall_loss_db = 10.0;          ///< attenuation per wall or shelf crossed [dB]
+  double facing_loss_db = 20.0;        ///< loss when the antenna is right behind the tag [dB]
+  double mounting_loss_db = 18.5;      ///< mean per-tag loss from mounting (detuning) [dB]
+  double mounting_sigma_db = 6.0;      ///< its spread between tags, std (loss clamped >= 0) [dB]
+  double reflection_p = 0.001;         ///< chance of a read through a reflection [-/inquiry]
   double reflection_range_m = 8.0;     ///< reflections only within this range [m]
   int rounds = 5;                      ///< Gen2 inventory rounds per antenna per inquiry
   /// Throws ConfigError naming the bad field.
@@ -56,6 +58,7 @@ struct UhfGeometry {
   double bearing_rad = 0.0;    ///< angle between the boresight and the direction to the tag
   double incidence_rad = 0.0;  ///< angle between the tag's facing and the direction to the antenna
   int walls = 0;               ///< walls and shelves crossed
+  double tag_loss_db = 0.0;    ///< the tag's own mounting loss [dB]
 };
 
 /// Probability that the antenna detects the tag at least once in one inquiry, for a given
