@@ -6,7 +6,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev libceres-dev libsuitesparse-dev libnanoflann-dev libtbb-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
-  libcairo2-dev libgtest-dev libgmock-dev librapidcheck-dev libbenchmark-dev
+  libcairo2-dev libgtest-dev libgmock-dev librapidcheck-dev libbenchmark-dev zlib1g-dev
 )
 if [[ "${1:-}" == "--test" ]]; then
   packages+=(clang libclang-rt-14-dev chromium)

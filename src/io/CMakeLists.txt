@@ -2,6 +2,7 @@
 rfidslam_add_module(io
   SOURCES
     atomic_file.cpp
+    carmen.cpp
     graph_io.cpp
     json_lines.cpp
     map_io.cpp
@@ -12,3 +13,6 @@ rfidslam_add_module(io
     yaml_fields.cpp
   PUBLIC_DEPS rfidslam::core rfidslam::graph rfidslam::world nlohmann_json::nlohmann_json yaml-cpp
   PRIVATE_DEPS PkgConfig::CAIRO)
+# carmen.cpp reads gzip-compressed CARMEN logs (zlib1g-dev).
+find_package(ZLIB REQUIRED)
+target_link_libraries(rfidslam_io PRIVATE ZLIB::ZLIB)

@@ -92,7 +92,8 @@ class Tracker {
  public:
   Tracker(const Run& run, const TrackerConfig& config)
       : run_(run), config_(config), matcher_(config.scan_matcher),
-        filter_(PoseWithCovariance{Pose2(), config.initial_cov}), imu_(run.imu) {
+        filter_(PoseWithCovariance{config.start_pose, config.initial_cov}), imu_(run.imu),
+        dead_reckoning_(config.start_pose) {
     use_imu_ = config.use_imu && run.imu.size() >= 2;
   }
 

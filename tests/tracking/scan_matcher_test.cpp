@@ -142,7 +142,9 @@ TEST(ScanMatcher, CovarianceShowsTheCorridorAmbiguity) {
     const std::optional<ScanMatch> m = matcher.match(
         points_of(make_scan(walls, truth, robot.T_robot_laser), robot, config), truth * Pose2(0.02, 0.03, 0.01));
     EXPECT_TRUE(m.has_value());
-    if (m) EXPECT_NEAR(m->pose.pose.y(), truth.y(), 0.03);
+    if (m) {
+      EXPECT_NEAR(m->pose.pose.y(), truth.y(), 0.03);
+    }
     return m ? m->pose.cov(0, 0) : 0.0;
   };
   const double corridor = x_variance(testing::test_corridor(), Pose2(0.0, 0.2, 0.0));

@@ -40,6 +40,7 @@ struct TrackerConfig {
   bool use_slip_detector = true;    ///< needs a SlipModel; without one nothing is detected
   double track_width_scale = 1.0;   ///< effective / geometric track width (skid steering)
   double tag_passage_gap_s = 1.0;   ///< reads of one tag closer in time are one passage
+  Pose2 start_pose;                 ///< where tracking starts (e.g. the first truth pose)
   Cov3 initial_cov = Cov3::Zero();  ///< covariance of the start pose
   void validate() const;            ///< throws ConfigError naming the field
 };
