@@ -1,0 +1,328 @@
+#include "rfidslam/graph/optimizer.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "ceres_backend.hpp"
+#include "normal_equations.hpp"
+#include "rfidslam/core/errors.hpp"
+#include "rfidslam/graph/edge_errors.hpp"
+
+namespace rfidslam::graph {
+namespace {
+
+using detail::Evaluation;
+using detail::NormalEquations;
+using Clock = std::chrono::steady_clock;
+
+// LM gives up when lambda exceeds this; dog-leg when the radius falls below this * |x|.
+constexpr double kMaxLambda = 1e16;
+constexpr double kMinRelativeRadius = 1e-14;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+/// A copy of the estimate, to undo a rejected step.
+struct Snapshot {
+  std::vector<PoseVertex> poses;
+  std::vector<PointVertex> points;
+  explicit Snapshot(const PoseGraph& g) : poses(g.poses()), points(g.points()) {}
+  void restore(PoseGraph& g) const {
+    g.poses() = poses;
+    g.points() = points;
+  }
+};
+
+/// State shared by the three solvers: the equations, the clock, the result being built.
+class Run {
+ public:
+  Run(PoseGraph& graph, const OptimizerConfig& config, OptimizeResult& result, Clock::time_point t0)
+      : graph_(graph), config_(config), result_(result), t0_(t0),
+        ne_(graph, result.gauge, false, config.robust, config.linear_solver) {
+    result_.phases.setup = seconds_since(t0);
+    current_ = linearize();
+    result_.initial_chi2 = current_.chi2;
+    result_.initial_cost = current_.cost;
+  }
+
+  bool nothing_to_optimize() const { return ne_.dimension() == 0; }
+  void gauss_newton();
+  void levenberg_marquardt();
+  void dog_leg();
+  void solve_with(SolverType solver) {
+    switch (solver) {
+      case SolverType::kGaussNewton:
+        return gauss_newton();
+      case SolverType::kLevenbergMarquardt:
+        return levenberg_marquardt();
+      case SolverType::kDogLeg:
+        return dog_leg();
+    }
+  }
+  void finish() {
+    result_.final_chi2 = current_.chi2;
+    result_.final_cost = current_.cost;
+    result_.converged = result_.status == OptimizeStatus::kConverged ||
+                        result_.status == OptimizeStatus::kNothingToOptimize;
+  }
+
+ private:
+  Evaluation linearize() {
+    const Clock::time_point t = Clock::now();
+    const Evaluation ev = ne_.linearize(graph_);
+    result_.phases.linearize += seconds_since(t);
+    return ev;
+  }
+  bool factorize(double lambda) {
+    const Clock::time_point t = Clock::now();
+    const bool ok = ne_.factorize(lambda);
+    result_.phases.factorize += seconds_since(t);
+    if (!ok) stop(OptimizeStatus::kSingular, "normal equations are singular: some vertex is "
+                                             "under-constrained");
+    return ok;
+  }
+  Eigen::VectorXd solve(const Eigen::VectorXd& rhs) {
+    const Clock::time_point t = Clock::now();
+    Eigen::VectorXd x = ne_.solve(rhs);
+    result_.phases.solve += seconds_since(t);
+    return x;
+  }
+  void stop(OptimizeStatus status, std::string message) {
+    result_.status = status;
+    result_.message = std::move(message);
+  }
+  bool step_is_small(double step_norm) const {
+    const double tol = config_.step_tolerance;
+    return step_norm <= tol * (ne_.state_norm(graph_) + tol);
+  }
+  // Records an accepted step; true when the cost decrease says converged.
+  bool accept(const Evaluation& next, double step_norm, double damping, int rejected) {
+    const double decrease = current_.cost - next.cost;
+    current_ = next;
+    ++result_.iterations;
+    result_.log.push_back({result_.iterations, next.chi2, next.cost, step_norm, damping, rejected,
+                           seconds_since(t0_)});
+    if (std::abs(decrease) <= config_.function_tolerance * std::max(current_.cost + decrease, 1e-300) ||
+        step_is_small(step_norm)) {
+      stop(OptimizeStatus::kConverged, "");
+      return true;
+    }
+    return false;
+  }
+
+  PoseGraph& graph_;
+  const OptimizerConfig& config_;
+  OptimizeResult& result_;
+  Clock::time_point t0_;
+  NormalEquations ne_;
+  Evaluation current_;
+};
+
+// Plain Gauss-Newton, as g2o runs it: every step is taken, even one that raises the cost
+// (that can be the way out of a poor initial guess); converged when the cost stops changing.
+void Run::gauss_newton() {
+  for (int it = 0; it < config_.max_iterations; ++it) {
+    if (current_.cost == 0.0) return stop(OptimizeStatus::kConverged, "zero cost");
+    if (!factorize(0.0)) return;
+    const Eigen::VectorXd dx = solve(ne_.b());
+    const Snapshot before(graph_);
+    ne_.apply(graph_, dx);
+    const Evaluation next = linearize();
+    if (!std::isfinite(next.cost)) {
+      before.restore(graph_);
+      current_ = linearize();
+      return stop(OptimizeStatus::kNoProgress, "Gauss-Newton step gave a non-finite cost");
+    }
+    if (accept(next, dx.norm(), 0.0, 0)) return;
+  }
+  stop(OptimizeStatus::kMaxIterations, "iteration limit reached");
+}
+
+// Levenberg-Marquardt with Nielsen's damping update (Madsen, Nielsen, Tingleff 2004, eq. 2.21):
+// accepted: lambda *= max(1/3, 1 - (2 rho - 1)^3), nu = 2; rejected: lambda *= nu, nu *= 2.
+void Run::levenberg_marquardt() {
+  double lambda = config_.initial_lambda;
+  double nu = 2.0;
+  if (config_.lm_damping == LmDamping::kLevenberg) ne_.use_uniform_damping(ne_.max_diagonal());
+  for (int it = 0; it < config_.max_iterations; ++it) {
+    if (current_.cost == 0.0) return stop(OptimizeStatus::kConverged, "zero cost");
+    int rejected = 0;
+    while (true) {
+      if (lambda > kMaxLambda) return stop(OptimizeStatus::kNoProgress, "damping exhausted");
+      const Clock::time_point t = Clock::now();
+      const bool ok = ne_.factorize(lambda);
+      result_.phases.factorize += seconds_since(t);
+      if (!ok) {  // damping too small to make H + lambda D positive definite
+        lambda = std::max(lambda * nu, 1e-9);
+        nu *= 2.0;
+        ++rejected;
+        continue;
+      }
+      const Eigen::VectorXd dx = solve(ne_.b());
+      // Model decrease F(x) - L(dx) = 2 b.dx - dx'H dx = b.dx + lambda dx'D dx, as
+      // (H + lambda D) dx = b; D is diag(H) clamped, as factorize() damps it.
+      const Eigen::VectorXd D = ne_.damping_diagonal();
+      const double predicted = ne_.b().dot(dx) + lambda * dx.dot(D.cwiseProduct(dx));
+      const double step_norm = dx.norm();
+      if (step_is_small(step_norm)) return stop(OptimizeStatus::kConverged, "step below tolerance");
+      const Snapshot before(graph_);
+      ne_.apply(graph_, dx);
+      const Evaluation next = linearize();
+      const double rho = (current_.cost - next.cost) / predicted;
+      if (std::isfinite(next.cost) && predicted > 0.0 && rho > 0.0) {
+        const double r = 2.0 * rho - 1.0;
+        lambda *= std::max(1.0 / 3.0, 1.0 - r * r * r);
+        nu = 2.0;
+        if (accept(next, step_norm, lambda, rejected)) return;
+        break;
+      }
+      before.restore(graph_);
+      current_ = linearize();
+      lambda *= nu;
+      nu *= 2.0;
+      ++rejected;
+    }
+  }
+  stop(OptimizeStatus::kMaxIterations, "iteration limit reached");
+}
+
+// Powell's dog-leg (Madsen, Nielsen, Tingleff 2004, section 3.3) on the Gauss-Newton step
+// h_gn = H^-1 b and the Cauchy step h_sd = alpha b, alpha = b.b / b'H b.
+void Run::dog_leg() {
+  double radius = config_.initial_radius;
+  for (int it = 0; it < config_.max_iterations; ++it) {
+    if (current_.cost == 0.0) return stop(OptimizeStatus::kConverged, "zero cost");
+    if (!factorize(0.0)) return;
+    const Eigen::VectorXd h_gn = solve(ne_.b());
+    const Eigen::VectorXd g = ne_.b();
+    const double alpha = g.squaredNorm() / g.dot(ne_.hessian_times(g));
+    const Eigen::VectorXd h_sd = alpha * g;
+    int rejected = 0;
+    while (true) {
+      Eigen::VectorXd h;
+      if (h_gn.norm() <= radius) {
+        h = h_gn;
+      } else if (h_sd.norm() >= radius) {
+        h = (radius / g.norm()) * g;
+      } else {  // h_sd + beta (h_gn - h_sd) with |h| = radius
+        const Eigen::VectorXd d = h_gn - h_sd;
+        const double a = d.squaredNorm();
+        const double b = h_sd.dot(d);
+        const double c = h_sd.squaredNorm() - radius * radius;
+        const double beta = (-b + std::sqrt(b * b - a * c)) / a;
+        h = h_sd + beta * d;
+      }
+      const double predicted = 2.0 * g.dot(h) - h.dot(ne_.hessian_times(h));
+      const double step_norm = h.norm();
+      if (step_is_small(step_norm)) return stop(OptimizeStatus::kConverged, "step below tolerance");
+      const Snapshot before(graph_);
+      ne_.apply(graph_, h);
+      const Evaluation next = linearize();
+      const double rho = (current_.cost - next.cost) / predicted;
+      if (std::isfinite(next.cost) && predicted > 0.0 && rho > 0.0) {
+        if (rho > 0.75) radius = std::max(radius, 3.0 * step_norm);
+        if (rho < 0.25) radius = 0.5 * step_norm;
+        if (accept(next, step_norm, radius, rejected)) return;
+        break;
+      }
+      before.restore(graph_);
+      current_ = linearize();
+      radius = 0.5 * step_norm;
+      ++rejected;
+      if (radius < kMinRelativeRadius * (ne_.state_norm(graph_) + 1.0)) {
+        return stop(OptimizeStatus::kNoProgress, "trust region collapsed");
+      }
+    }
+  }
+  stop(OptimizeStatus::kMaxIterations, "iteration limit reached");
+}
+
+// Fills the result for graphs that are not solved; false when the solver should run.
+bool refuse_if_ill_posed(const PoseGraph& graph, OptimizeResult& result) {
+  result.gauge = choose_gauge(graph);
+  if (result.gauge.unanchored_components == 0) return false;
+  result.initial_chi2 = result.final_chi2 = chi2(graph);
+  result.initial_cost = result.final_cost = result.initial_chi2;
+  result.status = OptimizeStatus::kDisconnected;
+  result.message = "graph has " + std::to_string(result.gauge.components) +
+                   " connected components, " + std::to_string(result.gauge.unanchored_components) +
+                   " without a fixed vertex: fix one vertex in each or connect them";
+  return true;
+}
+
+}  // namespace
+
+void OptimizerConfig::validate() const {
+  std::string bad;
+  auto check = [&](bool ok, const char* what) {
+    if (!ok) bad += std::string(bad.empty() ? "" : "; ") + what;
+  };
+  check(max_iterations >= 1, "max_iterations must be >= 1");
+  check(function_tolerance >= 0.0 && function_tolerance < 1.0,
+        "function_tolerance must be in [0, 1)");
+  check(step_tolerance >= 0.0, "step_tolerance must be >= 0");
+  check(initial_lambda > 0.0 && std::isfinite(initial_lambda), "initial_lambda must be > 0");
+  check(initial_radius > 0.0 && std::isfinite(initial_radius), "initial_radius must be > 0");
+  check(robust.delta > 0.0 && std::isfinite(robust.delta), "robust.delta must be > 0");
+  if (!bad.empty()) throw ConfigError("OptimizerConfig: " + bad);
+}
+
+const char* to_string(OptimizeStatus status) {
+  switch (status) {
+    case OptimizeStatus::kConverged:
+      return "converged";
+    case OptimizeStatus::kMaxIterations:
+      return "max_iterations";
+    case OptimizeStatus::kNoProgress:
+      return "no_progress";
+    case OptimizeStatus::kDisconnected:
+      return "disconnected";
+    case OptimizeStatus::kSingular:
+      return "singular";
+    case OptimizeStatus::kNothingToOptimize:
+      return "nothing_to_optimize";
+  }
+  return "unknown";
+}
+
+OptimizeResult optimize(PoseGraph& graph, const OptimizerConfig& config) {
+  const Clock::time_point t0 = Clock::now();
+  config.validate();
+  validate_graph(graph);
+  OptimizeResult result;
+  if (refuse_if_ill_posed(graph, result)) {
+    result.seconds = seconds_since(t0);
+    return result;
+  }
+  if (config.backend == Backend::kCeres) {
+    detail::optimize_ceres(graph, config, result);
+  } else {
+    Run run(graph, config, result, t0);
+    if (run.nothing_to_optimize()) {
+      result.status = OptimizeStatus::kNothingToOptimize;
+      result.message = "every vertex is fixed";
+    } else {
+      run.solve_with(config.solver);
+    }
+    run.finish();
+  }
+  result.seconds = seconds_since(t0);
+  return result;
+}
+
+SolverType parse_solver(const std::string& name) {
+  if (name == "gn") return SolverType::kGaussNewton;
+  if (name == "lm") return SolverType::kLevenbergMarquardt;
+  if (name == "dogleg") return SolverType::kDogLeg;
+  throw std::invalid_argument("unknown solver '" + name + "' (expected gn, lm or dogleg)");
+}
+
+Backend parse_backend(const std::string& name) {
+  if (name == "native") return Backend::kNative;
+  if (name == "ceres") return Backend::kCeres;
+  throw std::invalid_argument("unknown backend '" + name + "' (expected native or ceres)");
+}
+
+}  // namespace rfidslam::graph
