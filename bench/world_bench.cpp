@@ -49,16 +49,19 @@ void BM_CastRay(benchmark::State& state) {
   std::uniform_real_distribution<double> angle(-3.14159, 3.14159);
   std::vector<double> angles(4096);
   for (double& a : angles) a = angle(rng);
+  double mean_range = 0.0;
+  for (std::size_t k = 0; k < 4096; ++k) {
+    mean_range += w::cast_ray(world, origins[k], angles[(k * 7) & 4095], 4.0).range_m / 4096.0;
+  }
   std::size_t i = 0;
   double sum = 0.0;
   for (auto _ : state) {
-    const w::RayHit hit = w::cast_ray(world, origins[i & 4095], angles[(i * 7) & 4095], 4.0);
-    sum += hit.range_m;
+    sum += w::cast_ray(world, origins[i & 4095], angles[(i * 7) & 4095], 4.0).range_m;
     ++i;
   }
   benchmark::DoNotOptimize(sum);
   state.SetItemsProcessed(state.iterations());
-  state.counters["mean_range_m"] = sum / double(state.iterations());
+  state.counters["mean_range_m"] = mean_range;
 }
 BENCHMARK(BM_CastRay)->Arg(200)->Arg(2000)->Arg(20000);
 

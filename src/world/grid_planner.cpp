@@ -17,6 +17,7 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kSqrt2 = 1.4142135623730951;
+constexpr std::uint32_t kNoParent = UINT32_MAX;
 
 struct Move {
   int dx, dy;
@@ -68,14 +69,14 @@ using QueueEntry = std::pair<double, std::size_t>;
 using MinQueue = std::priority_queue<QueueEntry, std::vector<QueueEntry>, std::greater<>>;
 
 /// Best-first search from start; heuristic(c) = 0 gives Dijkstra. Stops when `goal` (if any)
-/// is settled. Fills g (cost from start) and parent (linear index, or SIZE_MAX).
+/// is settled. Fills g (cost from start) and parent (linear index, or kNoParent).
 template <typename Heuristic>
 void best_first(const GridMap<float>& cost, const CellIndex& start,
                 const std::optional<CellIndex>& goal, Heuristic&& heuristic,
-                std::vector<double>& g, std::vector<std::size_t>& parent) {
+                std::vector<double>& g, std::vector<std::uint32_t>& parent) {
   const MapLimits& limits = cost.limits();
   g.assign(limits.cell_count(), kInf);
-  parent.assign(limits.cell_count(), SIZE_MAX);
+  parent.assign(limits.cell_count(), kNoParent);
   std::vector<std::uint8_t> closed(limits.cell_count(), 0);
   MinQueue open;
   g[limits.linear(start)] = 0.0;
@@ -96,9 +97,16 @@ void best_first(const GridMap<float>& cost, const CellIndex& start,
       const double candidate = g[i] + step;
       if (closed[j] || candidate >= g[j]) continue;
       g[j] = candidate;
-      parent[j] = i;
+      parent[j] = static_cast<std::uint32_t>(i);
       open.push({candidate + heuristic(b), j});
     }
+  }
+}
+
+/// Linear indices are stored in 32 bits.
+void check_size(const GridMap<float>& cost) {
+  if (cost.limits().cell_count() >= kNoParent) {
+    throw std::invalid_argument("grid planner: grid has too many cells");
   }
 }
 
@@ -106,17 +114,18 @@ void best_first(const GridMap<float>& cost, const CellIndex& start,
 
 std::optional<std::vector<CellIndex>> plan_path(const GridMap<float>& cost, CellIndex start,
                                                 CellIndex goal) {
+  check_size(cost);
   const double lowest = check_costs(cost);
   if (!passable(cost, start) || !passable(cost, goal)) return std::nullopt;
   const double scale = cost.limits().resolution_m() * lowest;
   std::vector<double> g;
-  std::vector<std::size_t> parent;
+  std::vector<std::uint32_t> parent;
   best_first(
       cost, start, goal, [&](const CellIndex& c) { return scale * octile(c, goal); }, g, parent);
   const MapLimits& limits = cost.limits();
   if (g[limits.linear(goal)] == kInf) return std::nullopt;
   std::vector<CellIndex> path;
-  for (std::size_t i = limits.linear(goal); i != SIZE_MAX; i = parent[i]) {
+  for (std::size_t i = limits.linear(goal); i != kNoParent; i = parent[i]) {
     path.push_back(limits.unlinear(i));
   }
   std::reverse(path.begin(), path.end());
@@ -124,11 +133,12 @@ std::optional<std::vector<CellIndex>> plan_path(const GridMap<float>& cost, Cell
 }
 
 GridMap<float> travel_cost_from(const GridMap<float>& cost, CellIndex start) {
+  check_size(cost);
   check_costs(cost);
   GridMap<float> out(cost.limits(), std::numeric_limits<float>::infinity());
   if (!passable(cost, start)) return out;
   std::vector<double> g;
-  std::vector<std::size_t> parent;
+  std::vector<std::uint32_t> parent;
   best_first(cost, start, std::nullopt, [](const CellIndex&) { return 0.0; }, g, parent);
   for (std::size_t i = 0; i < g.size(); ++i) out.data()[i] = static_cast<float>(g[i]);
   return out;

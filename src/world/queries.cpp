@@ -19,36 +19,53 @@ namespace {
 constexpr float kInfF = std::numeric_limits<float>::infinity();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-/// Labels 4-connected components of cells where `member` is true; returns the labels
-/// (0 = not a member, 1.. = component) and the size of each component (index = label).
+/// Root of provisional label a, with path halving.
+std::uint32_t find_root(std::vector<std::uint32_t>& parent, std::uint32_t a) {
+  while (parent[a] != a) {
+    parent[a] = parent[parent[a]];
+    a = parent[a];
+  }
+  return a;
+}
+
+/// Labels 4-connected components of cells where `member` is true with two sequential passes
+/// (provisional labels merged by union-find, then resolved): cache-friendly on large grids.
+/// Labels are 1..n in the row-major order of each component's first cell; returns the size of
+/// each component (index = label, sizes[0] = 0).
 template <typename Member>
 std::vector<std::size_t> label_components(const MapLimits& limits, Member&& member,
                                           std::vector<std::uint32_t>& labels) {
-  const int w = limits.width();
-  const int h = limits.height();
+  const auto w = static_cast<std::size_t>(limits.width());
   labels.assign(limits.cell_count(), 0);
-  std::vector<std::size_t> sizes = {0};
-  std::vector<std::size_t> queue;
-  for (std::size_t seed = 0; seed < labels.size(); ++seed) {
-    if (labels[seed] != 0 || !member(seed)) continue;
-    const auto label = static_cast<std::uint32_t>(sizes.size());
-    labels[seed] = label;
-    queue.assign(1, seed);
-    for (std::size_t head = 0; head < queue.size(); ++head) {
-      const std::size_t i = queue[head];
-      const int x = static_cast<int>(i % static_cast<std::size_t>(w));
-      const int y = static_cast<int>(i / static_cast<std::size_t>(w));
-      const std::size_t uw = static_cast<std::size_t>(w);
-      const std::array<std::pair<bool, std::size_t>, 4> next = {
-          {{x > 0, i - 1}, {x + 1 < w, i + 1}, {y > 0, i - uw}, {y + 1 < h, i + uw}}};
-      for (const auto& [ok, j] : next) {
-        if (ok && labels[j] == 0 && member(j)) {
-          labels[j] = label;
-          queue.push_back(j);
-        }
-      }
+  std::vector<std::uint32_t> parent = {0};
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    if (!member(i)) continue;
+    const std::uint32_t left = i % w > 0 ? labels[i - 1] : 0;
+    const std::uint32_t up = i >= w ? labels[i - w] : 0;
+    if (left == 0 && up == 0) {
+      labels[i] = static_cast<std::uint32_t>(parent.size());
+      parent.push_back(labels[i]);
+    } else if (left == 0 || up == 0) {
+      labels[i] = left + up;
+    } else {
+      const std::uint32_t a = find_root(parent, left);
+      const std::uint32_t b = find_root(parent, up);
+      parent[std::max(a, b)] = std::min(a, b);  // the older label survives
+      labels[i] = std::min(a, b);
     }
-    sizes.push_back(queue.size());
+  }
+  // Final labels in order of first appearance; roots always precede their members.
+  std::vector<std::uint32_t> final_label(parent.size(), 0);
+  std::vector<std::size_t> sizes = {0};
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    if (labels[i] == 0) continue;
+    const std::uint32_t root = find_root(parent, labels[i]);
+    if (final_label[root] == 0) {
+      final_label[root] = static_cast<std::uint32_t>(sizes.size());
+      sizes.push_back(0);
+    }
+    labels[i] = final_label[root];
+    ++sizes[labels[i]];
   }
   return sizes;
 }
@@ -88,6 +105,21 @@ void edt_1d(std::vector<double>& f, std::vector<double>& d, std::vector<int>& v,
     }
   }
   f.swap(d);
+}
+
+/// Transpose: a grid of w columns and h rows (row-major) becomes h
+/// columns and w rows, in 32 x 32 tiles for the cache.
+std::vector<double> transpose(const std::vector<double>& in, std::size_t w, std::size_t h) {
+  constexpr std::size_t kTile = 32;
+  std::vector<double> out(in.size());
+  for (std::size_t y0 = 0; y0 < h; y0 += kTile) {
+    for (std::size_t x0 = 0; x0 < w; x0 += kTile) {
+      for (std::size_t y = y0; y < std::min(h, y0 + kTile); ++y) {
+        for (std::size_t x = x0; x < std::min(w, x0 + kTile); ++x) out[x * h + y] = in[y * w + x];
+      }
+    }
+  }
+  return out;
 }
 
 }  // namespace
@@ -147,12 +179,15 @@ GridMap<float> distance_to_mask(const GridMap<std::uint8_t>& mask) {
     edt_1d(f, d, v, z);
     std::copy(f.begin(), f.end(), squared.begin() + static_cast<std::ptrdiff_t>(y * w));
   }
-  for (std::size_t x = 0; x < w; ++x) {  // columns
-    f.resize(h);
-    for (std::size_t y = 0; y < h; ++y) f[y] = squared[y * w + x];
+  // Columns as rows of the transposed grid: sequential memory instead of a stride of w.
+  std::vector<double> transposed = transpose(squared, w, h);
+  for (std::size_t x = 0; x < w; ++x) {
+    f.assign(transposed.begin() + static_cast<std::ptrdiff_t>(x * h),
+             transposed.begin() + static_cast<std::ptrdiff_t>((x + 1) * h));
     edt_1d(f, d, v, z);
-    for (std::size_t y = 0; y < h; ++y) squared[y * w + x] = f[y];
+    std::copy(f.begin(), f.end(), transposed.begin() + static_cast<std::ptrdiff_t>(x * h));
   }
+  squared = transpose(transposed, h, w);
   GridMap<float> out(limits, kInfF);
   const double res = limits.resolution_m();
   for (std::size_t i = 0; i < squared.size(); ++i) {

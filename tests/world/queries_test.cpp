@@ -60,6 +60,46 @@ TEST(FreeArea, LargestFourConnectedComponent) {
   EXPECT_EQ(mask.at({1, 1}), 0);
 }
 
+/// Flood-fill oracle: component label of every cell, numbered by first cell in row-major order.
+std::vector<std::uint32_t> flood_labels(const GridMap<std::uint8_t>& mask) {
+  const MapLimits& L = mask.limits();
+  std::vector<std::uint32_t> labels(L.cell_count(), 0);
+  std::uint32_t next = 0;
+  for (std::size_t seed = 0; seed < labels.size(); ++seed) {
+    if (!mask.data()[seed] || labels[seed]) continue;
+    std::vector<CellIndex> stack = {L.unlinear(seed)};
+    labels[seed] = ++next;
+    while (!stack.empty()) {
+      const CellIndex c = stack.back();
+      stack.pop_back();
+      for (const CellIndex n : {CellIndex{c.x + 1, c.y}, CellIndex{c.x - 1, c.y},
+                                CellIndex{c.x, c.y + 1}, CellIndex{c.x, c.y - 1}}) {
+        if (L.contains(n) && mask.at(n) && !labels[L.linear(n)]) {
+          labels[L.linear(n)] = next;
+          stack.push_back(n);
+        }
+      }
+    }
+  }
+  return labels;
+}
+
+TEST(LabelComponents, MatchesFloodFill) {
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int trial = 0; trial < 50; ++trial) {
+    GridMap<std::uint8_t> mask(MapLimits(0.1, Vec2::Zero(), 31, 17), 0);
+    const double p = 0.3 + 0.01 * trial;  // around the percolation threshold: long snakes
+    for (auto& m : mask.data()) m = u(rng) < p ? 1 : 0;
+    const Components got = label_components(mask);
+    const std::vector<std::uint32_t> want = flood_labels(mask);
+    ASSERT_EQ(got.labels.data(), want);
+    std::size_t total = 0;
+    for (const std::size_t n : got.sizes) total += n;
+    EXPECT_EQ(total, static_cast<std::size_t>(std::count(mask.data().begin(), mask.data().end(), 1)));
+  }
+}
+
 TEST(IsDrivable, OnlyFreeCellsInsideTheGrid) {
   World world = empty_world(4, 4, 1.0);
   world.materials.at({1, 1}) = Material::kObstacle;
