@@ -1,0 +1,62 @@
+# CLI test of `rfidslam info` and `rfidslam convert`: bad input gives one line on stderr,
+# exit status 2 and no output file; good input converts and describes.
+# Run as: cmake -DRFIDSLAM=<binary> -DWORK=<scratch folder> -P cli_test.cmake
+file(REMOVE_RECURSE ${WORK})
+file(MAKE_DIRECTORY ${WORK})
+
+function(run_rfidslam)
+  execute_process(COMMAND ${RFIDSLAM} ${ARGN} WORKING_DIRECTORY ${WORK}
+    RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  set(rc "${rc}" PARENT_SCOPE)
+  set(out "${out}" PARENT_SCOPE)
+  set(err "${err}" PARENT_SCOPE)
+endfunction()
+
+function(expect_bad_input expected_message)
+  run_rfidslam(${ARGN})
+  if(NOT rc EQUAL 2)
+    message(FATAL_ERROR "rfidslam ${ARGN}: exit ${rc}, expected 2; stderr: ${err}")
+  endif()
+  string(FIND "${err}" "${expected_message}" at)
+  if(at EQUAL -1)
+    message(FATAL_ERROR "rfidslam ${ARGN}: stderr '${err}' lacks '${expected_message}'")
+  endif()
+  string(REGEX MATCHALL "\n" newlines "${err}")
+  list(LENGTH newlines lines)
+  if(NOT lines EQUAL 1)
+    message(FATAL_ERROR "rfidslam ${ARGN}: expected one line on stderr, got: ${err}")
+  endif()
+endfunction()
+
+function(expect_no_output)
+  file(GLOB left ${WORK}/out*)
+  if(left)
+    message(FATAL_ERROR "output left behind after a failure: ${left}")
+  endif()
+endfunction()
+
+file(WRITE ${WORK}/bad.g2o "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 x 0\n")
+expect_bad_input("bad.g2o:2: y: 'x' is not a number" convert bad.g2o out.g2o)
+expect_no_output()
+file(WRITE ${WORK}/npd.graph "VERTEX2 0 0 0 0\nVERTEX2 1 1 0 0\nEDGE2 0 1 1 0 0 1 0 -1 1 0 0\n")
+expect_bad_input("npd.graph:3: information: matrix is not positive definite"
+  convert npd.graph out.g2o)
+expect_no_output()
+expect_bad_input("bad.g2o:2: y:" info bad.g2o)
+expect_bad_input("missing.g2o: no such file" info missing.g2o)
+
+file(WRITE ${WORK}/good.g2o
+  "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nVERTEX_SE2 7 5 5 0\nEDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\n")
+expect_bad_input("GTSAM's text format is read only" convert good.g2o out.txt)
+expect_no_output()
+run_rfidslam(convert good.g2o out.graph)
+if(NOT rc EQUAL 0 OR NOT EXISTS ${WORK}/out.graph)
+  message(FATAL_ERROR "convert good.g2o out.graph failed (${rc}): ${err}")
+endif()
+run_rfidslam(info out.graph)
+string(JSON format GET "${out}" format)
+string(JSON poses GET "${out}" vertices VERTEX_SE2)
+string(JSON connected GET "${out}" connected)
+if(NOT format STREQUAL "toro" OR NOT poses EQUAL 3 OR connected)
+  message(FATAL_ERROR "info out.graph: unexpected ${out}")
+endif()
