@@ -155,4 +155,31 @@ FingerprintSlamResult OnlineFingerprintSlam::finish() const {
   return fingerprints::estimate(prepare_fingerprints(raw_, antennas_, config_), config_);
 }
 
+OnlineReport run_online(const Run& run, const FingerprintConfig& config,
+                        const FingerprintSlamResult& batch) {
+  const std::vector<OdometrySample> odometry = odometry_at_inquiries(run);
+  OnlineFingerprintSlam online(config, antenna_count(run));
+  OnlineReport report;
+  for (std::size_t k = 0; k < run.uhf_inquiries.size(); ++k) {
+    report.latency_s.push_back(online.add(run.uhf_inquiries[k], odometry[k]).seconds);
+  }
+  report.online_loop_closures = online.loop_closures().size();
+  report.online_estimate = online.estimate();
+  const FingerprintSlamResult final_result = online.finish();
+  if (final_result.estimate.size() != batch.estimate.size()) {
+    throw std::invalid_argument("run_online: batch result is of another run");
+  }
+  for (std::size_t k = 0; k < batch.estimate.size(); ++k) {
+    const double d =
+        (final_result.estimate[k].translation() - batch.estimate[k].translation()).norm();
+    report.max_difference_to_batch_m = std::max(report.max_difference_to_batch_m, d);
+  }
+  report.same_loop_closures = final_result.loop_closures.size() == batch.loop_closures.size();
+  for (std::size_t k = 0; report.same_loop_closures && k < batch.loop_closures.size(); ++k) {
+    report.same_loop_closures =
+        final_result.loop_closures[k].candidate == batch.loop_closures[k].candidate;
+  }
+  return report;
+}
+
 }  // namespace rfidslam::fingerprints

@@ -64,4 +64,17 @@ class OnlineFingerprintSlam {
   graph::PoseGraph graph_;
 };
 
+/// A whole run fed through the online mode, compared with a batch result of the same run.
+struct OnlineReport {
+  std::vector<double> latency_s;        ///< per inquiry
+  std::size_t online_loop_closures = 0; ///< added while running
+  std::vector<Pose2> online_estimate;   ///< before finish()
+  double max_difference_to_batch_m = 0.0;  ///< finish() vs batch, largest position difference
+  bool same_loop_closures = false;         ///< finish() and batch chose the same edges
+};
+
+/// Runs `run` inquiry by inquiry and compares finish() with `batch`.
+OnlineReport run_online(const Run& run, const FingerprintConfig& config,
+                        const FingerprintSlamResult& batch);
+
 }  // namespace rfidslam::fingerprints

@@ -1,0 +1,231 @@
+// Vorst & Zell's Tables I-III on simulated tours (see experiment.hpp).
+#include "rfidslam/fingerprints/experiment.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "rfidslam/eval/error_stats.hpp"
+#include "rfidslam/fingerprints/evaluation.hpp"
+#include "rfidslam/fingerprints/pipeline.hpp"
+#include "rfidslam/sim/robot_config.hpp"
+#include "rfidslam/sim/simulation.hpp"
+#include "rfidslam/sim/tour.hpp"
+#include "rfidslam/world/generator.hpp"
+
+namespace rfidslam::fingerprints {
+namespace {
+
+constexpr double kFullPowerDbm = 30.0;  // 1 W per antenna
+
+/// The generated world and its tours, built once per (seed, area) and shared by all runs.
+struct WorldAndTours {
+  std::shared_ptr<const world::World> world;
+  std::vector<sim::Tour> tours;
+};
+
+WorldAndTours world_and_tours(const VorstTourSpec& spec) {
+  static std::mutex mutex;
+  static std::map<std::pair<std::uint64_t, double>, WorldAndTours> cache;
+  const std::lock_guard<std::mutex> lock(mutex);
+  if (spec.world) return {spec.world, sim::vorst_tours(*spec.world, spec.world_seed)};
+  auto it = cache.find({spec.world_seed, spec.free_area_m2});
+  if (it == cache.end()) {
+    world::FloorPlanConfig c;
+    c.free_area_m2 = spec.free_area_m2;
+    c.shelves = true;
+    c.seed = spec.world_seed;
+    auto w = std::make_shared<const world::World>(world::generate_floor_plan(c));
+    WorldAndTours wt{w, sim::vorst_tours(*w, spec.world_seed)};
+    it = cache.emplace(std::pair(spec.world_seed, spec.free_area_m2), std::move(wt)).first;
+  }
+  return it->second;
+}
+
+/// Mean and maximum number of distinct tags per inquiry.
+std::pair<double, double> tags_per_inquiry(const Run& run) {
+  double sum = 0.0;
+  double most = 0.0;
+  for (const UhfInquiry& q : run.uhf_inquiries) {
+    std::set<TagId> ids;
+    for (const UhfAntennaReads& a : q.antennas) {
+      for (const UhfTagCount& c : a.tags) {
+        if (c.count > 0) ids.insert(c.tag);
+      }
+    }
+    sum += double(ids.size());
+    most = std::max(most, double(ids.size()));
+  }
+  return {run.uhf_inquiries.empty() ? 0.0 : sum / double(run.uhf_inquiries.size()), most};
+}
+
+void put_stats(std::map<std::string, double>& v, const std::string& prefix,
+               const eval::ErrorStats& s) {
+  v[prefix + "mean_m"] = s.mean;
+  v[prefix + "std_m"] = s.std;
+  v[prefix + "median_m"] = s.median;
+  v[prefix + "max_m"] = s.max;
+}
+
+std::string fmt(const char* format, double a, double b = 0.0, double c = 0.0, double d = 0.0) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, format, a, b, c, d);
+  return buf;
+}
+
+/// Statistics over the tours of one value.
+eval::ErrorStats over_tours(const std::vector<std::map<std::string, double>>& tours,
+                            const std::string& key) {
+  std::vector<double> values;
+  for (const auto& t : tours) {
+    const auto it = t.find(key);
+    if (it != t.end()) values.push_back(it->second);
+  }
+  return eval::error_stats(values);
+}
+
+double mean_over_tours(const std::vector<std::map<std::string, double>>& tours,
+                       const std::string& key) {
+  return over_tours(tours, key).mean;
+}
+
+struct PaperRow {
+  double threshold, mean, std, median, max;
+};
+constexpr PaperRow kTable1[] = {{0.5, 0.403, 0.194, 0.350, 0.917}, {0.6, 0.419, 0.190, 0.364, 0.838},
+                                {0.7, 0.408, 0.173, 0.350, 0.840}, {0.8, 0.397, 0.105, 0.412, 0.568},
+                                {0.9, 0.417, 0.166, 0.436, 0.661}, {1.0, 0.436, 0.197, 0.401, 0.858}};
+struct PaperPower {
+  double reduction_db, mean, std, median, max, tags;
+};
+constexpr PaperPower kTable3[] = {{0, 0.446, 0.091, 0.415, 0.568, 11.5},
+                                  {4, 0.296, 0.093, 0.301, 0.424, 9.4},
+                                  {8, 0.260, 0.157, 0.226, 0.491, 4.8},
+                                  {12, 0.259, 0.115, 0.256, 0.467, 3.2}};
+
+}  // namespace
+
+std::string threshold_key(double threshold, const std::string& name) {
+  return fmt("p%.2f_", threshold) + name;
+}
+
+Run simulate_vorst_tour(const VorstTourSpec& spec) {
+  const WorldAndTours wt = world_and_tours(spec);
+  if (spec.tour >= wt.tours.size()) {
+    throw std::invalid_argument("vorst tour " + std::to_string(spec.tour) + " does not exist (0.." +
+                                std::to_string(wt.tours.size() - 1) + ")");
+  }
+  const sim::Tour& tour = wt.tours[spec.tour];
+  sim::RobotConfig robot = sim::robot_preset("vorst");
+  robot.uhf.power_dbm = kFullPowerDbm - spec.power_reduction_db;
+  sim::SimulationConfig sc;
+  sc.seed = spec.seed;
+  sc.fading_seed = spec.world_seed;
+  return sim::simulate_robot(*wt.world, robot, tour.start, tour.waypoints, sc);
+}
+
+std::map<std::string, double> run_vorst_tour(const VorstTourSpec& spec) {
+  const auto start = std::chrono::steady_clock::now();
+  const Run run = simulate_vorst_tour(spec);
+  const PreparedRun prepared = prepare_run(run, spec.pipeline);
+  std::map<std::string, double> v;
+  const auto [tags_mean, tags_max] = tags_per_inquiry(run);
+  v["inquiries"] = double(run.uhf_inquiries.size());
+  v["tags_per_inquiry"] = tags_mean;
+  v["max_tags_per_inquiry"] = tags_max;
+  v["training_vectors"] = double(prepared.model.training.size());
+  v["length_m"] = prepared.combined.empty() ? 0.0 : prepared.combined.back().odometry.travel_m;
+  for (const double p : spec.thresholds) {
+    FingerprintConfig config = spec.pipeline;
+    config.posterior_threshold = p;
+    const FingerprintSlamResult r = estimate(prepared, config);
+    const FingerprintMetrics m = evaluate_against_truth(r, run, {}, spec.false_loop_m);
+    if (!v.count("odometry_mean_m")) put_stats(v, "odometry_", m.odometry_m);
+    put_stats(v, threshold_key(p, ""), m.estimate_m);
+    v[threshold_key(p, "loops")] = double(m.loops.size());
+    v[threshold_key(p, "false_loops")] = double(m.false_loops);
+    v[threshold_key(p, "loop_error_m")] = m.loop_translation_mean_m;
+    v[threshold_key(p, "loop_error_deg")] = m.loop_rotation_mean_deg;
+  }
+  v["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return v;
+}
+
+std::string vorst_table1(const std::vector<std::map<std::string, double>>& tours,
+                         const std::vector<double>& thresholds) {
+  std::ostringstream out;
+  out << "| theta_p | ours: mean +- std [m] | median | max | paper: mean +- std | median | max |\n"
+      << "|---|---|---|---|---|---|---|\n";
+  for (const double p : thresholds) {
+    const eval::ErrorStats s = over_tours(tours, threshold_key(p, "mean_m"));
+    out << fmt("| %.1f | %.3f +- %.3f | %.3f | %.3f |", p, s.mean, s.std, s.median) << fmt(" %.3f |", s.max);
+    bool found = false;
+    for (const PaperRow& row : kTable1) {
+      if (std::abs(row.threshold - p) < 1e-9) {
+        out << fmt(" %.3f +- %.3f | %.3f | %.3f |", row.mean, row.std, row.median, row.max);
+        found = true;
+      }
+    }
+    if (!found) out << " - | - | - |";
+    out << "\n";
+  }
+  const eval::ErrorStats o = over_tours(tours, "odometry_mean_m");
+  out << fmt("| odometry | %.3f +- %.3f | %.3f | %.3f |", o.mean, o.std, o.median, o.max)
+      << " 1.27 +- 0.65 | - | 2.40 |\n";
+  out << fmt("\n%.0f tours; statistics over the tours' mean residual errors per node.\n",
+             double(tours.size()));
+  return out.str();
+}
+
+std::string vorst_table2(const std::vector<std::map<std::string, double>>& tours,
+                         const std::vector<double>& thresholds) {
+  std::ostringstream out;
+  out << "| theta_p | constraint error [m] | [deg] | constraints per tour | false per tour |\n"
+      << "|---|---|---|---|---|\n";
+  for (const double p : thresholds) {
+    // The error is averaged over the tours that have constraints at this threshold.
+    std::vector<std::map<std::string, double>> with_loops;
+    for (const auto& t : tours) {
+      const auto it = t.find(threshold_key(p, "loops"));
+      if (it != t.end() && it->second > 0) with_loops.push_back(t);
+    }
+    const double err_m = with_loops.empty() ? 0.0 : mean_over_tours(with_loops, threshold_key(p, "loop_error_m"));
+    const double err_deg = with_loops.empty() ? 0.0 : mean_over_tours(with_loops, threshold_key(p, "loop_error_deg"));
+    out << fmt("| %.1f | %.3f | %.1f |", p, err_m, err_deg)
+        << fmt(" %.1f | %.2f |\n", mean_over_tours(tours, threshold_key(p, "loops")),
+               mean_over_tours(tours, threshold_key(p, "false_loops")));
+  }
+  out << "\nPaper: constraint errors below 0.6 m and 12 deg for theta_p >= 0.8, falling as theta_p "
+         "grows.\n";
+  return out.str();
+}
+
+std::string vorst_table3(const std::map<double, std::vector<std::map<std::string, double>>>& by_power,
+                         double threshold) {
+  std::ostringstream out;
+  out << "| power | ours: mean +- std [m] | median | max | tags/inquiry | paper: mean +- std | "
+         "median | max | tags |\n|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& [reduction, tours] : by_power) {
+    const eval::ErrorStats s = over_tours(tours, threshold_key(threshold, "mean_m"));
+    out << (reduction == 0.0 ? std::string("| full |") : fmt("| -%.0f dB |", reduction))
+        << fmt(" %.3f +- %.3f | %.3f | %.3f |", s.mean, s.std, s.median, s.max)
+        << fmt(" %.1f |", mean_over_tours(tours, "tags_per_inquiry"));
+    bool found = false;
+    for (const PaperPower& row : kTable3) {
+      if (std::abs(row.reduction_db - reduction) < 1e-9) {
+        out << fmt(" %.3f +- %.3f | %.3f | %.3f |", row.mean, row.std, row.median, row.max)
+            << fmt(" %.1f |", row.tags);
+        found = true;
+      }
+    }
+    if (!found) out << " - | - | - | - |";
+    out << "\n";
+  }
+  out << fmt("\ntheta_p = %.1f.\n", threshold);
+  return out.str();
+}
+
+}  // namespace rfidslam::fingerprints
