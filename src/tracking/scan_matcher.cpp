@@ -38,6 +38,16 @@ SearchLattice make_lattice(const std::vector<Vec2>& points, const ScanMatcherCon
   return lattice;
 }
 
+// At most `count` of the points, evenly strided over the scan.
+std::vector<Vec2> strided(const std::vector<Vec2>& points, std::size_t count) {
+  if (points.size() <= count || count == 0) return points;
+  std::vector<Vec2> out;
+  out.reserve(count);
+  const double step = static_cast<double>(points.size()) / static_cast<double>(count);
+  for (std::size_t i = 0; i < count; ++i) out.push_back(points[static_cast<std::size_t>(static_cast<double>(i) * step)]);
+  return out;
+}
+
 // A pose's action with its sine and cosine computed once (Pose2::act recomputes them).
 struct FastTransform {
   explicit FastTransform(const Pose2& T)
@@ -166,6 +176,7 @@ void ScanMatcherConfig::validate() const {
   positive(covariance_scale, "covariance_scale");
   positive(max_point_range_m, "max_point_range_m");
   if (window_keyframes < 1) throw ConfigError("ScanMatcherConfig.window_keyframes must be >= 1");
+  if (max_search_points < 3) throw ConfigError("ScanMatcherConfig.max_search_points must be >= 3");
   if (!(keyframe_distance_m >= 0.0)) throw ConfigError("ScanMatcherConfig.keyframe_distance_m must be >= 0");
   if (!(keyframe_angle_rad >= 0.0)) throw ConfigError("ScanMatcherConfig.keyframe_angle_rad must be >= 0");
   if (!(search_linear_m >= 0.0) || search_linear_m > 5.0) {
@@ -386,7 +397,8 @@ std::optional<ScanMatch> match_scan(const LikelihoodField& field,
                                     const std::vector<Vec2>& points_robot, const Pose2& guess,
                                     const ScanMatcherConfig& config) {
   if (points_robot.size() < config.min_points) return std::nullopt;
-  const auto [coarse_pose, coarse_score] = correlative_search(field, points_robot, guess, config);
+  const auto [coarse_pose, coarse_score] =
+      correlative_search(field, strided(points_robot, config.max_search_points), guess, config);
   // Refine on the inliers at the search's pose: points far from any map point (newly seen
   // walls) sit on the tails of the field and would pull the pose towards the map's edges.
   std::vector<Vec2> inliers;

@@ -134,7 +134,8 @@ TEST(ScanMatcher, RecoversKnownOffsets) {
 // than in a room with walls in every direction.
 TEST(ScanMatcher, CovarianceShowsTheCorridorAmbiguity) {
   const RobotDescription robot = testing::test_robot();
-  const ScanMatcherConfig config;
+  // Without the floors, so that the Hessian's part is compared.
+  const ScanMatcherConfig config{.min_sigma_xy_m = 0.0, .min_sigma_yaw_rad = 0.0};
   const auto x_variance = [&](const std::vector<testing::Segment>& walls, const Pose2& place) {
     ScanMatcher matcher(config);
     matcher.insert(points_of(make_scan(walls, place, robot.T_robot_laser), robot, config), place);

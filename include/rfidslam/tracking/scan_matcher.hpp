@@ -23,7 +23,7 @@ namespace rfidslam::tracking {
 struct ScanMatcherConfig {
   double resolution_m = 0.05;             ///< likelihood-field cell size
   double likelihood_sigma_m = 0.05;       ///< smoothing of the field around map points
-  std::size_t window_keyframes = 10;      ///< n: keyframe scans in the local map
+  std::size_t window_keyframes = 40;      ///< n: keyframe scans in the local map
   double keyframe_distance_m = 0.25;      ///< new keyframe after this travel ...
   double keyframe_angle_rad = deg_to_rad(10.0);  ///< ... or this turn
   double search_linear_m = 0.2;           ///< correlative window: +- this in x and y
@@ -35,9 +35,11 @@ struct ScanMatcherConfig {
   double max_point_range_m = 30.0;        ///< returns beyond are not used (bounds the map size)
   double point_spacing_m = 0.02;          ///< scan points are thinned to this spacing
   std::size_t min_points = 20;            ///< fewer usable points: no match
+  std::size_t max_search_points = 150;    ///< the correlative search uses at most this many
+                                          ///< points (evenly strided); refinement uses all
   int max_iterations = 10;                ///< Gauss-Newton iterations
   double min_score = 0.35;                ///< mean likelihood of an accepted match, in [0, 1]
-  double covariance_scale = 20.0;         ///< inflation of the Hessian covariance (beam correlation)
+  double covariance_scale = 1.0;          ///< inflation of the Hessian covariance (beam correlation)
   double min_sigma_xy_m = 0.01;           ///< floor of the match's standard deviations
   double min_sigma_yaw_rad = deg_to_rad(0.3);
   /// Throws ConfigError naming the bad field.
