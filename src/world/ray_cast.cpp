@@ -62,14 +62,17 @@ Traversal start_traversal(const Vec2& g, const Vec2& dir) {
 template <typename Visit>
 double traverse(const GridMap<Material>& grid, const Vec2& g, const Vec2& dir, double t_end,
                 Visit&& visit) {
-  Traversal s = start_traversal(g, dir);
   const int w = grid.width();
   const int h = grid.height();
-  if (s.ix < 0 || s.iy < 0 || s.ix >= w || s.iy >= h) return kInf;
+  // Test in doubles before converting: a far-away point does not fit an int.
+  if (!(g.x() >= 0.0 && g.y() >= 0.0 && g.x() < w && g.y() < h)) return kInf;
+  Traversal s = start_traversal(g, dir);
+  if (s.ix >= w || s.iy >= h) return kInf;
   const Material* cells = grid.data().data();
   std::ptrdiff_t index = static_cast<std::ptrdiff_t>(s.iy) * w + s.ix;
   const std::ptrdiff_t row_step = static_cast<std::ptrdiff_t>(s.step_y) * w;
   if (visit(cells[index], 0.0)) return 0.0;
+  if (s.step_x == 0 && s.step_y == 0) return t_end;  // no direction: the start cell only
   for (;;) {
     double t = 0.0;
     if (s.t_max_x < s.t_max_y) {
@@ -124,6 +127,9 @@ RayHit cast_ray(const World& world, const Vec2& origin, double angle_rad, double
   if (!(max_range_m >= 0.0) || !std::isfinite(max_range_m)) {
     throw std::invalid_argument("cast_ray: max_range_m must be finite and >= 0");
   }
+  if (!origin.allFinite() || !std::isfinite(angle_rad)) {
+    throw std::invalid_argument("cast_ray: origin and angle must be finite");
+  }
   const MapLimits& limits = world.materials.limits();
   const double res = limits.resolution_m();
   const Vec2 dir(std::cos(angle_rad), std::sin(angle_rad));
@@ -140,6 +146,9 @@ RayHit cast_ray(const World& world, const Vec2& origin, double angle_rad, double
 }
 
 int count_wall_crossings(const World& world, const Vec2& a, const Vec2& b) {
+  if (!a.allFinite() || !b.allFinite()) {
+    throw std::invalid_argument("count_wall_crossings: points must be finite");
+  }
   const MapLimits& limits = world.materials.limits();
   const Vec2 ga = to_grid(limits, a);
   const Vec2 d = to_grid(limits, b) - ga;
@@ -147,6 +156,9 @@ int count_wall_crossings(const World& world, const Vec2& a, const Vec2& b) {
   double s1 = 0.0;
   if (!clip_to_box(ga, d, limits.width(), limits.height(), s0, s1)) return 0;
   const double length = d.norm();
+  if (!std::isfinite(length)) {
+    throw std::invalid_argument("count_wall_crossings: points too far apart");
+  }
   // Nudge the clipped start inside the box so that floor() lands on a valid cell.
   Vec2 start = ga + s0 * d;
   start.x() = std::clamp(start.x(), 0.0, std::nextafter(double(limits.width()), 0.0));

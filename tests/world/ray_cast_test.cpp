@@ -147,6 +147,14 @@ TEST(CastRay, GlassAndObstaclesLetTheBeamPass) {
   EXPECT_TRUE(inside.hit);
   EXPECT_EQ(inside.range_m, 0.0);
   EXPECT_THROW(cast_ray(world, Vec2(0.05, 0.15), 0.0, -1.0), std::invalid_argument);
+  EXPECT_THROW(cast_ray(world, Vec2(0.05, 0.15), std::nan(""), 1.0), std::invalid_argument);
+  EXPECT_THROW(count_wall_crossings(world, Vec2(std::nan(""), 0.0), Vec2::Zero()),
+               std::invalid_argument);
+  // Far outside the grid: nothing there, no overflow.
+  const RayHit far = cast_ray(world, Vec2(1e300, -1e300), 1.0, 4.0);
+  EXPECT_FALSE(far.hit);
+  EXPECT_EQ(far.material, Material::kUnknown);
+  EXPECT_EQ(count_wall_crossings(world, Vec2(1e300, 0.15), Vec2(2e300, 0.15)), 0);
 }
 
 /// Brute force: sample the segment densely and count rising edges into wall/shelf cells.

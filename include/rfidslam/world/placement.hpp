@@ -32,7 +32,7 @@ struct ObstaclePlacement {
   double per_100m2 = 1.0;      ///< obstacles per 100 m^2 of free area
   double radius_min_m = 0.1;   ///< disc radius, drawn uniformly in [min, max] [m]
   double radius_max_m = 0.25;
-  double passage_m = 1.0;  ///< free gap kept around each obstacle (to walls and other obstacles)
+  double passage_m = 0.8;  ///< free gap kept around each obstacle (to walls and other obstacles)
   void validate() const;
 };
 
