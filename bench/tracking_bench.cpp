@@ -6,37 +6,17 @@
 #include <cmath>
 #include <random>
 
+#include "../tests/tracking/synthetic_world.hpp"  // walls and analytic ray casting
 #include "rfidslam/tracking/tracker.hpp"
 
 namespace rfidslam::tracking {
 namespace {
 
-struct Wall {
-  Vec2 a;
-  Vec2 b;
-};
+using testing::cast;
+using Wall = testing::Segment;
 
 // A 6 x 4 m room with a block in it: what a 4 m Hokuyo sees from most places.
-std::vector<Wall> room() {
-  return {{{-3, -2}, {3, -2}},   {{3, -2}, {3, 2}},     {{3, 2}, {-3, 2}},  {{-3, 2}, {-3, -2}},
-          {{-1, 0.5}, {0, 0.5}}, {{0, 0.5}, {0, 1.2}},  {{0, 1.2}, {-1, 1.2}}, {{-1, 1.2}, {-1, 0.5}},
-          {{-2.8, 1.2}, {-2, 2}}, {{1.8, -2}, {1.8, -1.6}}};
-}
-
-double cast(const std::vector<Wall>& walls, const Vec2& o, double angle, double max_range) {
-  const Vec2 d(std::cos(angle), std::sin(angle));
-  double best = max_range;
-  for (const Wall& s : walls) {
-    const Vec2 e = s.b - s.a;
-    const double den = d.x() * e.y() - d.y() * e.x();
-    if (std::abs(den) < 1e-12) continue;
-    const Vec2 w = s.a - o;
-    const double t = (w.x() * e.y() - w.y() * e.x()) / den;
-    const double u = (w.x() * d.y() - w.y() * d.x()) / den;
-    if (t > 0.0 && u >= 0.0 && u <= 1.0) best = std::min(best, t);
-  }
-  return best;
-}
+std::vector<Wall> room() { return testing::small_room(); }
 
 LaserScan scan_at(const std::vector<Wall>& walls, const Pose2& pose, std::mt19937_64& rng) {
   LaserScan scan{.angle_min_rad = -deg_to_rad(120.0), .angle_increment_rad = deg_to_rad(240.0) / 681.0,
