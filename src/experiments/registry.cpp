@@ -2,12 +2,14 @@
 
 #include <stdexcept>
 
+#include "rfidslam/experiments/kleiner.hpp"
+
 namespace rfidslam::experiments {
 
 const std::vector<Experiment>& all_experiments() {
   static const std::vector<Experiment> experiments = [] {
-    std::vector<Experiment> list;
-    return list;
+    return std::vector<Experiment>{kleiner_fig3ab_experiment(), kleiner_fig3ab_maps_experiment(),
+                                   kleiner_timing_experiment()};
   }();
   return experiments;
 }
@@ -18,8 +20,8 @@ const Experiment& find_experiment(const std::string& name) {
     if (e.name == name) return e;
     known += (known.empty() ? "" : ", ") + e.name;
   }
-  throw std::invalid_argument("unknown experiment '" + name + "'; known: " +
-                              (known.empty() ? "none" : known));
+  throw std::invalid_argument("unknown experiment '" + name +
+                              "'; known: " + (known.empty() ? "none" : known));
 }
 
 }  // namespace rfidslam::experiments

@@ -49,8 +49,8 @@ RunResult result_from_json(const json& j, const fs::path& file) {
     r.spec.seed = j.at("seed").get<std::uint64_t>();
     r.spec.params = j.at("params").get<Params>();
     for (const auto& [name, value] : j.at("values").items()) {
-      r.values[name] = value.is_null() ? std::numeric_limits<double>::quiet_NaN()
-                                       : value.get<double>();
+      r.values[name] =
+          value.is_null() ? std::numeric_limits<double>::quiet_NaN() : value.get<double>();
     }
     return r;
   } catch (const json::exception& e) {
@@ -138,7 +138,8 @@ std::vector<Params> cartesian_cells(
   return cells;
 }
 
-std::vector<RunSpec> make_plan(const std::vector<Params>& cells, std::size_t runs_per_cell,
+std::vector<RunSpec> make_plan(const std::vector<Params>& cells,
+                               std::size_t runs_per_cell,
                                std::uint64_t master_seed) {
   std::vector<RunSpec> plan;
   plan.reserve(cells.size() * runs_per_cell);
@@ -152,8 +153,10 @@ std::vector<RunSpec> make_plan(const std::vector<Params>& cells, std::size_t run
 }
 
 std::vector<RunResult> run_sweep(const std::string& experiment,
-                                 const std::vector<RunSpec>& plan, const RunFunction& run,
-                                 const SweepOptions& options, const fs::path& out_dir) {
+                                 const std::vector<RunSpec>& plan,
+                                 const RunFunction& run,
+                                 const SweepOptions& options,
+                                 const fs::path& out_dir) {
   if (options.shard.count == 0 || options.shard.index >= options.shard.count) {
     throw std::invalid_argument("shard must be K/N with 0 <= K < N");
   }
@@ -210,8 +213,7 @@ std::vector<RunResult> merge_sweeps(const std::vector<fs::path>& dirs, const fs:
   const Manifest manifest = read_manifest(dirs.front());
   for (const fs::path& dir : dirs) {
     if (!same_sweep(read_manifest(dir), manifest)) {
-      throw std::runtime_error(dir.string() + " holds another sweep than " +
-                               dirs.front().string());
+      throw std::runtime_error(dir.string() + " holds another sweep than " + dirs.front().string());
     }
   }
   claim_folder(out_dir, manifest);

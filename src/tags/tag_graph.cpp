@@ -104,7 +104,7 @@ TagGraph build_linear_tag_graph(const std::vector<TagPassages>& sequences,
         continue;
       }
       // D_ij = l_j - l_i with C_ij = Sigma_xy + A_i + A_j (the antenna's extent at both ends).
-      const Cov2 C = b.cov_since_previous.topLeftCorner<2, 2>() +
+      const Cov2 C = b.displacement_cov.topLeftCorner<2, 2>() +
                      antenna_covariance(a.pose.pose.yaw(), config) +
                      antenna_covariance(b.pose.pose.yaw(), config);
       out.graph.add_edge(
@@ -142,7 +142,7 @@ TagGraph build_nonlinear_tag_graph(const std::vector<TagPassages>& sequences,
       const Pose2& from = passages[k - 1].pose.pose;
       Mat3 J = Mat3::Identity();
       J.topLeftCorner<2, 2>() = p.pose.pose.rotation().transpose();
-      const Cov3 C = J * p.cov_since_previous * J.transpose();
+      const Cov3 C = J * p.displacement_cov * J.transpose();
       const VertexId previous = out.passage_vertex[out.passage_vertex.size() - 2];
       out.graph.add_edge(
           graph::PoseEdge{previous, id, from.between(p.pose.pose), information_of<3>(C, floor)});

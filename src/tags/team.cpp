@@ -102,6 +102,7 @@ void solve_group(const std::vector<RobotLog>& robots,
     out.notes.push_back("robots " + names_of(robots, members) + ": nothing optimised (" +
                         (summary.message.empty() ? "fewer than two tags" : summary.message) +
                         "); trajectories as tracked");
+    out.group_graphs.push_back(std::move(g));
     return;
   }
   std::size_t first_passage = 0;
@@ -111,6 +112,7 @@ void solve_group(const std::vector<RobotLog>& robots,
     out.corrected[members[m]] = correct_trajectory(out.corrected[members[m]], c);
     first_passage += sequences[m].size();
   }
+  out.group_graphs.push_back(std::move(g));
 }
 
 }  // namespace

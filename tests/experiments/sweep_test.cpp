@@ -1,10 +1,9 @@
 #include "rfidslam/experiments/sweep.hpp"
 
 #include <gtest/gtest.h>
-
-#include <atomic>
 #include <unistd.h>
 
+#include <atomic>
 #include <cmath>
 #include <fstream>
 #include <random>
@@ -16,8 +15,8 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() /
-                       ("rfidslam_sweep_" + name + "_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("rfidslam_sweep_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   return dir;
 }
@@ -108,20 +107,18 @@ TEST(Sweep, FailingRunsAreReportedAndOthersKept) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("run 1: diverged"), std::string::npos);
   }
-  EXPECT_EQ(missing_runs(run_sweep("test", plan, seeded_run, {2, 1, 1, {0, 1}, {}}, dir),
-                         plan.size()),
-            0u);
+  EXPECT_EQ(
+      missing_runs(run_sweep("test", plan, seeded_run, {2, 1, 1, {0, 1}, {}}, dir), plan.size()),
+      0u);
   fs::remove_all(dir);
 }
 
 TEST(Sweep, RefusesAFolderOfAnotherSweep) {
   const fs::path dir = fresh_dir("other");
   run_sweep("a", make_plan(two_cells(), 1, 1), seeded_run, {1, 1, 1, {0, 1}, {}}, dir);
-  EXPECT_THROW(
-      run_sweep("b", make_plan(two_cells(), 1, 1), seeded_run, {1, 1, 1, {0, 1}, {}}, dir),
-      std::runtime_error);
-  EXPECT_THROW(run_sweep("a", make_plan(two_cells(), 1, 1), seeded_run, {1, 1, 1, {2, 2}, {}},
-                         dir),
+  EXPECT_THROW(run_sweep("b", make_plan(two_cells(), 1, 1), seeded_run, {1, 1, 1, {0, 1}, {}}, dir),
+               std::runtime_error);
+  EXPECT_THROW(run_sweep("a", make_plan(two_cells(), 1, 1), seeded_run, {1, 1, 1, {2, 2}, {}}, dir),
                std::invalid_argument);
   fs::remove_all(dir);
 }

@@ -10,6 +10,17 @@
 
 namespace rfidslam::tags {
 
+/// A passage of `tag` at time t with the tracked pose and the covariance since the previous.
+inline TagPassage make_passage(std::uint64_t tag, double t, const Pose2& pose, const Cov3& since) {
+  TagPassage p;
+  p.tag = TagId{tag};
+  p.t_s = t;
+  p.reads = 1;
+  p.pose = {pose, Cov3::Zero()};
+  p.displacement_cov = since;
+  return p;
+}
+
 // A robot driving `laps` times around a w x h rectangle in 0.1 m steps, with tags at the
 // corners and edge midpoints. Odometry distance has noise and, on the first side (loose
 // ground: the wheels spin), over-reports by `slip_error`; the heading may drift by
@@ -58,7 +69,7 @@ inline Scenario drive_rectangle(double w,
         for (std::size_t i = 0; i < tags.size(); ++i) {
           if ((tags[i] - p).norm() < 1e-9) {
             const Pose2 tracked_pose(est, yaw + est_yaw_error);
-            s.passages.push_back({TagId{i + 1}, t, {tracked_pose, Cov3::Zero()}, since});
+            s.passages.push_back(make_passage(i + 1, t, tracked_pose, since));
             since = Cov3::Zero();
           }
         }

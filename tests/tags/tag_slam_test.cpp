@@ -47,7 +47,7 @@ TEST(TagSlam, ClosedFormThreeTagLoop) {
   const auto passage = [](std::uint64_t tag, double t, Vec2 p, double var) {
     Cov3 c = Cov3::Zero();
     c.topLeftCorner<2, 2>() = var * Mat2::Identity();
-    return TagPassage{TagId{tag}, t, {Pose2(p, 0.0), Cov3::Zero()}, c};
+    return make_passage(tag, t, Pose2(p, 0.0), c);
   };
   passages.push_back(passage(1, 0.0, {0, 0}, 0.0));
   passages.push_back(passage(2, 1.0, {1, 0}, 1.0));

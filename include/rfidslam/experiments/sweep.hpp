@@ -50,12 +50,13 @@ struct SweepOptions {
 
 /// The plan of a sweep: every cell repeated runs_per_cell times, seeds derived from the master
 /// seed and the run's index in the full plan (so shards and job counts don't change results).
-std::vector<RunSpec> make_plan(const std::vector<Params>& cells, std::size_t runs_per_cell,
+std::vector<RunSpec> make_plan(const std::vector<Params>& cells,
+                               std::size_t runs_per_cell,
                                std::uint64_t master_seed);
 
 /// The cartesian product of named value lists, e.g. {{"map", {"263", "589"}}, {"noise", ...}}.
-std::vector<Params> cartesian_cells(const std::vector<std::pair<std::string,
-                                                                std::vector<std::string>>>& axes);
+std::vector<Params> cartesian_cells(
+    const std::vector<std::pair<std::string, std::vector<std::string>>>& axes);
 
 using RunFunction = std::function<std::map<std::string, double>(const RunSpec&)>;
 
@@ -63,7 +64,8 @@ using RunFunction = std::function<std::map<std::string, double>(const RunSpec&)>
 /// (resume). Returns every stored result of the plan found in out_dir afterwards, in plan
 /// order. Throws std::runtime_error after the sweep if any run threw (its message, and how many).
 std::vector<RunResult> run_sweep(const std::string& experiment,
-                                 const std::vector<RunSpec>& plan, const RunFunction& run,
+                                 const std::vector<RunSpec>& plan,
+                                 const RunFunction& run,
                                  const SweepOptions& options,
                                  const std::filesystem::path& out_dir);
 

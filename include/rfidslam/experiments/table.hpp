@@ -13,8 +13,8 @@ namespace rfidslam::experiments {
 /// Summary of one value over the runs of one cell.
 struct CellStat {
   double mean = 0.0;
-  double std = 0.0;    ///< sample standard deviation (n - 1)
-  double ci95 = 0.0;   ///< half-width of the 95 % confidence interval of the mean (normal)
+  double std = 0.0;   ///< sample standard deviation (n - 1)
+  double ci95 = 0.0;  ///< half-width of the 95 % confidence interval of the mean (normal)
   double median = 0.0;
   double min = 0.0;
   double max = 0.0;

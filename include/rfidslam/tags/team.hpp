@@ -33,6 +33,7 @@ struct TeamSlamResult {
   /// Per group: the tags and the solve (see TagSlamResult); the trajectories are per robot.
   std::vector<std::vector<TagEstimate>> group_tags;
   std::vector<SolveSummary> group_solve;
+  std::vector<TagGraph> group_graphs;               ///< per group, holding the optimised estimate
   std::vector<std::vector<StampedPose>> corrected;  ///< per robot, in its group's frame
   std::vector<std::string> notes;
 };

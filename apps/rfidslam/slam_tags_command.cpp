@@ -1,0 +1,45 @@
+// `rfidslam slam tags RUN... --out OUT [--nonlinear] [--no-scan-matching]`:
+// Kleiner's RFID tag SLAM on one or several runs (merged through shared tags).
+#include <iostream>
+
+#include "command.hpp"
+#include "rfidslam/experiments/tag_slam_outputs.hpp"
+#include "rfidslam/io/run_io.hpp"
+
+namespace rfidslam::app {
+namespace {
+
+struct Args {
+  std::vector<std::string> runs;
+  std::string out;
+  bool nonlinear = false;
+  bool no_scan_matching = false;
+};
+
+void run(const Args& args) {
+  std::vector<Run> runs;
+  for (const std::string& dir : args.runs) runs.push_back(io::read_run(dir));
+  experiments::TagSlamPipelineConfig config;
+  config.slam.variant = args.nonlinear ? tags::Variant::kNonlinear : tags::Variant::kLinear;
+  config.tracker.use_scan_matching = !args.no_scan_matching;
+  const auto result = experiments::run_tag_slam_pipeline(runs, config);
+  experiments::write_tag_slam_outputs(args.out, result, config);
+  std::cout << experiments::tag_slam_metrics(result, config).dump(2) << "\n";
+}
+
+void add_slam_tags_command(CLI::App& parent) {
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = parent.add_subcommand("tags", "RFID tag SLAM (Kleiner 2006) on run folders");
+  cmd->add_option("runs", args->runs, "run folders (several: merged through shared tags)")
+      ->required();
+  cmd->add_option("--out", args->out, "output folder")->required();
+  cmd->add_flag("--nonlinear", args->nonlinear, "estimate orientation too (non-linear variant)");
+  cmd->add_flag("--no-scan-matching", args->no_scan_matching,
+                "track with odometry and IMU only (the paper's Fig. 3 setting)");
+  cmd->callback([args] { run(*args); });
+}
+
+RFIDSLAM_REGISTER_COMMAND("slam", add_slam_tags_command);
+
+}  // namespace
+}  // namespace rfidslam::app

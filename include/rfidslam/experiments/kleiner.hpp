@@ -1,0 +1,50 @@
+// Kleiner et al. (2006) scenarios: a generated building of a requested area, the "kleiner"
+// robot (HF reader and tag dropper, laser, IMU) at one of the five odometry noise levels,
+// driving a search tour that covers the building (and so passes its own tags again).
+#pragma once
+
+#include <cstdint>
+
+#include "rfidslam/core/run_data.hpp"
+#include "rfidslam/sim/odometry_noise.hpp"
+#include "rfidslam/world/world.hpp"
+
+namespace rfidslam::experiments {
+
+struct KleinerScenario {
+  double area_m2 = 263.0;
+  sim::OdometryNoiseLevel noise = sim::OdometryNoiseLevel::kMedium;
+  std::uint64_t world_seed = 1;  ///< the building
+  std::uint64_t run_seed = 1;    ///< start, tour and sensor noise
+  double covered_share = 0.9;    ///< of the reachable space the search tour covers
+  double max_tour_m = 2000.0;
+  bool slip_zones = true;
+};
+
+/// The building of a scenario (same world_seed and area, same building).
+world::World kleiner_world(const KleinerScenario& scenario);
+
+/// Simulates one run of the scenario in `world` (from kleiner_world).
+Run simulate_kleiner_run(const world::World& world, const KleinerScenario& scenario);
+
+}  // namespace rfidslam::experiments
+
+#include "rfidslam/experiments/registry.hpp"
+
+namespace rfidslam::experiments {
+
+/// Fig. 3a/3b: position error of raw odometry, of the tracker (odometry + IMU + slip
+/// detector, no scan matching) and of the tag-corrected trajectory (linear Lu & Milios), on
+/// generated buildings of 263, 589 and 1240 m^2 at the five odometry noise levels.
+Experiment kleiner_fig3ab_experiment();
+
+/// The same on three worlds from ../shared/datasets/maps of similar size (HouseExpo 262 and
+/// 553 m^2, Willow Garage 1333 m^2); the folder is $RFIDSLAM_DATASETS or ../shared/datasets.
+Experiment kleiner_fig3ab_maps_experiment();
+
+/// Computation time of the linear correction as the tag graph grows from 50 to 10^5 tags
+/// (synthetic lattice buildings passed twice), beside the paper's 2.19 s (589 m^2) and 9.87 s
+/// (1240 m^2) on a Pentium 4.
+Experiment kleiner_timing_experiment();
+
+}  // namespace rfidslam::experiments

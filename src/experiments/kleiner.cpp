@@ -1,0 +1,37 @@
+#include "rfidslam/experiments/kleiner.hpp"
+
+#include "rfidslam/core/random.hpp"
+#include "rfidslam/sim/robot_config.hpp"
+#include "rfidslam/sim/simulation.hpp"
+#include "rfidslam/sim/tour.hpp"
+#include "rfidslam/world/generator.hpp"
+
+namespace rfidslam::experiments {
+
+world::World kleiner_world(const KleinerScenario& scenario) {
+  world::FloorPlanConfig config;
+  config.free_area_m2 = scenario.area_m2;
+  config.seed = scenario.world_seed;
+  config.placement.uhf.tags_per_m2 = 0.0;  // HF tags only: the robot drops them
+  if (!scenario.slip_zones) config.placement.slip.area_share = 0.0;
+  return world::generate_floor_plan(config);
+}
+
+Run simulate_kleiner_run(const world::World& world, const KleinerScenario& scenario) {
+  sim::RobotConfig robot = sim::robot_preset("kleiner");
+  robot.encoders.noise = sim::odometry_noise(scenario.noise);
+  // The tag falls under the reader's antenna, so the drop itself is the tag's first passage
+  // (the tag's position is then known from the pose at the drop, as in Kleiner's robot).
+  robot.dropper.T_robot_dropper = robot.hf.T_robot_antenna;
+  const sim::CoverageConfig coverage{.covered_share = scenario.covered_share,
+                                     .max_length_m = scenario.max_tour_m};
+  const sim::TourPlanner planner(world, coverage.planner);
+  Rng rng = make_rng(scenario.run_seed, "kleiner-start");
+  const Vec2 start = planner.random_point(rng);
+  const sim::Tour tour = planner.coverage_tour(coverage, start);
+  sim::SimulationConfig config;
+  config.seed = scenario.run_seed;
+  return sim::simulate_robot(world, robot, tour.start, tour.waypoints, config);
+}
+
+}  // namespace rfidslam::experiments

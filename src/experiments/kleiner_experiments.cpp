@@ -1,0 +1,252 @@
+#include <chrono>
+#include <cstdlib>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+
+#include "rfidslam/experiments/kleiner.hpp"
+#include "rfidslam/experiments/table.hpp"
+#include "rfidslam/experiments/tag_slam_pipeline.hpp"
+#include "rfidslam/io/map_io.hpp"
+#include "rfidslam/viz/plot.hpp"
+#include "rfidslam/world/from_map.hpp"
+#include "rfidslam/world/placement.hpp"
+
+namespace rfidslam::experiments {
+namespace {
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+const std::vector<std::string> kNoiseNames{"clean", "low", "medium", "high", "bad"};
+
+// The three dataset maps of about the paper's sizes, with their paper size.
+const std::vector<std::pair<std::string, std::string>> kDatasetMaps{
+    {"houseexpo_15ded3a1", "263"}, {"houseexpo_1eb932a2", "589"}, {"navtut_willow-full", "1240"}};
+
+fs::path datasets_dir() {
+  const char* env = std::getenv("RFIDSLAM_DATASETS");
+  return env != nullptr ? fs::path(env) : fs::path("../shared/datasets");
+}
+
+fs::path map_yaml(const std::string& name) {
+  const fs::path dir = datasets_dir() / "maps" / name;
+  if (!fs::is_directory(dir)) {
+    throw std::runtime_error("map " + name + " not found under " + dir.string() +
+                             " (set RFIDSLAM_DATASETS to the shared datasets folder)");
+  }
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.path().extension() == ".yaml") return entry.path();
+  }
+  throw std::runtime_error("no map YAML in " + dir.string());
+}
+
+// A world from a dataset map, with slip zones and obstacles placed and no UHF tags.
+world::World world_from_dataset(const std::string& name) {
+  world::World w = world::world_from_occupancy(io::read_map(map_yaml(name)).grid, {});
+  w.name = name;
+  world::PlacementConfig placement;
+  Rng rng = make_rng(1, "kleiner-" + name);
+  world::place_obstacles(w, placement.obstacles, rng);
+  world::place_slip_zones(w, placement.slip, rng);
+  w.victims = world::place_victims(w, placement.victims, rng);
+  return w;
+}
+
+// Worlds are built once per map and shared by the runs (read-only).
+const world::World& cached_world(const std::string& map) {
+  static std::mutex mutex;
+  static std::map<std::string, std::unique_ptr<world::World>> cache;
+  const std::lock_guard lock(mutex);
+  auto& slot = cache[map];
+  if (!slot) {
+    const bool generated = map.find_first_not_of("0123456789.") == std::string::npos;
+    slot = std::make_unique<world::World>(
+        generated ? kleiner_world({.area_m2 = std::stod(map), .world_seed = 1})
+                  : world_from_dataset(map));
+  }
+  return *slot;
+}
+
+sim::OdometryNoiseLevel noise_level(const std::string& name) {
+  const auto level = sim::parse_odometry_noise_level(name);
+  if (!level) throw std::invalid_argument("unknown noise level " + name);
+  return *level;
+}
+
+std::map<std::string, double> fig3ab_run(const RunSpec& spec) {
+  const std::string& map = spec.params.at("map");
+  const KleinerScenario scenario{.noise = noise_level(spec.params.at("noise")),
+                                 .run_seed = spec.seed};
+  const Run run = simulate_kleiner_run(cached_world(map), scenario);
+  TagSlamPipelineConfig config;
+  config.tracker.use_scan_matching = false;  // Fig. 3 corrects odometry-based trajectories
+  config.build_map = false;
+  const TagSlamPipelineResult r = run_tag_slam_pipeline({run}, config);
+  const RobotOutcome& robot = r.robots.front();
+  const auto mean = [](const std::optional<TrajectoryErrors>& e) {
+    return e ? e->position_m.mean : std::nan("");
+  };
+  const auto final_error = [](const std::optional<TrajectoryErrors>& e) {
+    return e ? e->final_position_m : std::nan("");
+  };
+  return {
+      {"odometry_mean_m", mean(robot.odometry_errors)},
+      {"odometry_final_m", final_error(robot.odometry_errors)},
+      {"tracked_mean_m", mean(robot.tracked_errors)},
+      {"corrected_mean_m", mean(robot.corrected_errors)},
+      {"corrected_final_m", final_error(robot.corrected_errors)},
+      {"tag_error_before_m",
+       r.tag_errors_before ? r.tag_errors_before->position_m.mean : std::nan("")},
+      {"tag_error_after_m",
+       r.tag_errors_after ? r.tag_errors_after->position_m.mean : std::nan("")},
+      {"tags", static_cast<double>(run.hf_drops.size())},
+      {"passages", static_cast<double>(robot.track.tag_passages.size())},
+      {"loop_closures", static_cast<double>(r.team.group_solve.empty() ? 0 : r.team.groups.size())},
+      {"tour_m", robot.truth.empty() ? 0.0 : static_cast<double>(run.truth.size())},
+      {"correction_s", r.slam_seconds}};
+}
+
+// One plot per map: mean error and std against the noise level for the three trajectories.
+void fig3ab_report(const std::vector<RunResult>& results, const fs::path& out) {
+  const std::vector<SummaryRow> rows = summarize_by_cell(results);
+  write_summary_csv(out / "summary.csv", rows);
+  write_runs_csv(out / "runs.csv", results);
+  std::map<std::string, std::vector<const SummaryRow*>> by_map;
+  for (const SummaryRow& row : rows) by_map[row.params.at("map")].push_back(&row);
+  for (const auto& [map, cells] : by_map) {
+    viz::LinePlot plot{"Position error, map " + map,
+                       "odometry noise level (0 = clean)",
+                       "mean position error [m]",
+                       {},
+                       {},
+                       {}};
+    for (const auto& [key, label] :
+         std::vector<std::pair<std::string, std::string>>{{"odometry_mean_m", "odometry"},
+                                                          {"tracked_mean_m", "odometry + IMU"},
+                                                          {"corrected_mean_m", "RFID corrected"}}) {
+      viz::Series s{label, {}, {}, {}, {}, true, true};
+      for (const SummaryRow* row : cells) {
+        const auto level =
+            std::find(kNoiseNames.begin(), kNoiseNames.end(), row->params.at("noise"));
+        s.x.push_back(static_cast<double>(level - kNoiseNames.begin()));
+        s.y.push_back(row->stats.at(key).mean);
+        s.y_error.push_back(row->stats.at(key).std);
+      }
+      plot.series.push_back(std::move(s));
+    }
+    viz::render_plot(plot, out / ("fig3ab_" + map + ".png"));
+  }
+}
+
+// Synthetic building for the timing sweep: n tags on a square lattice 2 m apart, passed by a
+// lawn-mower sweep along the rows and then along the columns (every tag twice: loops
+// everywhere), with a displacement covariance of 0.05 m^2 per metre.
+tags::TagPassages lattice_passages(std::size_t n, std::uint64_t seed) {
+  const auto side = static_cast<std::size_t>(std::ceil(std::sqrt(static_cast<double>(n))));
+  Rng rng(seed);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  tags::TagPassages out;
+  Vec2 tracked = Vec2::Zero();
+  Vec2 previous_truth = Vec2::Zero();
+  const auto visit = [&](std::size_t row, std::size_t col) {
+    const std::size_t id = row * side + col;
+    if (id >= n) return;
+    const Vec2 truth(2.0 * static_cast<double>(col), 2.0 * static_cast<double>(row));
+    const double d = (truth - previous_truth).norm();
+    tracked += (truth - previous_truth) + Vec2(noise(rng), noise(rng)) * std::sqrt(d);
+    previous_truth = truth;
+    tags::TagPassage p;
+    p.tag = TagId{id + 1};
+    p.t_s = static_cast<double>(out.size());
+    p.pose.pose = Pose2(tracked, 0.0);
+    p.displacement_cov.topLeftCorner<2, 2>() = 0.05 * std::max(d, 0.1) * Mat2::Identity();
+    out.push_back(p);
+  };
+  for (std::size_t r = 0; r < side; ++r) {
+    for (std::size_t c = 0; c < side; ++c) visit(r, r % 2 == 0 ? c : side - 1 - c);
+  }
+  for (std::size_t c = 0; c < side; ++c) {
+    for (std::size_t r = 0; r < side; ++r) visit(c % 2 == 0 ? side - 1 - r : r, c);
+  }
+  return out;
+}
+
+std::map<std::string, double> timing_run(const RunSpec& spec) {
+  const auto n = static_cast<std::size_t>(std::stoul(spec.params.at("tags")));
+  const tags::TagPassages passages = lattice_passages(n, spec.seed);
+  std::vector<StampedPose> tracked;
+  for (const tags::TagPassage& p : passages) tracked.push_back({p.t_s, p.pose.pose});
+  tags::TagSlamConfig config;
+  config.tag_covariances = false;
+  const auto t0 = Clock::now();
+  tags::TagGraph g = tags::build_linear_tag_graph(passages, config.graph);
+  const auto t1 = Clock::now();
+  const tags::SolveSummary s = tags::solve_tag_graph(g, config);
+  const auto t2 = Clock::now();
+  const auto corrected =
+      tags::correct_trajectory(tracked, tags::passage_corrections(g, passages, config));
+  const auto t3 = Clock::now();
+  const auto sec = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
+  if (!s.solved) throw std::runtime_error("timing: linear solve failed: " + s.message);
+  return {{"build_s", sec(t0, t1)},
+          {"solve_s", sec(t1, t2)},
+          {"correct_s", sec(t2, t3)},
+          {"total_s", sec(t0, t3)},
+          {"edges", static_cast<double>(g.graph.edge_count())},
+          {"passages", static_cast<double>(corrected.size())}};
+}
+
+void timing_report(const std::vector<RunResult>& results, const fs::path& out) {
+  const std::vector<SummaryRow> rows = summarize_by_cell(results);
+  write_summary_csv(out / "summary.csv", rows);
+  write_runs_csv(out / "runs.csv", results);
+  viz::Series total{"build + solve + correct", {}, {}, {}, {}, true, true};
+  for (const SummaryRow& row : rows) {
+    total.x.push_back(std::log10(std::stod(row.params.at("tags"))));
+    total.y.push_back(std::log10(row.stats.at("total_s").median));
+  }
+  viz::render_plot(
+      {"Linear Lu & Milios correction time", "log10 tags", "log10 seconds", {total}, {}, {}},
+      out / "timing.png");
+}
+
+}  // namespace
+
+Experiment kleiner_fig3ab_experiment() {
+  return {"kleiner-fig3ab",
+          "Kleiner Fig. 3a/b: odometry vs RFID-corrected error, generated 263/589/1240 m^2, "
+          "5 noise levels",
+          100,
+          [] {
+            return cartesian_cells({{"map", {"263", "589", "1240"}}, {"noise", kNoiseNames}});
+          },
+          fig3ab_run,
+          fig3ab_report};
+}
+
+Experiment kleiner_fig3ab_maps_experiment() {
+  return {"kleiner-fig3ab-maps",
+          "Kleiner Fig. 3a/b on dataset maps of similar size (HouseExpo 262/553, Willow 1333 m^2)",
+          100,
+          [] {
+            std::vector<std::string> maps;
+            for (const auto& [name, size] : kDatasetMaps) maps.push_back(name);
+            return cartesian_cells({{"map", maps}, {"noise", kNoiseNames}});
+          },
+          fig3ab_run,
+          fig3ab_report};
+}
+
+Experiment kleiner_timing_experiment() {
+  return {"kleiner-timing",
+          "Kleiner Sec. VI: linear correction time from 50 to 10^5 tags",
+          5,
+          [] {
+            return cartesian_cells({{"tags", {"50", "500", "5000", "50000", "100000"}}});
+          },
+          timing_run,
+          timing_report};
+}
+
+}  // namespace rfidslam::experiments

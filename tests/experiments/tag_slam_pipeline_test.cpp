@@ -1,0 +1,32 @@
+#include "rfidslam/experiments/tag_slam_pipeline.hpp"
+
+#include <gtest/gtest.h>
+
+#include "rfidslam/experiments/kleiner.hpp"
+
+namespace rfidslam::experiments {
+namespace {
+
+TEST(TagSlamPipeline, CorrectsASimulatedSearchRun) {
+  const KleinerScenario scenario{.area_m2 = 120.0,
+                                 .noise = sim::OdometryNoiseLevel::kHigh,
+                                 .world_seed = 3,
+                                 .run_seed = 4,
+                                 .covered_share = 0.8,
+                                 .max_tour_m = 250.0};
+  const rfidslam::Run run = simulate_kleiner_run(kleiner_world(scenario), scenario);
+  ASSERT_GE(run.hf_drops.size(), 5u) << "the robot must drop tags";
+  TagSlamPipelineConfig config;
+  config.tracker.use_scan_matching = false;  // Kleiner's Fig. 3: correction of odometry
+  const TagSlamPipelineResult r = run_tag_slam_pipeline({run}, config);
+  const RobotOutcome& robot = r.robots.at(0);
+  ASSERT_TRUE(robot.corrected_errors && robot.odometry_errors);
+  ASSERT_GE(robot.track.tag_passages.size(), 5u);
+  EXPECT_LT(robot.corrected_errors->position_m.mean, robot.odometry_errors->position_m.mean);
+  EXPECT_LT(robot.corrected_errors->position_m.mean, 0.3);
+  ASSERT_TRUE(r.map.has_value());
+  EXPECT_GT(r.map->scans_inserted, 100u);
+}
+
+}  // namespace
+}  // namespace rfidslam::experiments
