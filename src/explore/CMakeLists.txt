@@ -7,4 +7,6 @@ rfidslam_add_module(explore
     explore_config.cpp
     robot_explorer.cpp
     team_exploration.cpp
+    replay.cpp
+    fig3c.cpp
   PUBLIC_DEPS rfidslam::core rfidslam::world rfidslam::mapping)

@@ -231,14 +231,14 @@ DecodeResult decode_tag(std::span<const std::uint8_t> image, const TagCodecConfi
   const std::size_t n_visited = r.get(8);
   const std::size_t n_frontiers = r.get(8);
   const std::size_t blocks = r.get(8);
-  if (blocks * kTagBlockBytes > image.size() || blocks * kTagBlockBytes > kTagMemoryBytes) {
+  if (blocks * kTagBlockBytes > image.size() || blocks * kTagBlockBytes > kTagMemoryBytes ||
+      blocks * 32 < kTagHeaderBits + kTagCrcBits) {
     return reject(DecodeStatus::kBadLength);
   }
   const std::span<const std::uint8_t> body = image.first(blocks * kTagBlockBytes - 4);
   const std::span<const std::uint8_t> stored = image.subspan(body.size(), 4);
   const std::uint32_t stored_crc = (std::uint32_t{stored[0]} << 24) | (std::uint32_t{stored[1]} << 16) |
                                    (std::uint32_t{stored[2]} << 8) | std::uint32_t{stored[3]};
-  if (blocks * 32 < kTagHeaderBits + kTagCrcBits) return reject(DecodeStatus::kBadLength);
   if (crc32(body) != stored_crc) return reject(DecodeStatus::kBadCrc);
   if (resolution_cm == 0 || epsilon_dm == 0 || epsilon_dm / 10.0 > config.max_epsilon_m ||
       resolution_cm * 10 > epsilon_dm * 100) {

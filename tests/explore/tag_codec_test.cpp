@@ -194,6 +194,12 @@ TEST(TagCodec, HostileButSealedImagesAreRejected) {
   blocks[12] = 65;  // more blocks than the tag has
   EXPECT_EQ(decode_tag(blocks, kCodec).status, DecodeStatus::kBadLength);
 
+  TagImage zero_blocks = valid;  // found by the fuzzer: the CRC position underflowed
+  zero_blocks[12] = 0;
+  EXPECT_EQ(decode_tag(zero_blocks, kCodec).status, DecodeStatus::kBadLength);
+  zero_blocks[12] = 1;
+  EXPECT_EQ(decode_tag(zero_blocks, kCodec).status, DecodeStatus::kBadLength);
+
   TagImage version = valid;
   version[2] = 0x20;
   EXPECT_EQ(decode_tag(version, kCodec).status, DecodeStatus::kBadVersion);

@@ -1,0 +1,37 @@
+// Kleiner's Fig. 3c as library calls: the three generated buildings (263, 589, 1240 m^2),
+// one run of a (map, team size, coordination) cell returning named numbers, and the summary
+// numbers of any run (also written by `rfidslam explore` into metrics.json).
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "rfidslam/explore/explore_config.hpp"
+#include "rfidslam/explore/team_exploration.hpp"
+#include "rfidslam/world/world.hpp"
+
+namespace rfidslam::explore {
+
+/// The paper's building sizes [m^2].
+inline const std::vector<double> kFig3cAreasM2{263.0, 589.0, 1240.0};
+
+/// The generated building of a Fig. 3c map: one fixed building per area (seed 1), so that
+/// runs differ only in the robots' start positions, as in the paper.
+world::World fig3c_world(double free_area_m2);
+
+/// Named numbers of a run: score, explored_m2, coverage, distance_m, overlap, end_s,
+/// coverage_reached, victims_found, first_victim_s, tags, tag_transactions, partial_writes,
+/// rejected_tags, plans, timeouts, bumps, idle_s.
+std::map<std::string, double> summary_metrics(const ExplorationResult& result);
+
+/// One run of a Fig. 3c cell: `robots` robots with coordination `mode` on `world`, start
+/// positions from `seed`; `base` supplies every other parameter.
+std::map<std::string, double> run_fig3c(const world::World& world,
+                                        int robots,
+                                        Coordination mode,
+                                        std::uint64_t seed,
+                                        const ExploreConfig& base = {});
+
+}  // namespace rfidslam::explore
