@@ -17,7 +17,7 @@ namespace {
 struct OptimizeArgs {
   std::string in;
   std::string out;
-  std::string solver = "lm";
+  std::string solver = "dogleg";
   std::string backend = "native";
   std::string robust = "none";
   double robust_delta = 1.0;

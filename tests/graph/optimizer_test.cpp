@@ -189,7 +189,10 @@ TEST(Optimize, RobustKernelsResistAFalseLoopClosure) {
   for (RobustKernelType type :
        {RobustKernelType::kHuber, RobustKernelType::kCauchy, RobustKernelType::kDcs}) {
     PoseGraph g = corrupted;
-    const OptimizeResult r = optimize(g, {.robust = {type, 1.0}});
+    // DCS as in its paper: on loop closures only, phi above the inliers' chi2 (~3 here).
+    const RobustKernel kernel = type == RobustKernelType::kDcs ? RobustKernel{type, 10.0, true}
+                                                               : RobustKernel{type, 1.0};
+    const OptimizeResult r = optimize(g, {.robust = kernel});
     EXPECT_TRUE(r.converged) << r.message;
     EXPECT_LT(r.final_cost, r.final_chi2);
     // Huber bounds the outlier's pull but does not remove it; Cauchy and DCS nearly do.

@@ -29,9 +29,10 @@ enum class LinearSolverType { kSimplicialLdlt, kCholmodSupernodal };
 /// c = the largest diagonal entry of the first H (so lambda stays unit-free).
 enum class LmDamping { kMarquardt, kLevenberg };
 
-/// Options of optimize(). Defaults suit g2o benchmark graphs.
+/// Options of optimize(). Defaults suit g2o benchmark graphs: dog-leg is the default because it
+/// reached g2o's chi2 on every shared file, where LM stalls on Carlone's INTEL (docs/graph.md).
 struct OptimizerConfig {
-  SolverType solver = SolverType::kLevenbergMarquardt;
+  SolverType solver = SolverType::kDogLeg;
   Backend backend = Backend::kNative;
   LinearSolverType linear_solver = LinearSolverType::kSimplicialLdlt;
   int max_iterations = 100;          ///< Linearisations (accepted or not)
