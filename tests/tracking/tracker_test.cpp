@@ -88,7 +88,7 @@ TEST(Tracker, ScanMatchingRemovesMostOdometryDrift) {
   const std::vector<Command> loop{{0.4, 0.0, 8.0}, {0.0, kPi / 4, 2.0}, {0.4, 0.0, 3.0},
                                   {0.0, kPi / 4, 2.0}, {0.4, 0.0, 8.0}};
   const rfidslam::Run run = testing::drive(loop, Pose2(-2.3, -1.5, 0.0),
-                                 DriveOptions{.wheel_scale_error = 0.05, .track_error = 0.08, .walls = &room});
+                                 DriveOptions{.scan_every = 10, .wheel_scale_error = 0.05, .track_error = 0.08, .walls = &room});
   const TrackResult r = track(run, TrackerConfig{.use_imu = false});
   EXPECT_GT(r.count(ScanStatus::kMatched), r.scans.size() * 8 / 10);
   const Pose2& truth = run.truth.back().pose;
