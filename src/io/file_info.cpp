@@ -60,15 +60,8 @@ std::size_t count_fixed(const graph::PoseGraph& g) {
 }
 
 bool first_record_is_number(const fs::path& path) {
-  const std::string text = read_text_file(path);
-  LineReader lines(text, path.string());
-  std::string_view line;
-  while (lines.next(line)) {
-    if (is_blank_or_comment(line)) continue;
-    Tokens t(line, lines.source(), lines.line_number());
-    return parse_real(t.word("record")).has_value();
-  }
-  return false;
+  const std::optional<std::string> word = first_record_word(path);
+  return word && parse_real(*word).has_value();
 }
 
 const char* kind_name(FileKind kind) {

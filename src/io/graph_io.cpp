@@ -428,20 +428,13 @@ std::string format_toro(const PoseGraph& g) {
 }
 
 std::optional<GraphFormat> format_from_first_record(const std::filesystem::path& path) {
-  const std::string text = read_text_file(path);
-  LineReader lines(text, path.string());
-  std::string_view line;
-  while (lines.next(line)) {
-    if (is_blank_or_comment(line)) continue;
-    Tokens t(line, lines.source(), lines.line_number());
-    const std::string_view tag = t.word("record");
-    if (tag.starts_with("VERTEX_") || tag.starts_with("EDGE_") || tag == "FIX") {
-      return GraphFormat::kG2o;
-    }
-    if (tag == "VERTEX2" || tag == "EDGE2") return GraphFormat::kToro;
-    if (tag == "ODOMETRY" || tag == "LANDMARK") return GraphFormat::kGtsam;
-    return std::nullopt;
+  const std::optional<std::string> tag = first_record_word(path);
+  if (!tag) return std::nullopt;
+  if (tag->starts_with("VERTEX_") || tag->starts_with("EDGE_") || *tag == "FIX") {
+    return GraphFormat::kG2o;
   }
+  if (*tag == "VERTEX2" || *tag == "EDGE2") return GraphFormat::kToro;
+  if (*tag == "ODOMETRY" || *tag == "LANDMARK") return GraphFormat::kGtsam;
   return std::nullopt;
 }
 

@@ -38,6 +38,18 @@ std::string read_text_file(const std::filesystem::path& path) {
   return std::move(content).str();
 }
 
+std::optional<std::string> first_record_word(const std::filesystem::path& path) {
+  const std::string text = read_text_file(path);
+  LineReader lines(text, path.string());
+  std::string_view line;
+  while (lines.next(line)) {
+    if (is_blank_or_comment(line)) continue;
+    Tokens t(line, lines.source(), lines.line_number());
+    return std::string(t.word("record"));
+  }
+  return std::nullopt;
+}
+
 LineReader::LineReader(std::string_view text, std::string source)
     : text_(text), source_(std::move(source)) {}
 

@@ -66,6 +66,9 @@ class Tokens {
   std::size_t line_number_;
 };
 
+/// The first value of the first line that is not blank or a comment; nullopt if none.
+std::optional<std::string> first_record_word(const std::filesystem::path& path);
+
 /// Parses the whole of `text` as a finite double; nullopt otherwise.
 std::optional<double> parse_real(std::string_view text);
 /// Parses the whole of `text` as a base-10 integer; nullopt otherwise.
