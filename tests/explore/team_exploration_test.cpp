@@ -44,3 +44,25 @@ TEST(TeamExploration, SameSeedSameResult) {
 
 }  // namespace
 }  // namespace rfidslam::explore
+
+namespace rfidslam::explore {
+namespace {
+
+TEST(TeamExploration, TwoRobotsWithTagsBeatTwoRobotsAlone) {
+  // Fixed seeds chosen once (seed scan in docs/exploration.md); the difference must come from
+  // the tags: the second robot read them and overlapped less.
+  const world::World w = world::generate_floor_plan({.free_area_m2 = 150.0, .seed = 2});
+  ExploreConfig c = team_config(2, Coordination::kNone);
+  const ExplorationResult alone = run_team_exploration(w, c, 9);
+  c.coordination = Coordination::kRfid;
+  const ExplorationResult tags = run_team_exploration(w, c, 9);
+  EXPECT_GT(tags.score, 1.2 * alone.score);
+  EXPECT_LT(tags.overlap, alone.overlap);
+  EXPECT_GT(tags.tag_traffic.transactions, tags.tags.size()) << "tags were read, not only dropped";
+  EXPECT_GT(tags.robots[1].tag_reads, 0);
+  EXPECT_GE(tags.coverage, c.coverage_target - 1e-9);
+  EXPECT_GE(alone.coverage, c.coverage_target - 1e-9);
+}
+
+}  // namespace
+}  // namespace rfidslam::explore

@@ -1,0 +1,117 @@
+// RobotExplorer: target costs against a full Dijkstra of the world planner, windowed against
+// whole-grid selection, extracted paths free and as long as their cost, bumps and merges.
+#include "rfidslam/explore/robot_explorer.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "rfidslam/world/grid_planner.hpp"
+
+namespace rfidslam::explore {
+namespace {
+
+/// A 12 m x 8 m room with an inner wall at x = 6 (a door at y in [3, 4]), scanned from a few
+/// poses with 360 beams so the map has free space, walls and frontiers.
+RobotExplorer mapped_room(const ExploreConfig& config) {
+  RobotExplorer ex(RobotId{0}, MapLimits(0.2, Vec2(-1.0, -1.0), 70, 50), config);
+  auto range = [](const Vec2& o, double a) {
+    const Vec2 d(std::cos(a), std::sin(a));
+    double t = 1e9;
+    auto hit = [&](double tt) { if (tt > 1e-9) t = std::min(t, tt); };
+    if (d.x() > 0) hit((12.0 - o.x()) / d.x());
+    if (d.x() < 0) hit((0.0 - o.x()) / d.x());
+    if (d.y() > 0) hit((8.0 - o.y()) / d.y());
+    if (d.y() < 0) hit((0.0 - o.y()) / d.y());
+    if (std::abs(d.x()) > 1e-12) {  // inner wall x = 6 except the door
+      const double tw = (6.0 - o.x()) / d.x();
+      const double y = o.y() + tw * d.y();
+      if (tw > 1e-9 && !(y > 3.0 && y < 4.0)) hit(tw);
+    }
+    return t;
+  };
+  for (const Vec2& o : {Vec2(2.0, 2.0), Vec2(4.0, 6.0), Vec2(3.0, 3.5)}) {
+    LaserScan scan;
+    scan.angle_min_rad = -kPi;
+    scan.angle_increment_rad = 2.0 * kPi / 360;
+    scan.range_max_m = 4.0;
+    for (int i = 0; i < 360; ++i) {
+      scan.ranges_m.push_back(static_cast<float>(std::min(range(o, -kPi + i * scan.angle_increment_rad), 4.0)));
+    }
+    ex.insert_scan(Pose2(o, 0.0), scan);
+  }
+  return ex;
+}
+
+TEST(RobotExplorer, TargetCostEqualsWorldDijkstraAndPathIsFree) {
+  ExploreConfig config;
+  config.plan_window_m = 0.0;  // whole grid
+  const RobotExplorer ex = mapped_room(config);
+  ASSERT_GT(ex.frontiers().size(), 10u);
+  const Vec2 start(2.0, 2.0);
+  const std::optional<Plan> plan = ex.select_target(start, 0.0);
+  ASSERT_TRUE(plan.has_value());
+  const GridMap<float> travel = world::travel_cost_from(ex.cost_grid(), ex.map().limits().cell_of(start));
+  EXPECT_NEAR(plan->cost_m, travel.at(plan->target), 1e-4);
+  // Eq. 6 with no information from others: the cheapest reachable frontier wins.
+  for (const CellIndex& f : ex.frontiers().cells()) {
+    if (std::isfinite(travel.at(f))) EXPECT_GE(travel.at(f), plan->cost_m - 1e-4);
+  }
+  double length = 0.0;
+  for (std::size_t i = 0; i + 1 < plan->waypoints.size(); ++i) {
+    length += (plan->waypoints[i + 1] - plan->waypoints[i]).norm();
+  }
+  EXPECT_LE(length, plan->cost_m + 1e-6) << "shortcuts never make a path longer";
+  EXPECT_FALSE(ex.path_blocked(plan->waypoints, 0));
+  EXPECT_EQ(ex.map().limits().cell_of(plan->waypoints.back()), plan->target);
+}
+
+TEST(RobotExplorer, WindowedSelectionEqualsWholeGridSelection) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> x(1.0, 5.5), y(1.0, 7.0);
+  ExploreConfig whole;
+  whole.plan_window_m = 0.0;
+  ExploreConfig windowed;
+  windowed.plan_window_m = 3.0;
+  const RobotExplorer a = mapped_room(whole);
+  const RobotExplorer b = mapped_room(windowed);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Vec2 p(x(rng), y(rng));
+    const auto pa = a.select_target(p, 0.0);
+    const auto pb = b.select_target(p, 0.0);
+    ASSERT_EQ(pa.has_value(), pb.has_value());
+    if (!pa) continue;
+    EXPECT_NEAR(pa->cost_m, pb->cost_m, 1e-4) << trial;
+  }
+}
+
+TEST(RobotExplorer, BumpedCellsAreNeverPlannedThroughAndBlacklistHidesTargets) {
+  ExploreConfig config;
+  config.plan_window_m = 0.0;
+  RobotExplorer ex = mapped_room(config);
+  const Vec2 start(2.0, 2.0);
+  const auto first = ex.select_target(start, 0.0);
+  ASSERT_TRUE(first);
+  ex.blacklist(first->target_m);
+  EXPECT_TRUE(ex.is_blacklisted(first->target));
+  const auto second = ex.select_target(start, 0.0);
+  ASSERT_TRUE(second);
+  EXPECT_GT((second->target_m - first->target_m).norm(), config.blacklist_radius_m - 0.2);
+  ex.mark_blocked(Vec2(3.0, 3.0));
+  EXPECT_FALSE(std::isfinite(ex.cost_grid().at(ex.map().limits().cell_of(Vec2(3.0, 3.0)))));
+}
+
+TEST(RobotExplorer, MergeCopiesOnlyCellsUnknownHere) {
+  ExploreConfig config;
+  const RobotExplorer full = mapped_room(config);
+  RobotExplorer empty(RobotId{1}, full.map().limits(), config);
+  const std::size_t copied = empty.merge_map(full.map());
+  EXPECT_EQ(copied, full.map().count(mapping::CellState::kFree) +
+                        full.map().count(mapping::CellState::kOccupied));
+  EXPECT_EQ(empty.frontiers().size(), full.frontiers().size());
+  EXPECT_EQ(empty.merge_map(full.map()), 0u);
+}
+
+}  // namespace
+}  // namespace rfidslam::explore
