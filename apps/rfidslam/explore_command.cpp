@@ -1,6 +1,7 @@
 // `rfidslam explore --world W | --generate AREA --robots N --coordination MODE --seed S --out OUT`:
 // one team exploration run; writes OUT/metrics.json, coverage.csv, map.png (team map, paths,
 // tags, victims) and replay.html (time slider), all at once (OUT appears only when complete).
+#include <algorithm>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
