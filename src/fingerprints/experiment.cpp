@@ -161,7 +161,7 @@ std::string vorst_table1(const std::vector<std::map<std::string, double>>& tours
       << "|---|---|---|---|---|---|---|\n";
   for (const double p : thresholds) {
     const eval::ErrorStats s = over_tours(tours, threshold_key(p, "mean_m"));
-    out << fmt("| %.1f | %.3f +- %.3f | %.3f | %.3f |", p, s.mean, s.std, s.median) << fmt(" %.3f |", s.max);
+    out << fmt("| %.1f | %.3f +- %.3f | %.3f |", p, s.mean, s.std, s.median) << fmt(" %.3f |", s.max);
     bool found = false;
     for (const PaperRow& row : kTable1) {
       if (std::abs(row.threshold - p) < 1e-9) {

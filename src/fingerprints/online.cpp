@@ -5,8 +5,6 @@
 #include <chrono>
 #include <stdexcept>
 
-#include <Eigen/Cholesky>
-
 namespace rfidslam::fingerprints {
 namespace {
 
@@ -111,13 +109,8 @@ void OnlineFingerprintSlam::settle_candidates(OnlineStep& step) {
   const std::size_t i_last = candidates_[end - 1].i;
   for (const LoopCandidate& c : screen_candidates(window, combined_, config_)) {
     if (c.i < i_first || c.i > i_last) continue;
-    const Cov3 cov = model_->table.lookup(c.posterior).relative.cov;
-    loops_.push_back({c, cov});
-    Info3 info = cov.ldlt().solve(Mat3::Identity());
-    graph_.add_edge(graph::PoseEdge{.from = VertexId{std::int64_t(c.j)},
-                                    .to = VertexId{std::int64_t(c.i)},
-                                    .measurement = Pose2::identity(),
-                                    .information = 0.5 * (info + info.transpose())});
+    loops_.push_back({c, model_->table.lookup(c.posterior).relative.cov});
+    graph_.add_edge(loop_edge(loops_.back()));
     ++step.new_loop_closures;
   }
   settled_ = end;
@@ -136,12 +129,7 @@ void OnlineFingerprintSlam::extend_graph(std::size_t t) {
   const Pose2 delta = combined_[t - 1].odometry.pose.between(odo);
   const Pose2 initial = graph_.poses().back().pose * delta;
   graph_.add_pose({.id = VertexId{std::int64_t(t)}, .pose = initial, .fixed = false});
-  const Cov3 cov = odometry_covariance(delta, config_);
-  Info3 info = cov.ldlt().solve(Mat3::Identity());
-  graph_.add_edge(graph::PoseEdge{.from = VertexId{std::int64_t(t - 1)},
-                                  .to = VertexId{std::int64_t(t)},
-                                  .measurement = delta,
-                                  .information = 0.5 * (info + info.transpose())});
+  graph_.add_edge(odometry_edge(t - 1, delta, config_));
 }
 
 std::vector<Pose2> OnlineFingerprintSlam::estimate() const {

@@ -82,19 +82,25 @@ graph::PoseGraph build_pose_graph(const std::vector<Fingerprint>& combined,
                 .fixed = k == 0});
   }
   for (std::size_t k = 0; k + 1 < combined.size(); ++k) {
-    const Pose2 delta = combined[k].odometry.pose.between(combined[k + 1].odometry.pose);
-    g.add_edge(graph::PoseEdge{.from = VertexId{std::int64_t(k)},
-                               .to = VertexId{std::int64_t(k + 1)},
-                               .measurement = delta,
-                               .information = information_of(odometry_covariance(delta, config))});
+    g.add_edge(odometry_edge(
+        k, combined[k].odometry.pose.between(combined[k + 1].odometry.pose), config));
   }
-  for (const LoopClosure& loop : loops) {  // Sect. IV-C.3: expected relative pose 0
-    g.add_edge(graph::PoseEdge{.from = VertexId{std::int64_t(loop.candidate.j)},
-                               .to = VertexId{std::int64_t(loop.candidate.i)},
-                               .measurement = Pose2::identity(),
-                               .information = information_of(loop.covariance)});
-  }
+  for (const LoopClosure& loop : loops) g.add_edge(loop_edge(loop));
   return g;
+}
+
+graph::PoseEdge odometry_edge(std::size_t k, const Pose2& delta, const FingerprintConfig& config) {
+  return {.from = VertexId{std::int64_t(k)},
+          .to = VertexId{std::int64_t(k + 1)},
+          .measurement = delta,
+          .information = information_of(odometry_covariance(delta, config))};
+}
+
+graph::PoseEdge loop_edge(const LoopClosure& loop) {  // Sect. IV-C.3: expected relative pose 0
+  return {.from = VertexId{std::int64_t(loop.candidate.j)},
+          .to = VertexId{std::int64_t(loop.candidate.i)},
+          .measurement = Pose2::identity(),
+          .information = information_of(loop.covariance)};
 }
 
 PreparedRun prepare_run(const Run& run, const FingerprintConfig& config) {

@@ -77,6 +77,11 @@ struct FingerprintSlamResult {
 /// Motion-model covariance of the odometry increment `delta` (tangent order x, y, yaw).
 Cov3 odometry_covariance(const Pose2& delta, const FingerprintConfig& config);
 
+/// Odometry edge k -> k+1 with the motion model's information.
+graph::PoseEdge odometry_edge(std::size_t k, const Pose2& delta, const FingerprintConfig& config);
+/// Loop edge j -> i: zero relative pose, information = inverse of the table covariance.
+graph::PoseEdge loop_edge(const LoopClosure& loop);
+
 /// The k-NN classifier and covariance table on a training set (none without LC+ rows).
 ObservationModel fit_model(TrainingSet training, const FingerprintConfig& config);
 
