@@ -9,6 +9,7 @@ rfidslam_add_module(io
     map_io.cpp
     metrics.cpp
     run_io.cpp
+    sim_config_io.cpp
     text_reader.cpp
     tum_io.cpp
     world_io.cpp
@@ -18,3 +19,5 @@ rfidslam_add_module(io
 # carmen.cpp reads gzip-compressed CARMEN logs (zlib1g-dev).
 find_package(ZLIB REQUIRED)
 target_link_libraries(rfidslam_io PRIVATE ZLIB::ZLIB)
+# sim_config_io.cpp reads simulated-robot configs (sim::RobotConfig).
+target_link_libraries(rfidslam_io PUBLIC rfidslam::sim)

@@ -49,7 +49,7 @@ OdometryNoise odometry_noise(OdometryNoiseLevel level) {
           .scale_sigma = 0.02, .track_sigma = 0.06, .wheel_sigma_m = 0.02, .turn_sigma_rad = 0.06};
     case OdometryNoiseLevel::kBad:
       return {
-          .scale_sigma = 0.04, .track_sigma = 0.12, .wheel_sigma_m = 0.04, .turn_sigma_rad = 0.12};
+          .scale_sigma = 0.04, .track_sigma = 0.12, .wheel_sigma_m = 0.08, .turn_sigma_rad = 0.12};
   }
   return {};
 }
