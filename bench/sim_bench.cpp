@@ -1,0 +1,199 @@
+// Simulator benchmarks: real-time factor of a 300 m tour with every sensor, cost growth with
+// world size and UHF tag count, laser rays per second. With --write-uhf-plot=DIR it instead
+// writes the measured-vs-simulated UHF detection curves (CSV + SVG) for docs/simulation.md.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <string>
+
+#include "rfidslam/sim/scenario.hpp"
+#include "rfidslam/sim/sensors.hpp"
+#include "rfidslam/sim/simulation.hpp"
+#include "rfidslam/sim/uhf_calibration.hpp"
+#include "rfidslam/world/generator.hpp"
+
+namespace {
+
+using namespace rfidslam;
+
+const world::World& generated(double area_m2, bool shelves) {
+  static std::map<std::pair<double, bool>, world::World> cache;
+  auto it = cache.find({area_m2, shelves});
+  if (it == cache.end()) {
+    world::FloorPlanConfig c = sim::vorst_floor_plan(7);
+    c.free_area_m2 = area_m2;
+    c.shelves = shelves;
+    it = cache.emplace(std::make_pair(area_m2, shelves), world::generate_floor_plan(c)).first;
+  }
+  return it->second;
+}
+
+// Simulated seconds per wall-clock second = the real-time factor.
+void report(benchmark::State& state, double simulated_s) {
+  state.counters["realtime_x"] =
+      benchmark::Counter(simulated_s, benchmark::Counter::kIsIterationInvariantRate);
+}
+
+// Simulates the default robot on a random tour of length_m; returns the simulated seconds.
+double run_tour(benchmark::State& state, const world::World& w, double length_m) {
+  const sim::TourPlanner planner(w, sim::PlannerConfig{});
+  Rng rng(3);
+  sim::TourConfig tour_config;
+  tour_config.length_m = length_m;
+  const sim::Tour tour = planner.random_tour(tour_config, rng);
+  const sim::RobotConfig robot = sim::robot_preset("default");
+  double simulated = 0.0;
+  for (auto _ : state) {
+    const Run run = sim::simulate_robot(w, robot, tour.start, tour.waypoints, {});
+    simulated = run.truth.back().t_s;
+    benchmark::DoNotOptimize(run.scans.size());
+  }
+  report(state, simulated);
+  return simulated;
+}
+
+void BM_Tour300m(benchmark::State& state) {
+  const double simulated = run_tour(state, generated(195.0, true), 300.0);
+  state.counters["simulated_s"] = simulated;
+}
+BENCHMARK(BM_Tour300m)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+void BM_WorldSize(benchmark::State& state) {
+  const world::World& w = generated(static_cast<double>(state.range(0)), false);
+  run_tour(state, w, 60.0);
+  state.counters["uhf_tags"] = static_cast<double>(w.uhf_tags.size());
+}
+BENCHMARK(BM_WorldSize)
+    ->Arg(200)
+    ->Arg(2000)
+    ->Arg(20000)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2);
+
+// An open hall of `tags` / 2 m^2 with tags at random on a lattice of walls-free floor.
+world::World hall_with_tags(std::int64_t tags) {
+  const double side = std::sqrt(static_cast<double>(tags) / 2.0) + 2.0;
+  const int cells = static_cast<int>(side / 0.1);
+  world::World w;
+  w.name = "hall";
+  w.materials =
+      GridMap<world::Material>(MapLimits(0.1, Vec2::Zero(), cells, cells), world::Material::kFree);
+  w.slip = GridMap<std::uint8_t>(w.materials.limits(), 0);
+  Rng rng(9);
+  std::uniform_real_distribution<double> u(0.0, side);
+  std::uniform_real_distribution<double> a(-kPi, kPi);
+  for (std::int64_t i = 0; i < tags; ++i) {
+    w.uhf_tags.push_back({TagId{static_cast<std::uint64_t>(i + 1)}, Vec2(u(rng), u(rng)), a(rng)});
+  }
+  return w;
+}
+
+void BM_UhfInquiry(benchmark::State& state) {
+  const world::World w = hall_with_tags(state.range(0));
+  sim::UhfReader reader(sim::UhfReaderConfig{}, w, 1);
+  const double side = w.materials.limits().width_m();
+  Rng rng(2);
+  std::uniform_real_distribution<double> u(0.3 * side, 0.7 * side);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(reader.inquire(w, Pose2(u(rng), u(rng), 0.0), 0.0, rng));
+  }
+  state.counters["tags"] = static_cast<double>(state.range(0));
+}
+BENCHMARK(BM_UhfInquiry)->RangeMultiplier(10)->Range(100, 100000)->Unit(benchmark::kMicrosecond);
+
+void BM_LaserScan(benchmark::State& state) {
+  const world::World& w = generated(195.0, true);
+  const sim::TourPlanner planner(w, sim::PlannerConfig{});
+  Rng rng(4);
+  const sim::LaserConfig laser;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        sim::simulate_scan(w, Pose2(planner.random_point(rng), 0.3), laser, 0, rng));
+  }
+  state.counters["rays"] = benchmark::Counter(static_cast<double>(laser.beams),
+                                              benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_LaserScan)->Unit(benchmark::kMicrosecond);
+
+// --- UHF plot: measured (LAAS) vs simulated detection by distance, four bearing bins. ---
+
+sim::DetectionTable read_table(const std::string& path) {
+  std::ifstream in(path);
+  sim::DetectionTable t;
+  in >> t.rows >> t.cols >> t.distance_bin_m >> t.bearing_bin_rad;
+  t.p.resize(static_cast<std::size_t>(t.rows * t.cols));
+  for (double& v : t.p) in >> v;
+  t.check();
+  return t;
+}
+
+void write_uhf_plot(const std::string& dir) {
+  const sim::DetectionTable measured =
+      read_table(std::string(RFIDSLAM_SHARED_DIR) + "/datasets/rfid/laas_uhf_detection_polar.in");
+  const sim::DetectionTable model = sim::model_table(sim::UhfModelConfig{}, measured);
+  std::ofstream csv(dir + "/uhf_detection_fit.csv");
+  csv << "distance_m,bearing_deg,measured_p,simulated_p\n";
+  for (int r = 0; r < measured.rows; ++r) {
+    for (int c = 0; c < measured.cols; ++c) {
+      csv << (r + 0.5) * 0.2 << ',' << c * 10 + 5 << ',' << measured.at(r, c) << ','
+          << model.at(r, c) << '\n';
+    }
+  }
+  const int columns[] = {0, 4, 8, 17};
+  const char* colours[] = {"#1f77b4", "#2ca02c", "#d62728", "#9467bd"};
+  std::ofstream svg(dir + "/uhf_detection_fit.svg");
+  const double W = 640, H = 360, L = 50, B = 40, T = 20, R = 150;
+  auto px = [&](double d) { return L + d / 8.4 * (W - L - R); };
+  auto py = [&](double p) { return H - B - p * (H - B - T); };
+  svg << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H
+      << "' font-family='sans-serif' font-size='12'>\n<rect width='100%' height='100%' "
+         "fill='white'/>\n";
+  svg << "<line x1='" << L << "' y1='" << py(0) << "' x2='" << px(8.4) << "' y2='" << py(0)
+      << "' stroke='black'/><line x1='" << L << "' y1='" << py(0) << "' x2='" << L << "' y2='"
+      << py(1) << "' stroke='black'/>\n";
+  for (int d = 0; d <= 8; d += 2) {
+    svg << "<text x='" << px(d) - 4 << "' y='" << H - B + 16 << "'>" << d << "</text>\n";
+  }
+  for (int p = 0; p <= 4; ++p) {
+    svg << "<text x='" << L - 30 << "' y='" << py(p / 4.0) + 4 << "'>" << p / 4.0 << "</text>\n";
+  }
+  svg << "<text x='" << px(3.5) << "' y='" << H - 6 << "'>distance [m]</text>\n";
+  svg << "<text x='8' y='14'>detection probability per inquiry (dots: measured LAAS; lines: "
+         "model)</text>\n";
+  for (int k = 0; k < 4; ++k) {
+    const int c = columns[k];
+    svg << "<polyline fill='none' stroke='" << colours[k] << "' stroke-width='2' points='";
+    for (int r = 0; r < model.rows; ++r)
+      svg << px((r + 0.5) * 0.2) << ',' << py(model.at(r, c)) << ' ';
+    svg << "'/>\n";
+    for (int r = 0; r < measured.rows; ++r) {
+      svg << "<circle cx='" << px((r + 0.5) * 0.2) << "' cy='" << py(measured.at(r, c))
+          << "' r='2.5' fill='" << colours[k] << "'/>\n";
+    }
+    svg << "<text x='" << W - R + 10 << "' y='" << T + 20 + 18 * k << "' fill='" << colours[k]
+        << "'>" << c * 10 << "-" << c * 10 + 10 << " deg</text>\n";
+  }
+  svg << "<text x='" << W - R + 10 << "' y='" << T + 110
+      << "'>RMS over all bins: " << sim::rms_difference(model, measured) << "</text>\n</svg>\n";
+  std::printf("wrote %s/uhf_detection_fit.{csv,svg}, RMS %.4f\n", dir.c_str(),
+              sim::rms_difference(model, measured));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    if (std::strncmp(argv[i], "--write-uhf-plot=", 17) == 0) {
+      write_uhf_plot(argv[i] + 17);
+      return 0;
+    }
+  }
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
