@@ -20,8 +20,7 @@ ex::Shard parse_shard(const std::string& text) {
     const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
     return ec == std::errc() && end == s.data() + s.size() && !s.empty();
   };
-  if (slash == std::string::npos ||
-      !parse(std::string_view(text).substr(0, slash), shard.index) ||
+  if (slash == std::string::npos || !parse(std::string_view(text).substr(0, slash), shard.index) ||
       !parse(std::string_view(text).substr(slash + 1), shard.count) || shard.count == 0 ||
       shard.index >= shard.count) {
     throw UsageError("--shard: expected K/N with 0 <= K < N, got '" + text + "'");
@@ -50,14 +49,14 @@ void run_experiment(const RunArgs& args) {
   const auto results = ex::run_sweep(experiment.name, plan, experiment.run, options, args.out);
   const std::size_t missing = ex::missing_runs(results, plan.size());
   if (missing > 0) {
-    std::cout << "{\"experiment\": \"" << experiment.name << "\", \"runs_done\": "
-              << results.size() << ", \"runs_missing\": " << missing
+    std::cout << "{\"experiment\": \"" << experiment.name << "\", \"runs_done\": " << results.size()
+              << ", \"runs_missing\": " << missing
               << ", \"note\": \"other shards pending; run 'rfidslam experiment merge'\"}\n";
     return;
   }
   experiment.report(results, args.out);
-  std::cout << "{\"experiment\": \"" << experiment.name << "\", \"runs_done\": "
-            << results.size() << ", \"out\": \"" << args.out << "\"}\n";
+  std::cout << "{\"experiment\": \"" << experiment.name << "\", \"runs_done\": " << results.size()
+            << ", \"out\": \"" << args.out << "\"}\n";
 }
 
 void merge(const std::vector<std::string>& dirs, const std::string& out) {
@@ -71,8 +70,8 @@ void merge(const std::vector<std::string>& dirs, const std::string& out) {
                              std::to_string(manifest.plan_size) + " runs");
   }
   experiment.report(results, out);
-  std::cout << "{\"experiment\": \"" << experiment.name << "\", \"runs_done\": "
-            << results.size() << ", \"out\": \"" << out << "\"}\n";
+  std::cout << "{\"experiment\": \"" << experiment.name << "\", \"runs_done\": " << results.size()
+            << ", \"out\": \"" << out << "\"}\n";
 }
 
 void add_experiment_command(CLI::App& app) {

@@ -45,7 +45,9 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
     return 0;
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version end "successfully"; every other parse error is a usage error.
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
   } catch (const rfidslam::app::UsageError& e) {
     std::cerr << "rfidslam: " << e.what() << '\n';
     return 2;

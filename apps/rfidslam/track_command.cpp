@@ -2,6 +2,7 @@
 // matching) on a run folder, a CARMEN log or a scan JSON. Writes the tracked trajectory
 // (TUM), the dead-reckoning one, covariances, the scan and slip logs, tag passages,
 // metrics.json (errors against ground truth and relation files) and a map picture.
+#include <Eigen/LU>
 #include <chrono>
 #include <fstream>
 #include <iostream>
