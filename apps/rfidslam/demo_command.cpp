@@ -4,7 +4,7 @@
 #include <memory>
 
 #include "command.hpp"
-#include "rfidslam/viz/demo.hpp"
+#include "rfidslam/experiments/demo_steps.hpp"
 #include "terminal.hpp"
 
 namespace rfidslam::app {
@@ -26,8 +26,8 @@ void add_demo_command(CLI::App& app) {
   cmd->add_option("--width", args->config.image_width_px, "width of map pictures [px]")
       ->capture_default_str();
   cmd->callback([args] {
-    const viz::DemoSummary summary =
-        viz::run_demo(args->config, args->out, viz::default_demo_steps(), terminal_progress());
+    const viz::DemoSummary summary = viz::run_demo(
+        args->config, args->out, experiments::mission_demo_steps(), terminal_progress());
     std::cout << summary.report.string() << '\n';
   });
 }

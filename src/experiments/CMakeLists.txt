@@ -1,5 +1,6 @@
 rfidslam_add_module(experiments
   SOURCES sweep.cpp table.cpp registry.cpp tag_slam_pipeline.cpp kleiner.cpp
           kleiner_experiments.cpp tag_slam_outputs.cpp
+          demo_steps.cpp
   PUBLIC_DEPS rfidslam::core rfidslam::world rfidslam::sim rfidslam::tracking rfidslam::tags rfidslam::mapping rfidslam::eval rfidslam::io rfidslam::viz
   PRIVATE_DEPS TBB::tbb nlohmann_json::nlohmann_json)

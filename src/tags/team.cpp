@@ -92,6 +92,11 @@ void solve_group(const std::vector<RobotLog>& robots,
                    : build_nonlinear_tag_graph(sequences, config.graph);
   TagPassages all;
   for (const TagPassages& s : sequences) all.insert(all.end(), s.begin(), s.end());
+  if (g.loop_closures == 0 && !all.empty()) {
+    out.notes.push_back("robots " + names_of(robots, members) +
+                        ": no tag was passed twice, no loop to close; the correction leaves the "
+                        "trajectories as tracked");
+  }
   SolveSummary summary;
   if (g.tag_order.size() >= 2 || (config.variant == Variant::kNonlinear && !all.empty())) {
     summary = solve_tag_graph(g, config);

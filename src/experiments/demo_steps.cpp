@@ -1,0 +1,64 @@
+#include "rfidslam/experiments/demo_steps.hpp"
+
+#include <cstdio>
+#include <stdexcept>
+
+#include "rfidslam/experiments/kleiner.hpp"
+#include "rfidslam/experiments/tag_slam_outputs.hpp"
+
+namespace rfidslam::experiments {
+namespace {
+
+std::string metres(const std::optional<TrajectoryErrors>& e) {
+  if (!e) return "-";
+  char text[64];
+  std::snprintf(text, sizeof text, "%.3f (max %.3f)", e->position_m.mean, e->position_m.max);
+  return text;
+}
+
+}  // namespace
+
+void tag_slam_demo_step(viz::DemoState& state) {
+  if (!state.world) throw std::logic_error("tag_slam_demo_step needs the world step first");
+  const KleinerScenario scenario{.noise = sim::OdometryNoiseLevel::kHigh,
+                                 .run_seed = state.config.seed,
+                                 .covered_share = 0.8,
+                                 .max_tour_m = 400.0};
+  const Run run = simulate_kleiner_run(*state.world, scenario);
+  TagSlamPipelineConfig config;
+  const TagSlamPipelineResult result = run_tag_slam_pipeline({run}, config);
+  const std::vector<std::string> pictures =
+      write_tag_slam_outputs(state.out_dir / "tag_slam", result, config);
+  state.metrics["tag_slam"] = tag_slam_metrics(result, config);
+
+  const RobotOutcome& robot = result.robots.front();
+  viz::Section section{"Tag SLAM (Kleiner 2006)", {}};
+  section.blocks.push_back(viz::Paragraph{
+      "The Kleiner robot (HF reader and tag dropper, laser, IMU, high odometry noise) drove a "
+      "search tour, dropped " +
+      std::to_string(run.hf_drops.size()) + " tags and passed tags " +
+      std::to_string(robot.track.tag_passages.size()) +
+      " times. The EKF tracked it; linear Lu & Milios on the tag graph corrected the "
+      "trajectory and the map was rebuilt from it. Errors after rigid alignment to ground "
+      "truth, in metres."});
+  section.blocks.push_back(
+      viz::Table{{"trajectory", "mean position error [m]"},
+                 {{"raw odometry", metres(robot.odometry_errors)},
+                  {"EKF (odometry, IMU, scan matching)", metres(robot.tracked_errors)},
+                  {"corrected by tag SLAM", metres(robot.corrected_errors)}},
+                 "All outputs are in tag_slam/."});
+  for (const std::string& notes : result.team.notes)
+    section.blocks.push_back(viz::Paragraph{notes});
+  for (const std::string& picture : pictures) {
+    section.blocks.push_back(viz::Image{"tag_slam/" + picture, picture});
+  }
+  state.report.sections.push_back(std::move(section));
+}
+
+std::vector<viz::DemoStep> mission_demo_steps() {
+  std::vector<viz::DemoStep> steps = viz::default_demo_steps();
+  steps.push_back({"simulate, track and tag SLAM", tag_slam_demo_step});
+  return steps;
+}
+
+}  // namespace rfidslam::experiments
