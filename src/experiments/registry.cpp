@@ -3,13 +3,16 @@
 #include <stdexcept>
 
 #include "rfidslam/experiments/kleiner.hpp"
+#include "rfidslam/experiments/paper_experiments.hpp"
 
 namespace rfidslam::experiments {
 
 const std::vector<Experiment>& all_experiments() {
   static const std::vector<Experiment> experiments = [] {
     return std::vector<Experiment>{kleiner_fig3ab_experiment(), kleiner_fig3ab_maps_experiment(),
-                                   kleiner_timing_experiment()};
+                                   kleiner_timing_experiment(), kleiner_fig3c_experiment(),
+                                   vorst_table1_experiment(),   vorst_table2_experiment(),
+                                   vorst_table3_experiment()};
   }();
   return experiments;
 }
