@@ -74,6 +74,14 @@ sim::OdometryNoiseLevel noise_level(const std::string& name) {
   return *level;
 }
 
+double path_length(const Trajectory& t) {
+  double length = 0.0;
+  for (std::size_t i = 1; i < t.size(); ++i) {
+    length += (t[i].pose.translation() - t[i - 1].pose.translation()).norm();
+  }
+  return length;
+}
+
 std::map<std::string, double> fig3ab_run(const RunSpec& spec) {
   const std::string& map = spec.params.at("map");
   const KleinerScenario scenario{.noise = noise_level(spec.params.at("noise")),
@@ -102,8 +110,8 @@ std::map<std::string, double> fig3ab_run(const RunSpec& spec) {
        r.tag_errors_after ? r.tag_errors_after->position_m.mean : std::nan("")},
       {"tags", static_cast<double>(run.hf_drops.size())},
       {"passages", static_cast<double>(robot.track.tag_passages.size())},
-      {"loop_closures", static_cast<double>(r.team.group_solve.empty() ? 0 : r.team.groups.size())},
-      {"tour_m", robot.truth.empty() ? 0.0 : static_cast<double>(run.truth.size())},
+      {"loop_closures", static_cast<double>(r.team.group_graphs.front().loop_closures)},
+      {"tour_m", path_length(robot.truth)},
       {"correction_s", r.slam_seconds}};
 }
 

@@ -56,7 +56,9 @@ TEST(RobotExplorer, TargetCostEqualsWorldDijkstraAndPathIsFree) {
   EXPECT_NEAR(plan->cost_m, travel.at(plan->target), 1e-4);
   // Eq. 6 with no information from others: the cheapest reachable frontier wins.
   for (const CellIndex& f : ex.frontiers().cells()) {
-    if (std::isfinite(travel.at(f))) EXPECT_GE(travel.at(f), plan->cost_m - 1e-4);
+    if (std::isfinite(travel.at(f))) {
+      EXPECT_GE(travel.at(f), plan->cost_m - 1e-4);
+    }
   }
   double length = 0.0;
   for (std::size_t i = 0; i + 1 < plan->waypoints.size(); ++i) {
