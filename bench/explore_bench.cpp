@@ -48,3 +48,5 @@ BENCHMARK(BM_TagCodecRoundTrip);
 
 }  // namespace
 }  // namespace rfidslam::explore
+
+BENCHMARK_MAIN();

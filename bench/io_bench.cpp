@@ -59,3 +59,5 @@ void BM_FormatAis2klinik(benchmark::State& state) {
 BENCHMARK(BM_FormatAis2klinik)->Unit(benchmark::kMillisecond);
 
 }  // namespace
+
+BENCHMARK_MAIN();
