@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "rfidslam/core/random.hpp"
+#include "rfidslam/io/atomic_file.hpp"
 
 namespace rfidslam::experiments {
 namespace fs = std::filesystem;
@@ -22,15 +23,10 @@ fs::path run_file(const fs::path& dir, std::size_t index) {
   return dir / "runs" / (std::to_string(index) + ".json");
 }
 
+// Writes a whole file atomically (io), creating its folder first.
 void write_text_atomic(const fs::path& path, const std::string& text) {
   fs::create_directories(path.parent_path());
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    if (!out.flush()) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  fs::rename(tmp, path);
+  io::write_file_atomic(path, text);
 }
 
 json to_json(const RunResult& r) {

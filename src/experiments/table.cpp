@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "rfidslam/io/atomic_file.hpp"
+
 namespace rfidslam::experiments {
 namespace fs = std::filesystem;
 
@@ -30,13 +32,7 @@ std::string csv_escape(const std::string& s) {
 
 void write_text(const fs::path& path, const std::string& text) {
   if (path.has_parent_path()) fs::create_directories(path.parent_path());
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    if (!out.flush()) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  fs::rename(tmp, path);
+  io::write_file_atomic(path, text);
 }
 
 std::vector<std::string> value_names(const std::vector<SummaryRow>& rows) {
