@@ -10,8 +10,8 @@
 #include <optional>
 #include <stdexcept>
 
+#include "files.hpp"
 #include "rfidslam/core/random.hpp"
-#include "rfidslam/io/atomic_file.hpp"
 
 namespace rfidslam::experiments {
 namespace fs = std::filesystem;
@@ -21,12 +21,6 @@ namespace {
 
 fs::path run_file(const fs::path& dir, std::size_t index) {
   return dir / "runs" / (std::to_string(index) + ".json");
-}
-
-// Writes a whole file atomically (io), creating its folder first.
-void write_text_atomic(const fs::path& path, const std::string& text) {
-  fs::create_directories(path.parent_path());
-  io::write_file_atomic(path, text);
 }
 
 json to_json(const RunResult& r) {
@@ -98,7 +92,7 @@ void claim_folder(const fs::path& dir, const Manifest& manifest) {
     }
     return;
   }
-  write_text_atomic(file, manifest_json(manifest).dump(2) + "\n");
+  write_file_creating_folders(file, manifest_json(manifest).dump(2) + "\n");
 }
 
 std::optional<RunResult> stored_result(const fs::path& dir, std::size_t index) {
@@ -181,7 +175,7 @@ std::vector<RunResult> run_sweep(const std::string& experiment,
       const RunSpec& spec = *todo[i];
       try {
         const RunResult result{spec, run(spec)};
-        write_text_atomic(run_file(out_dir, spec.index), to_json(result).dump() + "\n");
+        write_file_creating_folders(run_file(out_dir, spec.index), to_json(result).dump() + "\n");
       } catch (const std::exception& e) {
         const std::lock_guard lock(mutex);
         if (failures++ == 0) {
@@ -224,7 +218,7 @@ std::vector<RunResult> merge_sweeps(const std::vector<fs::path>& dirs, const fs:
       found = std::move(r);
     }
     if (found && !fs::exists(run_file(out_dir, i))) {
-      write_text_atomic(run_file(out_dir, i), to_json(*found).dump() + "\n");
+      write_file_creating_folders(run_file(out_dir, i), to_json(*found).dump() + "\n");
     }
   }
   return stored_results(out_dir, manifest.plan_size);

@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <utility>
 
-#include "rfidslam/io/atomic_file.hpp"
+#include "files.hpp"
 
 namespace rfidslam::experiments {
 namespace fs = std::filesystem;
@@ -28,11 +28,6 @@ std::string csv_escape(const std::string& s) {
   std::string out = "\"";
   for (const char c : s) out += (c == '"') ? std::string("\"\"") : std::string(1, c);
   return out + "\"";
-}
-
-void write_text(const fs::path& path, const std::string& text) {
-  if (path.has_parent_path()) fs::create_directories(path.parent_path());
-  io::write_file_atomic(path, text);
 }
 
 std::vector<std::string> value_names(const std::vector<SummaryRow>& rows) {
@@ -126,7 +121,7 @@ void write_summary_csv(const fs::path& path, const std::vector<SummaryRow>& rows
     }
     out << "\n";
   }
-  write_text(path, out.str());
+  write_file_creating_folders(path, out.str());
 }
 
 void write_runs_csv(const fs::path& path, const std::vector<RunResult>& results) {
@@ -154,7 +149,7 @@ void write_runs_csv(const fs::path& path, const std::vector<RunResult>& results)
     }
     out << "\n";
   }
-  write_text(path, out.str());
+  write_file_creating_folders(path, out.str());
 }
 
 }  // namespace rfidslam::experiments

@@ -7,16 +7,6 @@
 #include "rfidslam/graph/marginals.hpp"
 
 namespace rfidslam::tags {
-namespace {
-
-std::size_t distinct_tags(const TagPassages& passages) {
-  std::unordered_map<TagId, int> seen;
-  for (const TagPassage& p : passages) seen[p.tag] = 1;
-  return seen.size();
-}
-
-}  // namespace
-
 SolveSummary solve_tag_graph(TagGraph& g, const TagSlamConfig& config) {
   SolveSummary s;
   if (config.variant == Variant::kLinear) {
@@ -81,7 +71,7 @@ TagSlamResult run_tag_slam(const std::vector<StampedPose>& tracked,
   result.graph = config.variant == Variant::kLinear
                      ? build_linear_tag_graph(passages, config.graph)
                      : build_nonlinear_tag_graph(passages, config.graph);
-  const std::size_t tags = distinct_tags(passages);
+  const std::size_t tags = result.graph.tag_order.size();
   if (tags == 0) {
     result.notes.push_back("no tag was passed: the tracked trajectory is returned unchanged");
     return result;
