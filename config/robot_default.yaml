@@ -32,6 +32,13 @@ slip:
   mean_episode_s: 0.8
   min_loss: 0.5
   max_loss: 0.95
+  wheel_spread: 0.3
+  correlation_s: 0.3
+  spin_up: 0.5
+  stuck_grip_max: 0.8
+  firm_jitter_m_s: 0.002
+  firm_jitter_share: 0.01
+  turn_scrub_share: 0.05
 imu:
   enabled: true
   rate_hz: 50

@@ -49,6 +49,13 @@ void visit_robot(V& v, sim::RobotConfig& r) {
   v.field("mean_episode_s", r.slip.mean_episode_s);
   v.field("min_loss", r.slip.min_loss);
   v.field("max_loss", r.slip.max_loss);
+  v.field("wheel_spread", r.slip.wheel_spread);
+  v.field("correlation_s", r.slip.correlation_s);
+  v.field("spin_up", r.slip.spin_up);
+  v.field("stuck_grip_max", r.slip.stuck_grip_max);
+  v.field("firm_jitter_m_s", r.slip.firm_jitter_m_s);
+  v.field("firm_jitter_share", r.slip.firm_jitter_share);
+  v.field("turn_scrub_share", r.slip.turn_scrub_share);
   v.end();
   v.begin("imu");
   v.field("enabled", r.imu.enabled);

@@ -16,6 +16,9 @@ void require(bool ok, const std::string& field, const std::string& why) {
 void require_positive(double v, const std::string& field) {
   require(v > 0.0 && std::isfinite(v), field, "must be positive and finite");
 }
+void require_non_negative(double v, const std::string& field) {
+  require(v >= 0.0 && std::isfinite(v), field, "must be finite and >= 0");
+}
 void require_probability(double v, const std::string& field) {
   require(v >= 0.0 && v <= 1.0, field, "must be in [0, 1]");
 }
@@ -51,6 +54,14 @@ void validate_sensors(const RobotConfig& r) {
   require_probability(r.slip.min_loss, "slip.min_loss");
   require_probability(r.slip.max_loss, "slip.max_loss");
   require(r.slip.min_loss <= r.slip.max_loss, "slip.min_loss", "must be <= slip.max_loss");
+  require(r.slip.max_loss < 1.0, "slip.max_loss", "must be < 1");
+  require_non_negative(r.slip.wheel_spread, "slip.wheel_spread");
+  require_positive(r.slip.correlation_s, "slip.correlation_s");
+  require_non_negative(r.slip.spin_up, "slip.spin_up");
+  require_probability(r.slip.stuck_grip_max, "slip.stuck_grip_max");
+  require_non_negative(r.slip.firm_jitter_m_s, "slip.firm_jitter_m_s");
+  require_non_negative(r.slip.firm_jitter_share, "slip.firm_jitter_share");
+  require_non_negative(r.slip.turn_scrub_share, "slip.turn_scrub_share");
   require_positive(r.imu.rate_hz, "imu.rate_hz");
   require(r.imu.yaw_noise_rad >= 0.0 && r.imu.rate_noise_rad_s >= 0.0 &&
               r.imu.bias_sigma_rad_s >= 0.0 && r.imu.bias_walk_rad_s_sqrt_s >= 0.0,
@@ -115,7 +126,7 @@ RobotConfig vorst_preset() {
   // Calibrated: mean residual after rigid alignment over the 13 Vorst tours ~1.27 m
   // (test VorstPreset.OdometryResidualMatchesPaper, docs/simulation.md).
   r.encoders.noise = {
-      .scale_sigma = 0.001, .track_sigma = 0.005, .wheel_sigma_m = 0.006, .turn_sigma_rad = 0.02};
+      .scale_sigma = 0.001, .track_sigma = 0.004, .wheel_sigma_m = 0.005, .turn_sigma_rad = 0.016};
   return r;
 }
 

@@ -16,7 +16,12 @@ constexpr int kRecoveriesBeforeSkip = 3;         // then skip the blocked part o
 constexpr double kSkipDistanceM = 1.0;           // skip waypoints closer than this
 constexpr double kFinalApproachGain = 0.8;       // [1/s]: slow down near the final waypoint
 constexpr double kFinalApproachMinSpeed = 0.05;  // [m/s]
-constexpr double kRotationSlipShare = 0.5;       // slipping loses this share of the loss in turning
+constexpr double kMaxWheelSlip = 0.98;           // a wheel's slip ratio stays below this
+
+bool is_right(std::size_t wheel) {
+  return wheel == static_cast<std::size_t>(Wheel::kFrontRight) ||
+         wheel == static_cast<std::size_t>(Wheel::kRearRight);
+}
 
 double step_toward(double from, double to, double max_change) {
   return from + std::clamp(to - from, -max_change, max_change);
@@ -40,6 +45,7 @@ RobotSim::RobotSim(const RobotConfig& config,
       laser_rng_(make_rng(seed, "laser")),
       hf_rng_(make_rng(seed, "hf")),
       uhf_rng_(make_rng(seed, "uhf")),
+      traction_rng_(make_rng(seed, "traction")),
       encoder_timer_(config.encoders.rate_hz),
       imu_timer_(config.imu.rate_hz),
       laser_timer_(config.laser.rate_hz),
@@ -53,6 +59,8 @@ RobotSim::RobotSim(const RobotConfig& config,
   std::normal_distribution<double> unit(0.0, 1.0);
   for (double& s : wheel_scale_) s = noise.scale_sigma * unit(encoder_rng_);
   track_true_m_ = config.drive.track_width_m * (1.0 + noise.track_sigma * unit(encoder_rng_));
+  std::normal_distribution<double> unit_traction(0.0, 1.0);
+  for (double& z : wheel_variation_) z = unit_traction(traction_rng_);
   if (config.imu.enabled) imu_.emplace(config.imu, imu_rng_);
   if (config.uhf.enabled) uhf_.emplace(config.uhf, shared.world, shared.fading_seed);
   run_.info.robot = id;
@@ -152,17 +160,66 @@ bool RobotSim::collides(const Vec2& p, const SharedWorld& shared) const {
   return shared.clearance_m.at(c) - 0.5 * limits.resolution_m() < config_.drive.radius_m;
 }
 
-void RobotSim::move(const BodyVelocity& u, const SharedWorld& shared) {
-  BodyVelocity body = u;
-  if (slipping_) {
-    body.v_m_s *= 1.0 - slip_loss_;
-    body.w_rad_s *= 1.0 - kRotationSlipShare * slip_loss_;
+void RobotSim::update_traction() {
+  // Stationary unit-variance AR(1) (an exactly sampled Ornstein-Uhlenbeck process) per wheel.
+  const double keep = std::exp(-step_s_ / config_.slip.correlation_s);
+  const double fresh = std::sqrt(1.0 - keep * keep);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  for (double& z : wheel_variation_) z = keep * z + fresh * unit(traction_rng_);
+}
+
+WheelSpeeds RobotSim::drive_wheels(const BodyVelocity& u, BodyVelocity& body) const {
+  const SlipConfig& s = config_.slip;
+  const WheelSpeeds commanded = wheel_speeds(u, config_.drive.track_width_m);
+  WheelSpeeds wheels{};
+  std::array<double, 2> ground{};  // left, right: mean contact speed over the ground
+  const double turning = 0.5 * std::abs(u.w_rad_s) * config_.drive.track_width_m;
+  for (std::size_t i = 0; i < 4; ++i) {
+    const double c = commanded[i];
+    double contact = 1.0;
+    if (slipping_) {
+      const double slip =
+          std::clamp(slip_loss_ + s.wheel_spread * wheel_variation_[i], 0.0, kMaxWheelSlip);
+      wheels[i] = c * (1.0 + s.spin_up * slip);
+      contact = 1.0 - slip;
+    } else {
+      const double sigma =
+          s.firm_jitter_m_s + s.firm_jitter_share * std::abs(c) + s.turn_scrub_share * turning;
+      // No jitter on a wheel that is not driven (the robot standing still).
+      wheels[i] = std::abs(c) > 1e-9 ? c + sigma * wheel_variation_[i] : 0.0;
+    }
+    ground[is_right(i) ? 1 : 0] += 0.5 * contact * wheels[i];
   }
+  // The body is rigid: it moves with the mean ground speed of each side.
+  body.v_m_s = 0.5 * (ground[0] + ground[1]);
+  body.w_rad_s = (ground[1] - ground[0]) / track_true_m_;
+  return wheels;
+}
+
+void RobotSim::move(const BodyVelocity& u, const SharedWorld& shared) {
+  BodyVelocity body;
+  wheel_speed_ = drive_wheels(u, body);
   const Pose2 next = integrate_arc(pose_, body, step_s_);
+  const bool was_stuck = stuck_;
   stuck_ = false;
   if (collides(next.translation(), shared)) {
-    // Pushing against an obstacle: the wheels turn, the body only rotates (round footprint).
+    // Pushing against an obstacle: the body only rotates (round footprint); over the ground
+    // each wheel's contact moves with the rotation alone, and the wheel turns faster than that
+    // by its share of the blocked motion: a gripping wheel stalls, a loose one spins.
     stuck_ = std::abs(u.v_m_s) > 1e-6;
+    if (stuck_ && !was_stuck) {
+      std::uniform_real_distribution<double> grip(0.0, config_.slip.stuck_grip_max);
+      for (double& g : stuck_grip_) g = grip(traction_rng_);
+    }
+    if (stuck_) {
+      const SlipConfig& s = config_.slip;
+      for (std::size_t i = 0; i < 4; ++i) {
+        const double ground = (is_right(i) ? 0.5 : -0.5) * body.w_rad_s * track_true_m_;
+        const double g =
+            std::clamp(stuck_grip_[i] + s.wheel_spread * wheel_variation_[i], 0.0, 1.0);
+        wheel_speed_[i] = ground + (wheel_speed_[i] - ground) * (1.0 + s.spin_up) * (1.0 - g);
+      }
+    }
     pose_ = Pose2(pose_.translation(), next.yaw());
   } else {
     distance_m_ += (next.translation() - pose_.translation()).norm();
@@ -172,19 +229,17 @@ void RobotSim::move(const BodyVelocity& u, const SharedWorld& shared) {
   unwrapped_yaw_ += body.w_rad_s * step_s_;
 }
 
-void RobotSim::count_wheels(const BodyVelocity& u) {
+void RobotSim::count_wheels(const WheelSpeeds& wheels) {
   const OdometryNoise& noise = config_.encoders.noise;
   std::normal_distribution<double> unit(0.0, 1.0);
-  const WheelSpeeds speeds = wheel_speeds(u, track_true_m_);
+  const BodyVelocity spun = body_velocity(wheels, config_.drive.track_width_m);
   const double skid = config_.drive.track_width_m * noise.turn_sigma_rad *
-                      std::sqrt(std::abs(u.w_rad_s) * step_s_) * unit(encoder_rng_);
+                      std::sqrt(std::abs(spun.w_rad_s) * step_s_) * unit(encoder_rng_);
   for (std::size_t i = 0; i < 4; ++i) {
-    const double travel = speeds[i] * step_s_;
-    const bool right = i == static_cast<std::size_t>(Wheel::kFrontRight) ||
-                       i == static_cast<std::size_t>(Wheel::kRearRight);
+    const double travel = wheels[i] * step_s_;
     wheel_travel_m_[i] += travel * (1.0 + wheel_scale_[i]) +
                           noise.wheel_sigma_m * std::sqrt(std::abs(travel)) * unit(encoder_rng_) +
-                          (right ? 0.5 : -0.5) * skid;
+                          (is_right(i) ? 0.5 : -0.5) * skid;
   }
 }
 
@@ -258,9 +313,10 @@ void RobotSim::step(std::int64_t step, SharedWorld& shared) {
   record(t_s, shared);
   velocity_ = limit(recovery_left_s_ > 0.0 ? back_off(shared) : command());
   update_slip(shared);
+  update_traction();
   const Vec2 before = pose_.translation();
   move(velocity_, shared);
-  count_wheels(velocity_);
+  count_wheels(wheel_speed_);
   if (imu_) imu_->advance(step_s_, imu_rng_);
   if (recovery_left_s_ > 0.0) recovery_left_s_ -= step_s_;
   stuck_s_ = stuck_ ? stuck_s_ + step_s_ : 0.0;

@@ -70,8 +70,10 @@ class RobotSim {
   BodyVelocity back_off(const SharedWorld& shared) const;
   BodyVelocity limit(const BodyVelocity& wanted) const;
   void update_slip(const SharedWorld& shared);
+  void update_traction();
+  WheelSpeeds drive_wheels(const BodyVelocity& u, BodyVelocity& body) const;
   void move(const BodyVelocity& u, const SharedWorld& shared);
-  void count_wheels(const BodyVelocity& u);
+  void count_wheels(const WheelSpeeds& wheels);
   void record(double t_s, SharedWorld& shared);
   void read_hf(double t_s, SharedWorld& shared);
   void maybe_drop(double t_s, SharedWorld& shared);
@@ -80,7 +82,7 @@ class RobotSim {
   RobotConfig config_;
   std::int64_t start_step_;
   double step_s_;
-  Rng motion_rng_, encoder_rng_, imu_rng_, laser_rng_, hf_rng_, uhf_rng_;
+  Rng motion_rng_, encoder_rng_, imu_rng_, laser_rng_, hf_rng_, uhf_rng_, traction_rng_;
   StepTimer encoder_timer_, imu_timer_, laser_timer_, hf_timer_, uhf_timer_;
   // Motion state.
   Pose2 pose_;
@@ -92,6 +94,11 @@ class RobotSim {
   bool slipping_ = false;
   double slip_loss_ = 0.0;
   bool stuck_ = false;
+  // Traction: per-wheel unit Ornstein-Uhlenbeck processes, grips of a stuck episode, and the
+  // wheels' surface speeds of the last step.
+  std::array<double, 4> wheel_variation_{};
+  std::array<double, 4> stuck_grip_{};
+  WheelSpeeds wheel_speed_{};
   double stuck_s_ = 0.0;
   double recovery_left_s_ = 0.0;
   int recoveries_here_ = 0;

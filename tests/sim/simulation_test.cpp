@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <set>
 
 #include "rfidslam/sim/odometry_error.hpp"
@@ -57,7 +58,9 @@ TEST(Simulation, ReachesWaypointsAtSensorRates) {
   for (std::size_t i = 1; i < run.truth.size(); ++i) {
     const double step =
         (run.truth[i].pose.translation() - run.truth[i - 1].pose.translation()).norm();
-    EXPECT_LE(step, robot.drive.max_speed_m_s * 0.02 * 1.0001);
+    // The limit is on the commanded speed; motor speed ripple on firm ground (sigma 1.4 % of
+    // a wheel's speed at full speed, docs/simulation.md) lets the body exceed it slightly.
+    EXPECT_LE(step, robot.drive.max_speed_m_s * 0.02 * 1.05);
   }
 }
 
@@ -85,11 +88,99 @@ TEST(Simulation, SlipZonesSlipAtTheDocumentedRate) {
   // Episodes of 0.8 s over ~150 s: the share's standard error is about 0.06.
   EXPECT_NEAR(share, robot.slip.time_fraction, 0.15);
   // The encoders claim more travel than the body made.
+  // (Path length: the wheels of one side spinning faster also corrupt the odometry heading.)
   const std::vector<StampedPose> truth = truth_poses(run);
-  const double odometry_m =
-      (run.odometry.back().pose.translation() - run.odometry.front().pose.translation()).norm();
-  EXPECT_GT(odometry_m, 38.9 * 1.2);
+  double odometry_m = 0.0;
+  for (std::size_t i = 1; i < run.odometry.size(); ++i) {
+    odometry_m +=
+        (run.odometry[i].pose.translation() - run.odometry[i - 1].pose.translation()).norm();
+  }
+  EXPECT_GT(odometry_m, 38.9 * 1.4);
   EXPECT_NEAR(truth.back().pose.x(), 39.5, 0.2);
+}
+
+// Front-rear disagreement |v_FL - v_RL| + |v_FR - v_RR| [m/s] of the wheels at every tick record
+// over the preceding `window` records (0 for the first ones). Kinematically zero for a rigid
+// skid-steer body, so it measures slip alone (Kleiner's left and right features).
+std::vector<double> front_rear_disagreement(const rfidslam::Run& run, double ticks_per_m,
+                                            std::size_t window) {
+  std::vector<double> out(run.wheel_ticks.size(), 0.0);
+  for (std::size_t i = window; i < run.wheel_ticks.size(); ++i) {
+    const WheelTicks& a = run.wheel_ticks[i - window];
+    const WheelTicks& b = run.wheel_ticks[i];
+    const double dt = b.t_s - a.t_s;
+    auto v = [&](Wheel w) {
+      const auto k = static_cast<std::size_t>(w);
+      return static_cast<double>(b.ticks[k] - a.ticks[k]) / ticks_per_m / dt;
+    };
+    out[i] = std::abs(v(Wheel::kFrontLeft) - v(Wheel::kRearLeft)) +
+             std::abs(v(Wheel::kFrontRight) - v(Wheel::kRearRight));
+  }
+  return out;
+}
+
+struct Sample {
+  double mean = 0.0;
+  double variance = 0.0;
+  std::size_t n = 0;
+};
+
+Sample sample_of(const std::vector<double>& x) {
+  Sample s;
+  s.n = x.size();
+  for (const double v : x) s.mean += v / static_cast<double>(x.size());
+  for (const double v : x) s.variance += (v - s.mean) * (v - s.mean);
+  s.variance /= static_cast<double>(x.size() - 1);
+  return s;
+}
+
+TEST(Simulation, WheelsDisagreeWhileSlipping) {
+  // Laps of a 10 x 10 m room whose right half is loose ground; the default robot (medium
+  // encoder noise). Records are labelled by truth; only windows with one label throughout count.
+  world::World room = make_room(12.0, 12.0);
+  paint_slip(room, Vec2(6.0, 0.0), Vec2(13.0, 13.0));
+  RobotConfig robot = bare_robot(OdometryNoiseLevel::kMedium);
+  SimulationConfig config;
+  config.seed = 11;
+  const rfidslam::Run run = simulate_robot(room, robot, Pose2(1.0, 1.0, 0.0),
+                                           laps(Vec2(1.0, 1.0), Vec2(11.0, 11.0), 3), config);
+  const std::size_t window = 10;  // 0.2 s at 50 Hz
+  const std::vector<double> d =
+      front_rear_disagreement(run, robot.encoders.ticks_per_metre, window);
+  ASSERT_EQ(d.size(), run.truth.size());
+  std::vector<double> slipping, firm;
+  int loose_records = 0, loose_slipping = 0;
+  for (std::size_t i = window; i < d.size(); ++i) {
+    const Vec2 p = run.truth[i].pose.translation();
+    if (room.slip.get(room.slip.limits().cell_of(p)).value_or(0) != 0) {
+      ++loose_records;
+      loose_slipping += run.truth[i].slipping ? 1 : 0;
+    }
+    bool same = true;
+    for (std::size_t k = i - window; k <= i; ++k) {
+      same = same && run.truth[k].slipping == run.truth[i].slipping && !run.truth[k].stuck;
+    }
+    if (same) (run.truth[i].slipping ? slipping : firm).push_back(d[i]);
+  }
+  // The documented rate: half the time on loose ground (episodes of 0.8 s; ~20 000 records on
+  // loose ground, so the share's standard error is about 0.03).
+  ASSERT_GT(loose_records, 5000);
+  EXPECT_NEAR(static_cast<double>(loose_slipping) / loose_records, robot.slip.time_fraction, 0.1);
+  ASSERT_GT(slipping.size(), 1000U);
+  ASSERT_GT(firm.size(), 1000U);
+  const Sample s = sample_of(slipping);
+  const Sample f = sample_of(firm);
+  // Welch's t statistic: slipping windows disagree far more than firm ones.
+  const double t = (s.mean - f.mean) / std::sqrt(s.variance / static_cast<double>(s.n) +
+                                                  f.variance / static_cast<double>(f.n));
+  EXPECT_GT(t, 20.0) << "slipping " << s.mean << " firm " << f.mean;
+  std::cout << "slipping " << s.mean << " m/s (" << s.n << "), firm " << f.mean << " m/s ("
+            << f.n << "), t " << t << ", loose-ground slip share "
+            << static_cast<double>(loose_slipping) / loose_records << "\n";
+  EXPECT_GT(s.mean, 3.0 * f.mean);
+  // On firm ground the wheels agree up to noise (mostly the medium level's encoder noise,
+  // 0.008 m per sqrt(m) per wheel: about 0.03 m/s over 0.2 s windows).
+  EXPECT_LT(f.mean, 0.05);
 }
 
 TEST(Simulation, NoSlipOnFirmGround) {
@@ -115,6 +206,28 @@ TEST(Simulation, PushingAgainstAnObstacleGetsStuck) {
   // While stuck the wheels keep turning: odometry claims to be past the obstacle.
   const double odometry_x = run.odometry.back().pose.x();
   EXPECT_GT(odometry_x, run.truth.back().pose.x() + 0.5);
+  // ... at different rates: a gripping wheel stalls, a loose one spins.
+  const std::vector<double> d = front_rear_disagreement(run, 2000.0, 10);
+  double stuck_sum = 0.0, free_sum = 0.0;
+  int stuck_n = 0, free_n = 0;
+  for (std::size_t i = 10; i < d.size(); ++i) {
+    bool all_stuck = true, none_stuck = true;
+    for (std::size_t k = i - 10; k <= i; ++k) {
+      all_stuck = all_stuck && run.truth[k].stuck;
+      none_stuck = none_stuck && !run.truth[k].stuck;
+    }
+    if (all_stuck) {
+      stuck_sum += d[i];
+      ++stuck_n;
+    }
+    if (none_stuck) {
+      free_sum += d[i];
+      ++free_n;
+    }
+  }
+  ASSERT_GT(stuck_n, 20);
+  ASSERT_GT(free_n, 100);
+  EXPECT_GT(stuck_sum / stuck_n, 3.0 * free_sum / free_n);
 }
 
 TEST(Simulation, NoiseLevelsSpanCleanToWorseThanIntel) {

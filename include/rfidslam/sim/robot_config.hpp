@@ -43,15 +43,34 @@ struct EncoderConfig {
   OdometryNoise noise = odometry_noise(OdometryNoiseLevel::kMedium);
 };
 
-/// Wheel slip on loose ground (slip cells of the world). A two-state Markov chain per robot:
-/// on loose ground the robot slips `time_fraction` of the time in episodes of mean length
-/// `mean_episode_s`; while slipping the body makes only (1 - loss) of the motion the wheels
-/// report, loss uniform in [min_loss, max_loss] per episode.
+/// Wheel traction: slip on loose ground (slip cells of the world), spin while pushing against
+/// an obstacle, and the small per-wheel disagreement on firm ground (docs/simulation.md).
+///
+/// Slip episodes: a two-state Markov chain per robot; on loose ground the robot slips
+/// `time_fraction` of the time in episodes of mean length `mean_episode_s`. An episode has a
+/// mean wheel slip ratio uniform in [min_loss, max_loss]; each wheel's own slip ratio deviates
+/// from it by `wheel_spread` (a per-wheel Ornstein-Uhlenbeck process with correlation time
+/// `correlation_s`). A wheel with slip ratio s spins at (1 + spin_up s) times its commanded
+/// speed (PWM-driven DC motor unloaded by the lost traction) and its contact moves the ground
+/// at (1 - s) of its surface speed; each side's ground speed is the mean of its two wheels'.
+/// Pushing against an obstacle: the body does not translate; each wheel turns at
+/// (1 + spin_up)(1 - grip) of its commanded speed over the ground, grip uniform in
+/// [0, stuck_grip_max] per wheel and episode (a gripping wheel stalls, a loose one spins).
+/// Firm ground: each wheel's speed deviates by (firm_jitter_m_s + firm_jitter_share |v_i| +
+/// turn_scrub_share |w| B/2) times the same unit process (motor speed ripple, load transfer
+/// while skid-steering); the body follows the wheels, so the encoders agree with it.
 struct SlipConfig {
-  double time_fraction = 0.5;   ///< share of time slipping on loose ground [-]
-  double mean_episode_s = 0.8;  ///< mean slip episode [s]
-  double min_loss = 0.5;        ///< least share of motion lost while slipping [-]
-  double max_loss = 0.95;       ///< largest share lost [-]
+  double time_fraction = 0.5;       ///< share of time slipping on loose ground [-]
+  double mean_episode_s = 0.8;      ///< mean slip episode [s]
+  double min_loss = 0.5;            ///< least mean wheel slip ratio of an episode [-]
+  double max_loss = 0.95;           ///< largest mean wheel slip ratio of an episode [-]
+  double wheel_spread = 0.3;        ///< std of a wheel's slip ratio around the episode's [-]
+  double correlation_s = 0.3;       ///< correlation time of the per-wheel variation [s]
+  double spin_up = 0.5;             ///< speed gain of a fully slipping wheel [-]
+  double stuck_grip_max = 0.8;      ///< largest grip of a wheel pushing an obstacle [-]
+  double firm_jitter_m_s = 0.002;   ///< firm-ground wheel speed deviation, constant [m/s]
+  double firm_jitter_share = 0.01;  ///< ... proportional to the wheel's speed [-]
+  double turn_scrub_share = 0.05;   ///< ... proportional to the turning speed w B/2 [-]
 };
 
 /// Yaw gyro integrated to an absolute yaw with white noise and a slowly drifting bias.
