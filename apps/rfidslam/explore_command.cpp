@@ -39,7 +39,8 @@ nlohmann::ordered_json metrics_json(const ExploreArgs& args, const explore::Expl
     j["per_robot"].push_back({{"id", t.id.value}, {"start_s", t.start_s}, {"distance_m", t.distance_m},
                               {"explored_m2", t.explored_m2}, {"tags_dropped", t.tags_dropped},
                               {"tag_reads", t.tag_reads}, {"plans", t.plans}, {"timeouts", t.timeouts},
-                              {"bumps", t.bumps}, {"blacklisted", t.blacklisted}, {"idle_s", t.idle_s}});
+                              {"bumps", t.bumps}, {"escapes", t.escapes},
+                              {"stuck", t.stuck}, {"blacklisted", t.blacklisted}, {"idle_s", t.idle_s}});
   }
   j["victims_found"] = nlohmann::ordered_json::array();
   for (const explore::FoundVictim& v : r.victims_found) {

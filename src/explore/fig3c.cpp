@@ -38,14 +38,16 @@ std::map<std::string, double> summary_metrics(const ExplorationResult& r) {
   m["partial_writes"] = static_cast<double>(r.tag_traffic.partial_writes);
   m["rejected_tags"] = static_cast<double>(r.tag_traffic.decoded.rejected());
   m["plans"] = static_cast<double>(r.plans);
-  double timeouts = 0.0, bumps = 0.0, idle = 0.0;
+  double timeouts = 0.0, bumps = 0.0, escapes = 0.0, idle = 0.0;
   for (const RobotTrack& t : r.robots) {
     timeouts += t.timeouts;
     bumps += t.bumps;
+    escapes += t.escapes;
     idle += t.idle_s;
   }
   m["timeouts"] = timeouts;
   m["bumps"] = bumps;
+  m["escapes"] = escapes;
   m["idle_s"] = idle;
   return m;
 }

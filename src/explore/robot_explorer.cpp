@@ -91,11 +91,12 @@ std::vector<CellIndex> RobotExplorer::insert_scan(const Pose2& T_world_laser,
   return changed;
 }
 
-void RobotExplorer::mark_blocked(const Vec2& p) {
+bool RobotExplorer::mark_blocked(const Vec2& p) {
   const CellIndex cell = map_.limits().cell_of(p);
-  if (!map_.limits().contains(cell)) return;
+  if (!map_.limits().contains(cell) || (flags_.at(cell) & kBumped)) return false;
   flags_.at(cell) |= kBumped;
   apply_changes({cell});
+  return true;
 }
 
 std::size_t RobotExplorer::merge_cells(const mapping::OccupancyGrid& other,

@@ -24,6 +24,7 @@ RobotMemory::RobotMemory(RobotId self, const MapLimits& area, const TagMemoryCon
                           static_cast<int>(std::ceil(area.height_m() / q)));
   visited_ = GridMap<std::vector<Stamp>>(buckets, {});
   frontiers_ = GridMap<std::uint8_t>(buckets, 0);
+  written_ = GridMap<std::uint8_t>(buckets, 0);
 }
 
 void RobotMemory::add_visited(const Vec2& position, double t_s, RobotId robot) {
@@ -46,6 +47,16 @@ void RobotMemory::add_other_frontier(const Vec2& position) {
   frontiers_.at(b) = 1;
   frontier_buckets_.push_back(b);
   ++frontier_count_;
+}
+
+void RobotMemory::add_written_frontier(const Vec2& position) {
+  const CellIndex b = written_.limits().cell_of(position);
+  if (written_.limits().contains(b)) written_.at(b) = 1;
+}
+
+bool RobotMemory::wrote_frontier(const Vec2& position) const {
+  const CellIndex b = written_.limits().cell_of(position);
+  return written_.limits().contains(b) && written_.at(b) != 0;
 }
 
 void RobotMemory::remove_other_frontiers_if(const std::function<bool(const Vec2&)>& closed) {
@@ -123,7 +134,7 @@ void sync_frontiers(RobotMemory& memory,
   std::erase_if(tag.frontiers, [&](const Vec2& f) {
     const Vec2 absolute = tag_position + f;
     if (!is_open(absolute)) return true;
-    memory.add_other_frontier(absolute);
+    if (!memory.wrote_frontier(absolute)) memory.add_other_frontier(absolute);
     return false;
   });
   // One F_tag entry per memory bucket: the memory grid is the tag's resolution.
@@ -132,13 +143,23 @@ void sync_frontiers(RobotMemory& memory,
   for (const Vec2& f : tag.frontiers) taken.push_back(memory.bucket_of(tag_position + f));
   auto add = [&](const Vec2& absolute) {
     const Vec2 offset = absolute - tag_position;
-    if (offset.norm() >= eps) return;
+    if (offset.norm() >= eps) return false;
     const CellIndex b = memory.bucket_of(absolute);
-    if (std::find(taken.begin(), taken.end(), b) != taken.end()) return;
+    if (std::find(taken.begin(), taken.end(), b) != taken.end()) return false;
     taken.push_back(b);
     tag.frontiers.push_back(offset);
+    return true;
   };
-  for (const Vec2& f : own_frontiers) add(f);
+  // The robot notes where its own cells will be read back: the tag stores offsets on a grid of
+  // resolution q around itself (tag_codec), so a cell comes back snapped to that grid.
+  const double q = memory.config().resolution_m;
+  for (const Vec2& f : own_frontiers) {
+    if (!add(f)) continue;
+    const Vec2 offset = f - tag_position;
+    memory.add_written_frontier(tag_position + q * Vec2(std::round(offset.x() / q),
+                                                        std::round(offset.y() / q)));
+    memory.add_written_frontier(f);
+  }
   for (const Vec2& f : memory.other_frontiers_within(tag_position, eps)) add(f);
 }
 

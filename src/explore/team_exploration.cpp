@@ -20,6 +20,12 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kCoverageSampleS = 10.0;
 /// Start cells keep this much more than the robot radius to the nearest non-free cell [m].
 constexpr double kStartClearanceM = 0.15;
+/// A robot with a plan that has not got this far from where it stood kStuckS ago is stuck [m].
+constexpr double kProgressM = 0.5;
+constexpr double kStuckS = 30.0;
+/// How far an escape drives back along the robot's own trail [m]; the trail keeps a bit more.
+constexpr double kEscapeM = 0.6;
+constexpr double kTrailM = 1.5;
 
 struct Tag {
   DroppedTag info;
@@ -39,10 +45,16 @@ struct RobotState {
   bool active = false;
   bool idle = false;
   std::optional<Plan> plan;
+  bool escaping = false;       ///< the plan drives back along the trail (not to a frontier)
   std::size_t next_waypoint = 0;
+  // Timers of the robot's own decisions; they stand still while it stops to drop a tag, so
+  // that a drop delays what the robot does but does not change it.
   double plan_time = -kInf;
   double deadline = kInf;
+  Vec2 anchor = Vec2::Zero();  ///< where the robot stood at anchor_time (progress watchdog)
+  double anchor_time = 0.0;
   double busy_until = -kInf;
+  std::vector<Vec2> trail;     ///< ends of the robot's last straight moves, newest last
   int tags_left = 0;
   std::vector<std::size_t> known_tags;
   std::vector<std::size_t> inside;     ///< tags within read range after the last step
@@ -164,6 +176,9 @@ class TeamRun {
       RobotState& robot = robots_[i];
       if (robot.active || t < robot.track.start_s) continue;
       robot.active = true;
+      robot.anchor = robot.pose.translation();
+      robot.anchor_time = t;
+      robot.trail = {robot.anchor};
       if (config_.coordination == Coordination::kFull && i > 0) {
         robot.explorer.merge_map(robots_[i - 1].explorer.map());
       }
@@ -226,16 +241,23 @@ class TeamRun {
 
   void step(RobotState& robot, double t) {
     robot.track.path.push_back({t, robot.pose});
-    if (t < robot.busy_until) return;  // dropping a tag
+    if (t < robot.busy_until) {  // dropping a tag: the robot's timers stand still
+      robot.plan_time += config_.dt_s;
+      robot.deadline += config_.dt_s;
+      robot.anchor_time += config_.dt_s;
+      return;
+    }
     plan_if_needed(robot, t);
     if (robot.idle) {
       robot.track.idle_s += config_.dt_s;
+      robot.anchor_time = t;
       return;
     }
+    watch_progress(robot, t);
     const std::vector<Segment> moved = move(robot);
     sense(robot, t);
-    if (robot.plan && (robot.plan->target_m - robot.pose.translation()).norm() <=
-                          config_.target_reached_m) {
+    if (robot.plan && !robot.escaping &&
+        (robot.plan->target_m - robot.pose.translation()).norm() <= config_.target_reached_m) {
       reach_target(robot, t);
     }
     if (rfid()) {
@@ -245,8 +267,51 @@ class TeamRun {
     if (rfid()) robot.explorer.memory().add_visited(robot.pose.translation(), t, robot.track.id);
   }
 
+  /// No robot stays stuck: one that has not moved kProgressM in kStuckS (bumping, oscillating
+  /// between plans) gives its target up and backs off along its trail.
+  void watch_progress(RobotState& robot, double t) {
+    if ((robot.pose.translation() - robot.anchor).norm() > kProgressM) {
+      robot.anchor = robot.pose.translation();
+      robot.anchor_time = t;
+      return;
+    }
+    if (t - robot.anchor_time < kStuckS) return;
+    ++robot.track.stuck;
+    if (robot.plan && !robot.escaping) give_up(robot);
+    escape(robot);
+    robot.anchor_time = t;
+  }
+
+  /// Drives back along the robot's own trail (it came that way, so it is drivable).
+  void escape(RobotState& robot) {
+    Plan back;
+    Vec2 p = robot.pose.translation();
+    back.waypoints.push_back(p);
+    double length = 0.0;
+    for (auto it = robot.trail.rbegin(); it != robot.trail.rend() && length < kEscapeM; ++it) {
+      length += (*it - p).norm();
+      p = *it;
+      back.waypoints.push_back(p);
+    }
+    robot.plan.reset();
+    robot.escaping = false;
+    if (length < 1e-6) return;  // nowhere to go back to: the next plan has to do
+    back.target_m = p;
+    back.target = robot.explorer.map().limits().cell_of(p);
+    back.cost_m = length;
+    robot.plan = std::move(back);
+    robot.escaping = true;
+    robot.next_waypoint = 1;
+    ++robot.track.escapes;
+  }
+
   void plan_if_needed(RobotState& robot, double t) {
     RobotExplorer& ex = robot.explorer;
+    if (robot.escaping) {
+      if (robot.plan && robot.next_waypoint < robot.plan->waypoints.size()) return;
+      robot.escaping = false;
+      robot.plan.reset();
+    }
     bool need = !robot.plan || t - robot.plan_time >= config_.replan_interval_s;
     if (robot.plan) {
       // A target seen before it is reached is replaced, but not more often than
@@ -340,16 +405,34 @@ class TeamRun {
       p += dir * got;
       budget -= got;
       robot.track.distance_m += got;
+      if (got > 0.0) extend_trail(robot, p);
       if (got < want - 1e-9) {  // bumped into something the map did not show
-        robot.explorer.mark_blocked(blocked_point(p, dir));
         ++robot.track.bumps;
+        robot.pose = Pose2(p, yaw);
+        const bool learnt = robot.explorer.mark_blocked(blocked_point(p, dir));
         robot.plan.reset();
-        break;
+        robot.escaping = false;
+        // Bumping where it already knows of an obstacle (one finer than its map cells, right
+        // at its own cell) teaches it nothing and the next plan would bump again: back off.
+        if (!learnt) escape(robot);
+        return segments;
       }
       if (got >= len - 1e-9) ++robot.next_waypoint;
     }
     robot.pose = Pose2(p, yaw);
     return segments;
+  }
+
+  void extend_trail(RobotState& robot, const Vec2& p) {
+    std::vector<Vec2>& trail = robot.trail;
+    trail.push_back(p);
+    double length = 0.0;
+    std::size_t keep = trail.size() - 1;
+    while (keep > 0 && length < kTrailM) {
+      length += (trail[keep] - trail[keep - 1]).norm();
+      --keep;
+    }
+    if (keep > 0) trail.erase(trail.begin(), trail.begin() + static_cast<std::ptrdiff_t>(keep));
   }
 
   void reach_target(RobotState& robot, double t) {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "rfidslam/core/errors.hpp"
+#include "rfidslam/explore/tag_codec.hpp"
 
 namespace rfidslam::explore {
 namespace {
@@ -94,6 +95,39 @@ TEST(Algorithm2, LearntFrontiersOfOtherRobotsPropagateToTheNextTag) {
 TEST(TagMemoryConfig, RejectsEpsilonBelowResolution) {
   EXPECT_THROW((TagMemoryConfig{.resolution_m = 1.0, .epsilon_m = 0.5}.validate()), ConfigError);
   EXPECT_THROW((TagMemoryConfig{.resolution_m = 0.0}.validate()), ConfigError);
+}
+
+}  // namespace
+}  // namespace rfidslam::explore
+
+namespace rfidslam::explore {
+namespace {
+
+// Kleiner's F_o holds frontier cells originating from *other* robots: a robot reading back its
+// own cells (through the codec, which snaps them to the tag's grid) learns nothing.
+TEST(Algorithm2, OwnFrontiersReadBackAreNotFrontiersOfOtherRobots) {
+  const Vec2 tag_position(5.13, 4.87);  // off the memory grid
+  const std::vector<Vec2> own = {Vec2(6.02, 5.31), Vec2(3.77, 4.12), Vec2(5.4, 7.05)};
+  const TagCodecConfig codec{.resolution_m = kConfig.resolution_m, .epsilon_m = kConfig.epsilon_m};
+  auto open = [](const Vec2&) { return true; };
+
+  RobotMemory writer(RobotId{0}, kArea, kConfig);
+  TagContent blank;
+  sync_frontiers(writer, blank, tag_position, open, own);
+  ASSERT_EQ(blank.frontiers.size(), 3u);
+  const EncodeResult image = encode_tag(blank, codec);
+  const DecodeResult read = decode_tag(image.bytes, codec);
+  ASSERT_EQ(read.status, DecodeStatus::kOk);
+
+  TagContent again = *read.content;
+  sync_frontiers(writer, again, tag_position, open, {});
+  EXPECT_EQ(writer.other_frontier_count(), 0u) << "its own cells came back";
+  EXPECT_EQ(again.frontiers.size(), 3u) << "still open: they stay on the tag";
+
+  RobotMemory other(RobotId{1}, kArea, kConfig);
+  TagContent seen = *read.content;
+  sync_frontiers(other, seen, tag_position, open, {});
+  EXPECT_EQ(other.other_frontier_count(), 3u) << "for robot 1 they are robot 0's frontiers";
 }
 
 }  // namespace

@@ -3,6 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <string>
+
+#include "rfidslam/explore/fig3c.hpp"
+
 #include "rfidslam/world/generator.hpp"
 
 namespace rfidslam::explore {
@@ -62,6 +67,56 @@ TEST(TeamExploration, TwoRobotsWithTagsBeatTwoRobotsAlone) {
   EXPECT_GT(tags.robots[1].tag_reads, 0);
   EXPECT_GE(tags.coverage, c.coverage_target - 1e-9);
   EXPECT_GE(alone.coverage, c.coverage_target - 1e-9);
+}
+
+}  // namespace
+}  // namespace rfidslam::explore
+
+namespace rfidslam::explore {
+namespace {
+
+// With one robot there is nobody to coordinate with: its own tags (read back, its own visited
+// cells and frontiers on them) and the stops to drop them must not change what it does.
+TEST(TeamExploration, OneRobotBehavesAlikeInEveryMode) {
+  const world::World w = fig3c_world(263.0);
+  const ExplorationResult none = run_team_exploration(w, team_config(1, Coordination::kNone), 5);
+  for (const Coordination mode : {Coordination::kRfid, Coordination::kFull, Coordination::kRadio}) {
+    SCOPED_TRACE(std::string(to_string(mode)));
+    const ExplorationResult r = run_team_exploration(w, team_config(1, mode), 5);
+    EXPECT_EQ(r.score, none.score);
+    EXPECT_EQ(r.distance_m, none.distance_m);
+    EXPECT_EQ(r.explored_m2, none.explored_m2);
+    EXPECT_EQ(r.plans, none.plans);
+    EXPECT_EQ(r.robots[0].bumps, none.robots[0].bumps);
+    EXPECT_EQ(r.victims_found.size(), none.victims_found.size());
+    // The same poses in the same order; rfid only stands still while it drops a tag.
+    std::vector<Vec2> a, b;
+    for (const StampedPose& p : none.robots[0].path) a.push_back(p.pose.translation());
+    for (const StampedPose& p : r.robots[0].path) {
+      if (b.empty() || b.back() != p.pose.translation()) b.push_back(p.pose.translation());
+    }
+    a.erase(std::unique(a.begin(), a.end()), a.end());
+    EXPECT_EQ(a, b);
+    if (mode == Coordination::kRfid) {
+      EXPECT_GT(r.tags.size(), 3u);
+      EXPECT_GT(r.tag_traffic.transactions, r.tags.size()) << "it read its own tags again";
+      EXPECT_GT(r.end_s, none.end_s) << "the drops took time";
+    } else {
+      EXPECT_EQ(r.end_s, none.end_s);
+    }
+  }
+}
+
+// A start (found by kleiner-fig3c, 589 m^2) where the robot used to bump into a wall finer than
+// its map cells at every step for the whole run: it now backs off and explores the building.
+TEST(TeamExploration, NoRobotStaysStuckAtAWallFinerThanItsMap) {
+  const world::World w = fig3c_world(589.0);
+  ExploreConfig c;
+  c.coordination = Coordination::kNone;
+  const ExplorationResult r = run_team_exploration(w, c, 5454800711489373591ull);
+  EXPECT_TRUE(r.coverage_reached);
+  EXPECT_GT(r.robots[0].escapes, 0);
+  EXPECT_LT(r.robots[0].bumps, 200);
 }
 
 }  // namespace

@@ -23,7 +23,7 @@ world::World fig3c_world(double free_area_m2);
 
 /// Named numbers of a run: score, explored_m2, coverage, distance_m, overlap, end_s,
 /// coverage_reached, victims_found, first_victim_s, tags, tag_transactions, partial_writes,
-/// rejected_tags, plans, timeouts, bumps, idle_s.
+/// rejected_tags, plans, timeouts, bumps, escapes, idle_s.
 std::map<std::string, double> summary_metrics(const ExplorationResult& result);
 
 /// One run of a Fig. 3c cell: `robots` robots with coordination `mode` on `world`, start

@@ -44,7 +44,8 @@ class RobotExplorer {
   /// Integrates one laser scan taken at T_world_laser; returns the cells whose state changed.
   std::vector<CellIndex> insert_scan(const Pose2& T_world_laser, const LaserScan& scan);
   /// The robot bumped into something at p (glass, low debris): never plan through that cell.
-  void mark_blocked(const Vec2& p);
+  /// Returns false when the cell was marked already (or lies outside the map).
+  bool mark_blocked(const Vec2& p);
   /// Copies the given cells of another robot's map where they are unknown here. Returns how
   /// many cells changed.
   std::size_t merge_cells(const mapping::OccupancyGrid& other, const std::vector<CellIndex>& cells);

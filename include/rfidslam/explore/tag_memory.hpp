@@ -61,6 +61,11 @@ class RobotMemory {
   void add_visited(const Vec2& position, double t_s, RobotId robot);
   /// Adds a frontier cell of another robot to F_o.
   void add_other_frontier(const Vec2& position);
+  /// Notes that this robot wrote one of its own frontier cells at `position` on a tag: F_tag
+  /// entries there are its own, read back, not frontiers of other robots (Kleiner's F_o).
+  void add_written_frontier(const Vec2& position);
+  /// True when this robot wrote an own frontier cell in the bucket of `position`.
+  bool wrote_frontier(const Vec2& position) const;
   /// Removes the F_o cells for which `closed` is true (explored by this robot meanwhile).
   void remove_other_frontiers_if(const std::function<bool(const Vec2&)>& closed);
 
@@ -93,6 +98,7 @@ class RobotMemory {
   TagMemoryConfig config_;
   GridMap<std::vector<Stamp>> visited_;
   GridMap<std::uint8_t> frontiers_;  ///< 1 = an F_o cell lies in this bucket
+  GridMap<std::uint8_t> written_;    ///< 1 = this robot wrote an own frontier cell of this bucket
   std::vector<CellIndex> frontier_buckets_;
   std::size_t visited_count_ = 0;
   std::size_t frontier_count_ = 0;
@@ -102,9 +108,10 @@ class RobotMemory {
 /// then replaces V_tag by the locations of V_r within epsilon of the tag (made relative).
 void sync_visited(RobotMemory& memory, TagContent& tag, const Vec2& tag_position);
 
-/// Algorithm 2: each F_tag cell still open (`is_open`: not yet explored by this robot) is added
-/// to F_o and kept, the others are removed from F_tag; then this robot's frontier cells and its
-/// F_o cells within epsilon of the tag are added to F_tag (one per memory bucket).
+/// Algorithm 2: each F_tag cell still open (`is_open`: not yet explored by this robot) is kept
+/// and, unless this robot wrote it itself (its own frontier read back), added to F_o; the others
+/// are removed from F_tag; then this robot's frontier cells and its F_o cells within epsilon of
+/// the tag are added to F_tag (one per memory bucket).
 void sync_frontiers(RobotMemory& memory,
                     TagContent& tag,
                     const Vec2& tag_position,

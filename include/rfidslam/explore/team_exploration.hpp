@@ -29,6 +29,8 @@ struct RobotTrack {
   int plans = 0;
   int timeouts = 0;
   int bumps = 0;           ///< drove into something its map did not show (glass, debris)
+  int escapes = 0;         ///< backed off along its own trail (bumping again, or stuck)
+  int stuck = 0;           ///< the progress watchdog fired (no kProgressM in kStuckS)
   int blacklisted = 0;
   double idle_s = 0.0;     ///< time without any reachable frontier
 };
