@@ -105,13 +105,23 @@ void BM_TrackTwentyMinuteRun(benchmark::State& state) {
   TrackerConfig config;
   config.start_pose = run.truth.front().pose;
   std::size_t matched = 0;
+  double error_sum = 0.0;
   for (auto _ : state) {
     const TrackResult r = track(run, config);
     matched = r.count(ScanStatus::kMatched);
     benchmark::DoNotOptimize(r);
+    state.PauseTiming();
+    // Mean position error against truth (scans are every 5th tick record).
+    error_sum = 0.0;
+    for (std::size_t i = 0; i < r.poses.size(); ++i) {
+      error_sum += (r.poses[i].estimate.pose.translation() - run.truth[5 * i].pose.translation()).norm();
+    }
+    error_sum /= static_cast<double>(r.poses.size());
+    state.ResumeTiming();
   }
   state.counters["scans"] = static_cast<double>(run.scans.size());
   state.counters["matched"] = static_cast<double>(matched);
+  state.counters["mean_error_m"] = error_sum;
 }
 BENCHMARK(BM_TrackTwentyMinuteRun)->Unit(benchmark::kMillisecond)->Iterations(3);
 

@@ -25,7 +25,7 @@ struct OptimizeArgs {
   std::string linear_solver = "ldlt";
   int max_iterations = 100;
   std::string lm_damping = "marquardt";
-  double initial_lambda = 1e-5;
+  double initial_lambda = 1e-12;
   bool linear = false;
   bool log = false;
 };

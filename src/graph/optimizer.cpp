@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "ceres_backend.hpp"
@@ -19,6 +20,11 @@ using Clock = std::chrono::steady_clock;
 // LM gives up when lambda exceeds this; dog-leg when the radius falls below this * |x|.
 constexpr double kMaxLambda = 1e16;
 constexpr double kMinRelativeRadius = 1e-14;
+// LM's tests on the relative decrease and on the step size mean convergence only when the step
+// was damped at most this much (relative lambda): a heavily damped step is small and decreases
+// the cost little wherever it is.
+constexpr double kConvergedLambda = 1.0;
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
@@ -51,6 +57,7 @@ class Run {
   void gauss_newton();
   void levenberg_marquardt();
   void dog_leg();
+  bool short_gauss_newton_step(double length, int& rejected);
   void solve_with(SolverType solver) {
     switch (solver) {
       case SolverType::kGaussNewton:
@@ -97,13 +104,16 @@ class Run {
     const double tol = config_.step_tolerance;
     return step_norm <= tol * (ne_.state_norm(graph_) + tol);
   }
-  // Records an accepted step; true when the cost decrease says converged.
-  bool accept(const Evaluation& next, double step_norm, double damping, int rejected) {
+  // Records an accepted step; true when the cost decrease or the step size says converged
+  // (never for a step that was shortened by damping or a trust region: may_converge false).
+  bool accept(const Evaluation& next, double step_norm, double damping, int rejected,
+              bool may_converge = true) {
     const double decrease = current_.cost - next.cost;
     current_ = next;
     ++result_.iterations;
     result_.log.push_back({result_.iterations, next.chi2, next.cost, step_norm, damping, rejected,
                            seconds_since(t0_)});
+    if (!may_converge) return false;
     if (std::abs(decrease) <= config_.function_tolerance * std::max(current_.cost + decrease, 1e-300) ||
         step_is_small(step_norm)) {
       stop(OptimizeStatus::kConverged, "");
@@ -118,6 +128,7 @@ class Run {
   Clock::time_point t0_;
   NormalEquations ne_;
   Evaluation current_;
+  double gn_radius_ = kInf;  // LM's fallback: length of the next shortened Gauss-Newton step
 };
 
 // Plain Gauss-Newton, as g2o runs it: every step is taken, even one that raises the cost
@@ -142,6 +153,11 @@ void Run::gauss_newton() {
 
 // Levenberg-Marquardt with Nielsen's damping update (Madsen, Nielsen, Tingleff 2004, eq. 2.21):
 // accepted: lambda *= max(1/3, 1 - (2 rho - 1)^3), nu = 2; rejected: lambda *= nu, nu *= 2.
+// Two changes against the textbook make it work on pose graphs (docs/graph.md, "Why LM
+// stalled"): lambda starts at 1e-12, below the smallest eigenvalue of the diag(H)-scaled H of
+// a long pose chain, and a rejected damped step is followed by a try of the Gauss-Newton
+// direction shortened to a trust length (damping suppresses exactly the long-wavelength
+// components that carry the correction from an odometry initial guess).
 void Run::levenberg_marquardt() {
   double lambda = config_.initial_lambda;
   double nu = 2.0;
@@ -166,26 +182,66 @@ void Run::levenberg_marquardt() {
       const Eigen::VectorXd D = ne_.damping_diagonal();
       const double predicted = ne_.b().dot(dx) + lambda * dx.dot(D.cwiseProduct(dx));
       const double step_norm = dx.norm();
-      if (step_is_small(step_norm)) return stop(OptimizeStatus::kConverged, "step below tolerance");
+      const bool may_converge = lambda <= kConvergedLambda;
+      if (may_converge && step_is_small(step_norm)) {
+        return stop(OptimizeStatus::kConverged, "step below tolerance");
+      }
       const Snapshot before(graph_);
       ne_.apply(graph_, dx);
       const Evaluation next = linearize();
       const double rho = (current_.cost - next.cost) / predicted;
       if (std::isfinite(next.cost) && predicted > 0.0 && rho > 0.0) {
         const double r = 2.0 * rho - 1.0;
+        const double used = lambda;
         lambda *= std::max(1.0 / 3.0, 1.0 - r * r * r);
         nu = 2.0;
-        if (accept(next, step_norm, lambda, rejected)) return;
+        if (accept(next, step_norm, used, rejected, may_converge)) return;
         break;
       }
       before.restore(graph_);
       current_ = linearize();
+      ++rejected;
+      const double length = std::isfinite(gn_radius_) ? gn_radius_ : 0.5 * step_norm;
+      if (short_gauss_newton_step(length, rejected)) {
+        if (result_.status == OptimizeStatus::kConverged) return;
+        break;
+      }
+      if (result_.status == OptimizeStatus::kSingular) return;
       lambda *= nu;
       nu *= 2.0;
-      ++rejected;
     }
   }
   stop(OptimizeStatus::kMaxIterations, "iteration limit reached");
+}
+
+// LM's fallback: the Gauss-Newton step cut to `length`, its length adapted like a trust
+// radius (x2 after a good model fit, /2 after a poor one or a rejection). True when accepted;
+// then result_.status is kConverged if the full, uncut step converged.
+bool Run::short_gauss_newton_step(double length, int& rejected) {
+  if (!factorize(0.0)) return false;
+  Eigen::VectorXd h = solve(ne_.b());
+  const bool cut = h.norm() > length;
+  if (cut) h *= length / h.norm();
+  const double step_norm = h.norm();
+  const double predicted = 2.0 * ne_.b().dot(h) - h.dot(ne_.hessian_times(h));
+  const Snapshot before(graph_);
+  ne_.apply(graph_, h);
+  const Evaluation next = linearize();
+  const double rho = (current_.cost - next.cost) / predicted;
+  if (std::isfinite(next.cost) && predicted > 0.0 && rho > 0.0) {
+    if (rho > 0.75) {
+      gn_radius_ = std::max(std::isfinite(gn_radius_) ? gn_radius_ : 0.0, 2.0 * step_norm);
+    } else if (rho < 0.25) {
+      gn_radius_ = 0.5 * step_norm;
+    }
+    accept(next, step_norm, 0.0, rejected, !cut);
+    return true;
+  }
+  gn_radius_ = 0.5 * step_norm;
+  before.restore(graph_);
+  current_ = linearize();
+  ++rejected;
+  return false;
 }
 
 // Powell's dog-leg (Madsen, Nielsen, Tingleff 2004, section 3.3) on the Gauss-Newton step

@@ -85,6 +85,12 @@ Pose2 lattice_pose(const Pose2& guess, double yaw, int ox, int oy, double res) {
   return {guess.translation() + res * Vec2(ox, oy), yaw};
 }
 
+struct SearchResult {
+  Pose2 pose;
+  double score = 0.0;
+  bool on_edge = false;  // best pose on the window's edge (the optimum may lie outside)
+};
+
 struct Candidate {
   double score = 0.0;
   int angle = 0;
@@ -123,6 +129,17 @@ Refinement evaluate(const LikelihoodField& field, const std::vector<Vec2>& point
   return out;
 }
 
+// The cost sum r_i^2 alone (line search), without the Jacobians.
+double cost_at(const LikelihoodField& field, const std::vector<Vec2>& points, const Pose2& T) {
+  const FastTransform F(T);
+  double cost = 0.0;
+  for (const Vec2& p : points) {
+    const double r = 1.0 - field.interpolate(F(p));
+    cost += r * r;
+  }
+  return cost;
+}
+
 Refinement refine(const LikelihoodField& field, const std::vector<Vec2>& points, const Pose2& start,
                   int max_iterations) {
   Vec3 b;
@@ -133,28 +150,35 @@ Refinement refine(const LikelihoodField& field, const std::vector<Vec2>& points,
     Vec3 step = A.ldlt().solve(b);
     if (!step.allFinite()) break;
     // Backtracking: halve the step until the cost falls (bilinear fields are only piecewise
-    // smooth, so a full Gauss-Newton step may overshoot).
-    Vec3 next_b;
-    Refinement candidate;
+    // smooth, so a full Gauss-Newton step may overshoot). Only the cost is evaluated here.
     bool improved = false;
-    for (int halving = 0; halving < 5 && !improved; ++halving, step *= 0.5) {
-      const Pose2 next(current.pose.translation() + step.head<2>(), current.pose.yaw() + step.z());
-      candidate = evaluate(field, points, next, &next_b);
-      improved = candidate.cost < current.cost;
+    Pose2 next;
+    for (int halving = 0; halving < 5; ++halving) {
+      next = Pose2(current.pose.translation() + step.head<2>(), current.pose.yaw() + step.z());
+      if (cost_at(field, points, next) < current.cost) {
+        improved = true;
+        break;
+      }
+      step *= 0.5;
     }
     if (!improved) break;
-    candidate.iterations = it + 1;
-    current = candidate;
-    b = next_b;
-    if (step.head<2>().norm() < 1e-4 && std::abs(step.z()) < 1e-5) break;
+    const double previous_cost = current.cost;
+    current = evaluate(field, points, next, &b);
+    current.iterations = it + 1;
+    if (previous_cost - current.cost < 1e-4 * previous_cost) break;  // no real progress
+    // Converged: the step is far below the field's resolution.
+    if (step.head<2>().norm() < 1e-3 && std::abs(step.z()) < 1e-4) break;
   }
   return current;
 }
 
-Cov3 match_covariance(const Refinement& r, std::size_t points, const ScanMatcherConfig& config) {
+// point_weight: scan points each refined point stands for (the refinement may use a strided
+// subset; the information of the whole scan is that of the subset times this weight).
+Cov3 match_covariance(const Refinement& r, std::size_t points, double point_weight,
+                      const ScanMatcherConfig& config) {
   const double dof = std::max(1.0, static_cast<double>(points) - 3.0);
   const double sigma2 = std::max(r.cost / dof, 1e-4);  // residual variance of the likelihood
-  Mat3 H = r.H / sigma2;
+  Mat3 H = point_weight * r.H / sigma2;
   H.diagonal() += 1e-9 * Vec3::Ones();
   Cov3 cov = config.covariance_scale * H.ldlt().solve(Mat3::Identity());
   cov.diagonal() += Vec3(config.min_sigma_xy_m * config.min_sigma_xy_m,
@@ -177,6 +201,7 @@ void ScanMatcherConfig::validate() const {
   positive(max_point_range_m, "max_point_range_m");
   if (window_keyframes < 1) throw ConfigError("ScanMatcherConfig.window_keyframes must be >= 1");
   if (max_search_points < 3) throw ConfigError("ScanMatcherConfig.max_search_points must be >= 3");
+  if (max_refine_points < 3) throw ConfigError("ScanMatcherConfig.max_refine_points must be >= 3");
   if (!(keyframe_distance_m >= 0.0)) throw ConfigError("ScanMatcherConfig.keyframe_distance_m must be >= 0");
   if (!(keyframe_angle_rad >= 0.0)) throw ConfigError("ScanMatcherConfig.keyframe_angle_rad must be >= 0");
   if (!(search_linear_m >= 0.0) || search_linear_m > 5.0) {
@@ -210,7 +235,23 @@ ScanPoints scan_points(const LaserScan& scan, const Pose2& T_robot_laser,
   ScanPoints out;
   out.beams = scan.ranges_m.size();
   out.points.reserve(scan.ranges_m.size());
+  const FastTransform T(T_robot_laser);
+  // Beam directions by rotating the previous one (one sincos per scan, not per beam);
+  // re-anchored every 64 beams so that rounding cannot accumulate.
+  const double c_inc = std::cos(scan.angle_increment_rad);
+  const double s_inc = std::sin(scan.angle_increment_rad);
+  double c = 1.0;
+  double s = 0.0;
   for (std::size_t i = 0; i < scan.ranges_m.size(); ++i) {
+    if (i % 64 == 0) {
+      const double a = scan.angle_min_rad + static_cast<double>(i) * scan.angle_increment_rad;
+      c = std::cos(a);
+      s = std::sin(a);
+    } else {
+      const double c_next = c * c_inc - s * s_inc;
+      s = s * c_inc + c * s_inc;
+      c = c_next;
+    }
     const double r = scan.ranges_m[i];
     if (std::isnan(r)) {
       throw std::invalid_argument("scan at t = " + std::to_string(scan.t_s) + " s: beam " +
@@ -221,8 +262,7 @@ ScanPoints scan_points(const LaserScan& scan, const Pose2& T_robot_laser,
       continue;
     }
     if (r < config.min_range_m || r > config.max_point_range_m) continue;
-    const double a = scan.angle_min_rad + static_cast<double>(i) * scan.angle_increment_rad;
-    const Vec2 p = T_robot_laser * Vec2(r * std::cos(a), r * std::sin(a));
+    const Vec2 p = T(Vec2(r * c, r * s));
     if (!out.points.empty() && (p - out.points.back()).norm() < config.point_spacing_m) continue;
     out.points.push_back(p);
     out.max_point_range_m = std::max(out.max_point_range_m, r);
@@ -247,6 +287,9 @@ LikelihoodField::LikelihoodField(const std::vector<Vec2>& points_world, double r
   const int width = static_cast<int>(std::ceil((hi.x() - lo.x()) / resolution_m)) + 1;
   const int height = static_cast<int>(std::ceil((hi.y() - lo.y()) / resolution_m)) + 1;
   const MapLimits limits(resolution_m, lo, width, height);
+  origin_x_ = lo.x();
+  origin_y_ = lo.y();
+  inv_resolution_ = 1.0 / resolution_m;
   // Squared distance to the nearest point within the kernel radius, then the Gaussian of it.
   const double radius = 3.0 * sigma_m;
   const int radius_cells = static_cast<int>(std::ceil(radius / resolution_m));
@@ -290,43 +333,16 @@ LikelihoodField::LikelihoodField(const std::vector<Vec2>& points_world, double r
   }
 }
 
-float LikelihoodField::cell(int x, int y) const {
-  if (x < 0 || y < 0 || x >= fine_.width() || y >= fine_.height()) return 0.0f;
-  return fine_.at({x, y});
-}
-
-float LikelihoodField::coarse_cell(int x, int y) const {
+float LikelihoodField::coarse_cell_outside(int x, int y) const {
   // Windows reaching left of or below the grid: the bound over the part inside.
   if (x >= coarse_.width() || y >= coarse_.height()) return 0.0f;
   const int f = coarse_factor_;
   if (x <= -f || y <= -f) return 0.0f;
-  if (x >= 0 && y >= 0) return coarse_.at({x, y});
   float m = 0.0f;
   for (int j = std::max(0, y); j < y + f && j < fine_.height(); ++j) {
     for (int i = std::max(0, x); i < x + f && i < fine_.width(); ++i) m = std::max(m, fine_.at({i, j}));
   }
   return m;
-}
-
-double LikelihoodField::interpolate(const Vec2& p, Vec2* gradient) const {
-  const MapLimits& l = fine_.limits();
-  // Continuous cell coordinates relative to cell centres.
-  const double gx = (p.x() - l.origin_m().x()) / l.resolution_m() - 0.5;
-  const double gy = (p.y() - l.origin_m().y()) / l.resolution_m() - 0.5;
-  const int x0 = static_cast<int>(std::floor(gx));
-  const int y0 = static_cast<int>(std::floor(gy));
-  const double fx = gx - x0;
-  const double fy = gy - y0;
-  const double v00 = cell(x0, y0);
-  const double v10 = cell(x0 + 1, y0);
-  const double v01 = cell(x0, y0 + 1);
-  const double v11 = cell(x0 + 1, y0 + 1);
-  if (gradient != nullptr) {
-    const double inv = 1.0 / l.resolution_m();
-    gradient->x() = ((v10 - v00) * (1.0 - fy) + (v11 - v01) * fy) * inv;
-    gradient->y() = ((v01 - v00) * (1.0 - fx) + (v11 - v10) * fx) * inv;
-  }
-  return (v00 * (1.0 - fx) + v10 * fx) * (1.0 - fy) + (v01 * (1.0 - fx) + v11 * fx) * fy;
 }
 
 std::pair<Pose2, double> correlative_search_brute_force(const LikelihoodField& field,
@@ -354,10 +370,11 @@ std::pair<Pose2, double> correlative_search_brute_force(const LikelihoodField& f
   return {best_pose, best};
 }
 
-std::pair<Pose2, double> correlative_search(const LikelihoodField& field,
-                                            const std::vector<Vec2>& points_robot,
-                                            const Pose2& guess, const ScanMatcherConfig& config) {
-  if (points_robot.empty()) return {guess, 0.0};
+namespace {
+
+SearchResult search(const LikelihoodField& field, const std::vector<Vec2>& points_robot,
+                    const Pose2& guess, const ScanMatcherConfig& config) {
+  if (points_robot.empty()) return {guess, 0.0, false};
   const SearchLattice lattice = make_lattice(points_robot, config);
   const double res = field.limits().resolution_m();
   const int f = field.coarse_factor();
@@ -389,16 +406,20 @@ std::pair<Pose2, double> correlative_search(const LikelihoodField& field,
       }
     }
   }
-  const double yaw = guess.yaw() + (best.angle - lattice.angle_steps) * lattice.angle_step_rad;
-  return {lattice_pose(guess, yaw, best.ox, best.oy, res), best.score};
+  const int k = best.angle - lattice.angle_steps;
+  const double yaw = guess.yaw() + k * lattice.angle_step_rad;
+  const bool on_edge = std::abs(best.ox) == w || std::abs(best.oy) == w ||
+                       (lattice.angle_steps > 0 && std::abs(k) == lattice.angle_steps);
+  return {lattice_pose(guess, yaw, best.ox, best.oy, res), best.score, on_edge};
 }
 
-std::optional<ScanMatch> match_scan(const LikelihoodField& field,
-                                    const std::vector<Vec2>& points_robot, const Pose2& guess,
-                                    const ScanMatcherConfig& config) {
-  if (points_robot.size() < config.min_points) return std::nullopt;
-  const auto [coarse_pose, coarse_score] =
-      correlative_search(field, strided(points_robot, config.max_search_points), guess, config);
+// Refinement of the correlative search's best pose, score and covariance.
+std::optional<ScanMatch> refine_found(const LikelihoodField& field,
+                                      const std::vector<Vec2>& points_robot,
+                                      const SearchResult& found, const ScanMatcherConfig& config,
+                                      double point_weight) {
+  const Pose2& coarse_pose = found.pose;
+  const double coarse_score = found.score;
   // Refine on the inliers at the search's pose: points far from any map point (newly seen
   // walls) sit on the tails of the field and would pull the pose towards the map's edges.
   std::vector<Vec2> inliers;
@@ -422,19 +443,71 @@ std::optional<ScanMatch> match_scan(const LikelihoodField& field,
   score /= n;
   if (score < config.min_score) return std::nullopt;
   ScanMatch match;
-  match.pose = {r.pose, match_covariance(r, inliers.size(), config)};
+  match.pose = {r.pose, match_covariance(r, inliers.size(), point_weight, config)};
   match.score = score;
   match.correlative_score = coarse_score;
   match.iterations = r.iterations;
   return match;
 }
 
+// The window of +- window_sigmas standard deviations of the prior, within the configured one.
+ScanMatcherConfig narrowed(const ScanMatcherConfig& config, const Cov3& prior) {
+  const Eigen::Matrix2d xy = prior.topLeftCorner<2, 2>();
+  const double half_trace = 0.5 * (xy(0, 0) + xy(1, 1));
+  const double det = xy(0, 0) * xy(1, 1) - xy(0, 1) * xy(1, 0);
+  const double largest = half_trace + std::sqrt(std::max(0.0, half_trace * half_trace - det));
+  ScanMatcherConfig narrow = config;
+  narrow.search_linear_m = std::clamp(config.window_sigmas * std::sqrt(std::max(0.0, largest)),
+                                      config.min_search_linear_m, config.search_linear_m);
+  narrow.search_angular_rad =
+      std::clamp(config.window_sigmas * std::sqrt(std::max(0.0, prior(2, 2))),
+                 config.min_search_angular_rad, config.search_angular_rad);
+  return narrow;
+}
+
+}  // namespace
+
+std::pair<Pose2, double> correlative_search(const LikelihoodField& field,
+                                            const std::vector<Vec2>& points_robot,
+                                            const Pose2& guess, const ScanMatcherConfig& config) {
+  const SearchResult r = search(field, points_robot, guess, config);
+  return {r.pose, r.score};
+}
+
+std::optional<ScanMatch> match_scan(const LikelihoodField& field,
+                                    const std::vector<Vec2>& points_robot, const Pose2& guess,
+                                    const ScanMatcherConfig& config, const Cov3* prior_cov) {
+  if (points_robot.size() < config.min_points) return std::nullopt;
+  const std::vector<Vec2> search_points = strided(points_robot, config.max_search_points);
+  const std::vector<Vec2> refine_points = strided(points_robot, config.max_refine_points);
+  const double weight =
+      static_cast<double>(points_robot.size()) / static_cast<double>(refine_points.size());
+  if (prior_cov != nullptr && config.window_sigmas > 0.0 && prior_cov->allFinite()) {
+    // Widen the window twofold until the best pose lies inside it (or it is the full one).
+    ScanMatcherConfig window = narrowed(config, *prior_cov);
+    while (window.search_linear_m < config.search_linear_m ||
+           window.search_angular_rad < config.search_angular_rad) {
+      const SearchResult found = search(field, search_points, guess, window);
+      if (!found.on_edge) {
+        std::optional<ScanMatch> m = refine_found(field, refine_points, found, config, weight);
+        if (m) return m;
+        break;  // rejected inside a narrow window: try the full one
+      }
+      window.search_linear_m = std::min(2.0 * window.search_linear_m, config.search_linear_m);
+      window.search_angular_rad =
+          std::min(2.0 * window.search_angular_rad, config.search_angular_rad);
+    }
+  }
+  return refine_found(field, refine_points, search(field, search_points, guess, config), config,
+                      weight);
+}
+
 ScanMatcher::ScanMatcher(const ScanMatcherConfig& config) : config_(config) { config_.validate(); }
 
 std::optional<ScanMatch> ScanMatcher::match(const std::vector<Vec2>& points_robot,
-                                            const Pose2& guess) const {
+                                            const Pose2& guess, const Cov3* prior_cov) const {
   if (!field_) return std::nullopt;
-  return match_scan(*field_, points_robot, guess, config_);
+  return match_scan(*field_, points_robot, guess, config_, prior_cov);
 }
 
 bool ScanMatcher::wants_keyframe(const Pose2& pose) const {

@@ -226,7 +226,14 @@ class Tracker {
       insert_keyframe(points, entry);
       return;
     }
-    const std::optional<ScanMatch> match = matcher_.match(points.points, filter_.estimate().pose);
+    // The motion since the keyframe is the guess's uncertainty against the map: it sizes the
+    // correlative window (rotated into the world frame, where the window is axis-aligned).
+    const Pose2& anchor = filter_.anchor().pose;
+    Mat3 R = Mat3::Identity();
+    R.topLeftCorner<2, 2>() = anchor.rotation();
+    const Cov3 prior = R * filter_.delta().cov * R.transpose();
+    const std::optional<ScanMatch> match =
+        matcher_.match(points.points, filter_.estimate().pose, &prior);
     if (!match) {
       entry.status = ScanStatus::kRejected;
       restart_map_if_lost(points, entry);

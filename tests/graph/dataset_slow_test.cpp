@@ -1,5 +1,5 @@
 // The two largest shared pose graphs (city10000, ais2klinik): g2o's chi2 from the file's initial
-// guess with every solver, where g2o's own Levenberg-Marquardt stalls; DCS against 10 % false
+// guess with every solver, converged, where g2o's own Levenberg-Marquardt stalls; DCS against 10 % false
 // loop closures on M3500 and intel. Label graph_slow_tests.
 #include <gtest/gtest.h>
 
@@ -29,10 +29,7 @@ TEST_P(LargeG2oReference, EverySolverReachesG2oChi2) {
        {SolverType::kGaussNewton, SolverType::kLevenbergMarquardt, SolverType::kDogLeg}) {
     PoseGraph g = original;
     const OptimizeResult r = optimize(g, {.solver = solver});
-    // LM's slow tail on ais2klinik may use all 100 iterations; the chi2 bound is what counts.
-    if (solver != SolverType::kLevenbergMarquardt) {
-      EXPECT_TRUE(r.converged) << r.message;
-    }
+    EXPECT_TRUE(r.converged) << r.message;
     EXPECT_LE(r.final_chi2, GetParam().g2o_chi2 * (1.0 + 1e-4))
         << "solver " << static_cast<int>(solver) << " after " << r.iterations << " iterations";
   }

@@ -16,7 +16,6 @@ namespace {
 struct Reference {
   const char* path;
   double g2o_chi2;  ///< g2o Gauss-Newton's converged chi2 (dataset README)
-  bool lm_stalls = false;  ///< LM (ours, g2o's, Ceres') cannot follow GN's path here
 };
 
 // The small and medium files; city10000 and ais2klinik are in graph_slow_tests.
@@ -25,7 +24,7 @@ const Reference kReferences[] = {
     {"posegraph/derived/sesync_manhattan_odominit.g2o", 3549.04},
     {"posegraph/derived/sesync_CSAIL_odominit.g2o", 40.5551},
     {"posegraph/carlone_input_M3500_g2o.g2o", 137.913},
-    {"posegraph/carlone_input_INTEL_g2o.g2o", 215.830, true},
+    {"posegraph/carlone_input_INTEL_g2o.g2o", 215.830},  // where g2o's and Ceres' LM stall
     {"posegraph/derived/carlone_FR079_P_toro.g2o", 37.5991},
 };
 
@@ -36,7 +35,6 @@ TEST_P(G2oReference, EverySolverReachesG2oChi2) {
   const PoseGraph original = io::read_graph(path);
   for (SolverType solver :
        {SolverType::kGaussNewton, SolverType::kLevenbergMarquardt, SolverType::kDogLeg}) {
-    if (solver == SolverType::kLevenbergMarquardt && GetParam().lm_stalls) continue;
     PoseGraph g = original;
     const OptimizeResult r = optimize(g, {.solver = solver});
     EXPECT_TRUE(r.converged) << r.message;

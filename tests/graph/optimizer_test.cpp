@@ -42,6 +42,19 @@ TEST(Optimize, ThreePoseLineReachesClosedForm) {
   }
 }
 
+// A heavily damped LM step is tiny and decreases the cost by less than the function tolerance;
+// that is not convergence (LM used to stop there, at iteration 1, far from the optimum).
+TEST(Optimize, HeavilyDampedLmDoesNotStopEarly) {
+  for (LmDamping damping : {LmDamping::kMarquardt, LmDamping::kLevenberg}) {
+    PoseGraph g = three_pose_line();
+    const OptimizeResult r = optimize(
+        g, {.solver = SolverType::kLevenbergMarquardt, .initial_lambda = 1e8, .lm_damping = damping});
+    ASSERT_TRUE(r.converged) << r.message;
+    EXPECT_NEAR(r.final_chi2, 3 * 0.01, 1e-9);
+    EXPECT_GT(r.iterations, 1);
+  }
+}
+
 TEST(Optimize, SolversAgreeOnMixedGraph) {
   SyntheticGraph s = small_world(11);
   ASSERT_FALSE(s.graph.pose_point_edges().empty());

@@ -130,6 +130,39 @@ TEST(ScanMatcher, RecoversKnownOffsets) {
   EXPECT_EQ(trials, 20);
 }
 
+// A prior that claims far too little uncertainty narrows the window to +-0.1 m / +-1.5 deg, but
+// the window widens while the best pose lies on its edge: the same offsets are still recovered.
+TEST(ScanMatcher, NarrowWindowFromThePriorWidensWhenTheBestPoseIsOnItsEdge) {
+  const RobotDescription robot = testing::test_robot();
+  const ScanMatcherConfig config{.search_linear_m = 0.35, .search_angular_rad = deg_to_rad(11.0)};
+  std::mt19937_64 rng(5);
+  const Cov3 tiny = Cov3(Vec3(1e-6, 1e-6, 1e-8).asDiagonal());
+  const Pose2 place(-1.0, -1.5, 1.6);
+  ScanMatcher matcher(config);
+  matcher.insert(points_of(make_scan(test_room(), place, robot.T_robot_laser, 682, 4.0, 0.01, &rng), robot, config), place);
+  const Pose2 truth = place * Pose2(0.2, 0.05, 0.03);
+  const std::vector<Vec2> points =
+      points_of(make_scan(test_room(), truth, robot.T_robot_laser, 682, 4.0, 0.01, &rng), robot, config);
+  for (const Vec3& offset : {Vec3(0.3, 0.0, 0.0), Vec3(0.0, -0.3, deg_to_rad(10.0)),
+                            Vec3(0.3, 0.3, deg_to_rad(-10.0))}) {
+    const Pose2 guess(truth.x() + offset.x(), truth.y() + offset.y(), truth.yaw() + offset.z());
+    const std::optional<ScanMatch> m = matcher.match(points, guess, &tiny);
+    ASSERT_TRUE(m.has_value()) << "offset " << offset.transpose();
+    EXPECT_NEAR(m->pose.pose.x(), truth.x(), 0.035) << "offset " << offset.transpose();
+    EXPECT_NEAR(m->pose.pose.y(), truth.y(), 0.035) << "offset " << offset.transpose();
+    EXPECT_NEAR(wrap_angle(m->pose.pose.yaw() - truth.yaw()), 0.0, deg_to_rad(0.5));
+  }
+  // Near the truth, the narrow window is as good as the full one (both within the lattice
+  // step of the truth; their lattices differ, so their refinements may start apart).
+  const Pose2 near = truth * Pose2(0.02, -0.01, 0.005);
+  for (const Cov3* prior : {&tiny, static_cast<const Cov3*>(nullptr)}) {
+    const std::optional<ScanMatch> m = matcher.match(points, near, prior);
+    ASSERT_TRUE(m.has_value());
+    EXPECT_LT((m->pose.pose.translation() - truth.translation()).norm(), 0.035);
+    EXPECT_NEAR(wrap_angle(m->pose.pose.yaw() - truth.yaw()), 0.0, deg_to_rad(0.5));
+  }
+}
+
 // Along a corridor the scan says little about x: the match's x variance is far larger there
 // than in a room with walls in every direction.
 TEST(ScanMatcher, CovarianceShowsTheCorridorAmbiguity) {

@@ -38,7 +38,7 @@ struct OptimizerConfig {
   int max_iterations = 100;          ///< Linearisations (accepted or not)
   double function_tolerance = 1e-7;  ///< Stop when (F_old - F_new) / F_old < this
   double step_tolerance = 1e-9;      ///< Stop when |dx| < this * (|x| + this)
-  double initial_lambda = 1e-5;      ///< LM damping lambda (relative, see LmDamping)
+  double initial_lambda = 1e-12;     ///< LM damping lambda (relative, see LmDamping)
   LmDamping lm_damping = LmDamping::kMarquardt;
   double initial_radius = 1e4;       ///< Dog-leg trust radius, in the units of x
   RobustKernel robust;               ///< Kernel applied to every edge (see robust_kernel.hpp)

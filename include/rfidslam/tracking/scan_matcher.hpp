@@ -7,6 +7,7 @@
 // the covariance of the match from the Gauss-Newton Hessian.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <deque>
 #include <optional>
@@ -28,6 +29,13 @@ struct ScanMatcherConfig {
   double keyframe_angle_rad = deg_to_rad(10.0);  ///< ... or this turn
   double search_linear_m = 0.2;           ///< correlative window: +- this in x and y
   double search_angular_rad = deg_to_rad(6.0);  ///< and +- this in yaw
+  /// With a prior covariance (the tracker's motion since the keyframe), the window is first
+  /// narrowed to +- window_sigmas standard deviations (Olson 2009 sizes it from the prior) and
+  /// widened to the full window above only when the best pose lies on the narrow window's edge
+  /// or the match is rejected. 0: always the full window.
+  double window_sigmas = 3.0;
+  double min_search_linear_m = 0.1;             ///< narrowest window: +- this in x and y
+  double min_search_angular_rad = deg_to_rad(1.5);  ///< and +- this in yaw
   int coarse_factor = 4;                  ///< coarse cells per fine cell side (branch and bound)
   double min_range_m = 0.05;              ///< closer returns are dropped
   double max_range_m = 0.0;               ///< beams at or beyond read "far"; 0: scan's range_max_m
@@ -36,7 +44,8 @@ struct ScanMatcherConfig {
   double point_spacing_m = 0.02;          ///< scan points are thinned to this spacing
   std::size_t min_points = 20;            ///< fewer usable points: no match
   std::size_t max_search_points = 150;    ///< the correlative search uses at most this many
-                                          ///< points (evenly strided); refinement uses all
+                                          ///< points (evenly strided)
+  std::size_t max_refine_points = 250;    ///< refinement and score: at most this many
   int max_iterations = 10;                ///< Gauss-Newton iterations
   double min_score = 0.35;                ///< mean likelihood of an accepted match, in [0, 1]
   double covariance_scale = 1.0;          ///< inflation of the Hessian covariance (beam correlation)
@@ -69,17 +78,61 @@ class LikelihoodField {
 
   const MapLimits& limits() const { return fine_.limits(); }
   /// Cell value; 0 outside the grid.
-  float cell(int x, int y) const;
+  float cell(int x, int y) const {
+    if (x < 0 || y < 0 || x >= fine_.width() || y >= fine_.height()) return 0.0f;
+    return fine_.data()[static_cast<std::size_t>(y) * static_cast<std::size_t>(fine_.width()) +
+                        static_cast<std::size_t>(x)];
+  }
   /// Upper bound of cell(x + i, y + j) over 0 <= i, j < coarse_factor; 0 outside.
-  float coarse_cell(int x, int y) const;
+  float coarse_cell(int x, int y) const {
+    if (x >= 0 && y >= 0 && x < coarse_.width() && y < coarse_.height()) {
+      return coarse_.data()[static_cast<std::size_t>(y) * static_cast<std::size_t>(coarse_.width()) +
+                            static_cast<std::size_t>(x)];
+    }
+    return coarse_cell_outside(x, y);
+  }
   /// Bilinear interpolation at a world point, with its gradient [1/m].
-  double interpolate(const Vec2& p, Vec2* gradient = nullptr) const;
+  double interpolate(const Vec2& p, Vec2* gradient = nullptr) const {
+    // Continuous cell coordinates relative to cell centres.
+    const double gx = (p.x() - origin_x_) * inv_resolution_ - 0.5;
+    const double gy = (p.y() - origin_y_) * inv_resolution_ - 0.5;
+    const double x0f = std::floor(gx);
+    const double y0f = std::floor(gy);
+    const double fx = gx - x0f;
+    const double fy = gy - y0f;
+    const int x0 = static_cast<int>(x0f);
+    const int y0 = static_cast<int>(y0f);
+    double v00, v10, v01, v11;
+    if (x0 >= 0 && y0 >= 0 && x0 + 1 < fine_.width() && y0 + 1 < fine_.height()) {
+      const float* row = fine_.data().data() + static_cast<std::size_t>(y0) * static_cast<std::size_t>(fine_.width()) +
+                         static_cast<std::size_t>(x0);
+      v00 = row[0];
+      v10 = row[1];
+      v01 = row[fine_.width()];
+      v11 = row[fine_.width() + 1];
+    } else {
+      v00 = cell(x0, y0);
+      v10 = cell(x0 + 1, y0);
+      v01 = cell(x0, y0 + 1);
+      v11 = cell(x0 + 1, y0 + 1);
+    }
+    if (gradient != nullptr) {
+      gradient->x() = ((v10 - v00) * (1.0 - fy) + (v11 - v01) * fy) * inv_resolution_;
+      gradient->y() = ((v01 - v00) * (1.0 - fx) + (v11 - v10) * fx) * inv_resolution_;
+    }
+    return (v00 * (1.0 - fx) + v10 * fx) * (1.0 - fy) + (v01 * (1.0 - fx) + v11 * fx) * fy;
+  }
   int coarse_factor() const { return coarse_factor_; }
 
  private:
+  float coarse_cell_outside(int x, int y) const;  // windows reaching beyond the grid
+
   GridMap<float> fine_;
   GridMap<float> coarse_;
   int coarse_factor_ = 1;
+  double origin_x_ = 0.0;
+  double origin_y_ = 0.0;
+  double inv_resolution_ = 1.0;
 };
 
 /// Result of matching one scan.
@@ -103,10 +156,12 @@ std::pair<Pose2, double> correlative_search(const LikelihoodField& field,
                                             const Pose2& guess, const ScanMatcherConfig& config);
 
 /// Correlative search then Gauss-Newton refinement; nullopt when the score stays below
-/// config.min_score or there are too few points.
+/// config.min_score or there are too few points. With prior_cov (covariance of the guess
+/// relative to the map), the search window is narrowed to it first (see window_sigmas).
 std::optional<ScanMatch> match_scan(const LikelihoodField& field,
                                     const std::vector<Vec2>& points_robot, const Pose2& guess,
-                                    const ScanMatcherConfig& config);
+                                    const ScanMatcherConfig& config,
+                                    const Cov3* prior_cov = nullptr);
 
 /// The local map: the last n keyframe scans, their likelihood field rebuilt on insertion.
 class ScanMatcher {
@@ -114,8 +169,9 @@ class ScanMatcher {
   explicit ScanMatcher(const ScanMatcherConfig& config);
 
   /// Matches points (robot frame) against the map; nullopt if the map is empty or the match
-  /// is rejected.
-  std::optional<ScanMatch> match(const std::vector<Vec2>& points_robot, const Pose2& guess) const;
+  /// is rejected. prior_cov: uncertainty of the guess relative to the map (narrows the search).
+  std::optional<ScanMatch> match(const std::vector<Vec2>& points_robot, const Pose2& guess,
+                                 const Cov3* prior_cov = nullptr) const;
   /// True when `pose` is far enough from the last keyframe for a new one.
   bool wants_keyframe(const Pose2& pose) const;
   /// Adds a keyframe scan at `pose` (dropping the oldest beyond n) and rebuilds the field.
