@@ -29,8 +29,9 @@ enum class LinearSolverType { kSimplicialLdlt, kCholmodSupernodal };
 /// c = the largest diagonal entry of the first H (so lambda stays unit-free).
 enum class LmDamping { kMarquardt, kLevenberg };
 
-/// Options of optimize(). Defaults suit g2o benchmark graphs: dog-leg is the default because it
-/// reached g2o's chi2 on every shared file, where LM stalls on Carlone's INTEL (docs/graph.md).
+/// Options of optimize(). Defaults suit g2o benchmark graphs; every solver reaches g2o's chi2
+/// on every shared file (docs/graph.md). Dog-leg is the default: no extra factorisation when a
+/// step is rejected.
 struct OptimizerConfig {
   SolverType solver = SolverType::kDogLeg;
   Backend backend = Backend::kNative;
