@@ -171,6 +171,11 @@ void SlipTrainingConfig::validate() const {
   if (!(validation_fraction > 0.0 && validation_fraction < 1.0)) {
     throw ConfigError("SlipTrainingConfig.validation_fraction must lie in (0, 1)");
   }
+  for (const double w : positive_weights) {
+    if (!(w > 0.0) || !std::isfinite(w)) {
+      throw ConfigError("SlipTrainingConfig.positive_weights must be positive and finite");
+    }
+  }
 }
 
 Dataset slip_dataset(const Run& run, double window_s) {
@@ -197,25 +202,35 @@ SlipModel train_slip_tree(const std::vector<Dataset>& runs, const SlipTrainingCo
   TreeConfig grow = config.tree;
   grow.ccp_alpha = 0.0;
   double alpha = config.tree.ccp_alpha;
+  double chosen_weight = config.tree.positive_weight;
   if (runs.size() >= 2) {
-    // Choose the pruning strength on held-out runs (not samples: samples of one run are
-    // strongly correlated in time).
+    // Choose the weight and pruning strength on held-out runs (not samples: samples of one
+    // run are strongly correlated in time).
     const auto held = std::max<std::size_t>(
         1, static_cast<std::size_t>(std::round(config.validation_fraction * static_cast<double>(runs.size()))));
     const Dataset fit = pool(runs, 0, runs.size() - held);
     const Dataset validation = pool(runs, runs.size() - held, runs.size());
+    std::vector<double> weights = config.positive_weights;
+    if (weights.empty()) weights.push_back(config.tree.positive_weight);
     if (fit.size() > 0 && validation.size() > 0) {
-      const DecisionTree full = DecisionTree::train(fit, grow);
       double best_f1 = -1.0;
-      for (double a : full.pruning_alphas()) {
-        const double f1 = tree_f1(full.pruned(a), validation);
-        if (f1 >= best_f1) {  // ties go to the larger alpha, the smaller tree
-          best_f1 = f1;
-          alpha = a;
+      for (const double weight : weights) {
+        grow.positive_weight = weight;
+        const DecisionTree full = DecisionTree::train(fit, grow);
+        for (double a : full.pruning_alphas()) {
+          const double f1 = tree_f1(full.pruned(a), validation);
+          // Ties within one weight go to the larger alpha (the smaller tree), across weights
+          // to the first.
+          if (f1 > best_f1 || (f1 == best_f1 && weight == chosen_weight)) {
+            best_f1 = f1;
+            alpha = a;
+            chosen_weight = weight;
+          }
         }
       }
     }
   }
+  grow.positive_weight = chosen_weight;
   grow.ccp_alpha = alpha;
   model.tree = DecisionTree::train(pool(runs, 0, runs.size()), grow);
   return model;

@@ -29,6 +29,10 @@ struct SlipTrainingConfig {
   TreeConfig tree{.max_depth = 10, .min_samples_leaf = 20};
   double window_s = 0.2;               ///< feature window [s]
   double validation_fraction = 0.25;   ///< share of training runs used to choose the pruning alpha
+  /// Candidate weights of a slip sample (slip is rare: a few % of the samples, so with weight
+  /// 1 the leaves' majority vote almost never says slip); chosen with alpha on the validation
+  /// runs. Empty: tree.positive_weight alone.
+  std::vector<double> positive_weights = {1.0, 2.0, 4.0, 8.0, 16.0};
   void validate() const;               ///< throws ConfigError
 };
 
@@ -38,8 +42,9 @@ struct SlipTrainingConfig {
 Dataset slip_dataset(const Run& run, double window_s);
 
 /// Trains a tree on `runs` (datasets of slip_dataset, one per run): grows it on the first
-/// runs and chooses the cost-complexity alpha with the best F1 on the last
-/// validation_fraction of them, then regrows on all runs and prunes with that alpha.
+/// runs (once per candidate positive weight) and chooses the weight and cost-complexity alpha
+/// with the best F1 on the last validation_fraction of them, then regrows on all runs with
+/// that weight and prunes with that alpha.
 SlipModel train_slip_tree(const std::vector<Dataset>& runs, const SlipTrainingConfig& config);
 
 /// The threshold baseline with the best F1 on the pooled training samples.
