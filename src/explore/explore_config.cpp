@@ -49,7 +49,6 @@ void ExploreConfig::validate() const {
   positive(map_resolution_m, "map_resolution_m");
   non_negative(map_margin_m, "map_margin_m");
   non_negative(beta, "beta");
-  non_negative(plan_window_m, "plan_window_m");
   positive(replan_interval_s, "replan_interval_s");
   non_negative(min_replan_interval_s, "min_replan_interval_s");
   positive(target_reached_m, "target_reached_m");

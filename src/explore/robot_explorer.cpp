@@ -5,9 +5,9 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <queue>
 
 #include "rfidslam/explore/utility.hpp"
-#include "rfidslam/world/grid_planner.hpp"
 
 namespace rfidslam::explore {
 namespace {
@@ -37,9 +37,7 @@ std::vector<CellIndex> disk_offsets(double radius_m, double resolution_m) {
   return offsets;
 }
 
-bool passable(const GridMap<float>& cost, const CellIndex& c) {
-  return cost.limits().contains(c) && std::isfinite(cost.at(c));
-}
+constexpr double kSqrt2 = 1.4142135623730951;
 
 }  // namespace
 
@@ -53,7 +51,9 @@ RobotExplorer::RobotExplorer(RobotId id, const MapLimits& limits, const ExploreC
       blacklisted_(limits, 0),
       cost_(limits, kBlocked),
       disk_(disk_offsets(config.robot_radius_m, limits.resolution_m())),
-      memory_(id, limits, config.memory) {
+      memory_(id, limits, config.memory),
+      travel_(limits.cell_count(), kInfDistance),
+      near_start_(limits, 0) {
   config_.validate();
 }
 
@@ -131,116 +131,110 @@ bool RobotExplorer::is_blacklisted(const CellIndex& cell) const {
   return blacklisted_.limits().contains(cell) && blacklisted_.at(cell) != 0;
 }
 
-RobotExplorer::TravelField RobotExplorer::travel_field(const CellIndex& start,
-                                                       int half_width) const {
-  const MapLimits& full = map_.limits();
-  const CellIndex lo{std::max(0, start.x - half_width), std::max(0, start.y - half_width)};
-  const CellIndex hi{std::min(full.width() - 1, start.x + half_width),
-                     std::min(full.height() - 1, start.y + half_width)};
-  const MapLimits window(full.resolution_m(),
-                         full.origin_m() + full.resolution_m() * Vec2(lo.x, lo.y),
-                         hi.x - lo.x + 1, hi.y - lo.y + 1);
-  GridMap<float> cost(window, kBlocked);
-  for (int y = lo.y; y <= hi.y; ++y) {
-    const auto row = cost_.data().begin() + static_cast<std::ptrdiff_t>(full.linear({lo.x, y}));
-    std::copy(row, row + window.width(),
-              cost.data().begin() + static_cast<std::ptrdiff_t>(window.linear({0, y - lo.y})));
-  }
-  // The robot can always leave where it stands: within its radius the inflation is ignored
-  // (cells known free and not bumped stay passable), so a bump or a wall seen late next to it
-  // cannot trap it.
-  const CellIndex local{start.x - lo.x, start.y - lo.y};
-  cost.at(local) = 1.0f;
-  for (const CellIndex& d : disk_) {
-    const CellIndex c{start.x + d.x, start.y + d.y};
-    const CellIndex cl{local.x + d.x, local.y + d.y};
-    if (window.contains(cl) && map_.state(c) == CellState::kFree && !(flags_.at(c) & kBumped)) {
-      cost.at(cl) = 1.0f;
-    }
-  }
-  TravelField field{world::travel_cost_from(cost, local), lo, kInfDistance};
-  // Anything outside the window is at least this far (sides at the grid edge have no outside).
-  const double res = full.resolution_m();
-  if (lo.x > 0) field.outside_m = std::min(field.outside_m, (start.x - lo.x + 0.5) * res);
-  if (lo.y > 0) field.outside_m = std::min(field.outside_m, (start.y - lo.y + 0.5) * res);
-  if (hi.x < full.width() - 1) field.outside_m = std::min(field.outside_m, (hi.x - start.x + 0.5) * res);
-  if (hi.y < full.height() - 1) field.outside_m = std::min(field.outside_m, (hi.y - start.y + 0.5) * res);
-  return field;
+bool RobotExplorer::passable(const CellIndex& c) const {
+  if (!cost_.limits().contains(c)) return false;
+  const std::size_t i = cost_.limits().linear(c);
+  return std::isfinite(cost_.data()[i]) || near_start_.data()[i] != 0;
 }
 
-float RobotExplorer::TravelField::at(const CellIndex& c) const {
-  const CellIndex local{c.x - offset.x, c.y - offset.y};
-  return travel.limits().contains(local) ? travel.at(local) : kBlocked;
+double RobotExplorer::travel(const CellIndex& c) const {
+  return map_.limits().contains(c) ? travel_[map_.limits().linear(c)] : kInfDistance;
 }
 
 std::optional<Plan> RobotExplorer::select_target(const Vec2& position, double t_s) const {
-  const CellIndex start = map_.limits().cell_of(position);
-  if (!map_.limits().contains(start)) return std::nullopt;
-  const int full_width = std::max(map_.limits().width(), map_.limits().height());
-  const int window = config_.plan_window_m > 0.0
-                         ? static_cast<int>(std::ceil(config_.plan_window_m /
-                                                      map_.limits().resolution_m()))
-                         : full_width;
-  std::optional<Plan> plan = best_target(travel_field(start, window), start, t_s);
-  if (window < full_width && !plan) plan = best_target(travel_field(start, full_width), start, t_s);
+  const MapLimits& limits = map_.limits();
+  const CellIndex start = limits.cell_of(position);
+  if (!limits.contains(start)) return std::nullopt;
+  for (const std::uint32_t i : touched_) travel_[i] = kInfDistance;
+  touched_.clear();
+  // The robot can always leave where it stands: within its radius the inflation is ignored
+  // (cells known free and not bumped stay passable), so a bump or a wall seen late next to it
+  // cannot trap it.
+  std::vector<CellIndex> opened{start};
+  for (const CellIndex& d : disk_) {
+    const CellIndex c{start.x + d.x, start.y + d.y};
+    if (limits.contains(c) && map_.state(c) == CellState::kFree && !(flags_.at(c) & kBumped)) {
+      opened.push_back(c);
+    }
+  }
+  for (const CellIndex& c : opened) near_start_.at(c) = 1;
+
+  // Dijkstra (unit cell costs: steps of res and res * sqrt 2, no corner cutting), as
+  // world::travel_cost_from, with lazy deletion from a binary heap.
+  using Entry = std::pair<double, std::uint32_t>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
+  const auto start_index = static_cast<std::uint32_t>(limits.linear(start));
+  travel_[start_index] = 0.0;
+  touched_.push_back(start_index);
+  open.push({0.0, start_index});
+  const double res = limits.resolution_m();
+  const double u_max = memory_.other_frontier_count() > 0 ? 1.0 : 0.0;  // U <= k <= u_max
+  Plan best;
+  double best_score = -kInfDistance;
+  bool found = false;
+  while (!open.empty()) {
+    const auto [d, i] = open.top();
+    open.pop();
+    if (d > travel_[i]) continue;  // stale entry
+    if (found && u_max - config_.beta * d < best_score) break;  // nothing left can win
+    const CellIndex a = limits.unlinear(i);
+    if (frontiers_.contains(a) && !is_blacklisted(a)) {
+      const Vec2 f_m = limits.center_of(a);
+      const double u = frontier_utility(f_m, t_s, memory_, config_.utility);
+      ++best.candidates;
+      const double score = u - config_.beta * d;
+      // Settled in order of d, so an equal score later is never cheaper; equal d: row-major.
+      if (!found || score > best_score ||
+          (score == best_score && d == best.cost_m && map_order(a, best.target))) {
+        found = true;
+        best_score = score;
+        best.target = a;
+        best.target_m = f_m;
+        best.cost_m = d;
+        best.utility = u;
+      }
+    }
+    for (const CellIndex& m : kNeighbours8) {
+      const CellIndex b{a.x + m.x, a.y + m.y};
+      if (!passable(b)) continue;
+      const bool diagonal = m.x != 0 && m.y != 0;
+      if (diagonal && !(passable({a.x + m.x, a.y}) && passable({a.x, a.y + m.y}))) continue;
+      const auto j = static_cast<std::uint32_t>(limits.linear(b));
+      const double candidate = d + (diagonal ? kSqrt2 : 1.0) * res;
+      if (candidate >= travel_[j]) continue;
+      if (!std::isfinite(travel_[j])) touched_.push_back(j);
+      travel_[j] = candidate;
+      open.push({candidate, j});
+    }
+  }
+  std::optional<Plan> plan;
+  if (found) {
+    best.waypoints = extract_path(start, best.target);
+    plan = std::move(best);
+  }
+  for (const CellIndex& c : opened) near_start_.at(c) = 0;
   return plan;
 }
 
-std::optional<Plan> RobotExplorer::best_target(const TravelField& field, const CellIndex& start,
-                                               double t_s) const {
-  std::vector<std::pair<float, CellIndex>> candidates;
-  for (const CellIndex& f : frontiers_.cells()) {
-    const float c = field.at(f);
-    if (std::isfinite(c) && !is_blacklisted(f)) candidates.push_back({c, f});
-  }
-  if (candidates.empty()) return std::nullopt;
-  std::sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) {
-    return a.first < b.first || (a.first == b.first && map_order(a.second, b.second));
-  });
-  // U(f) <= k(f) <= u_max, so once u_max - beta C cannot beat the best, stop (Eq. 6).
-  const double u_max = memory_.other_frontier_count() > 0 ? 1.0 : 0.0;
-  Plan best;
-  double best_score = -std::numeric_limits<double>::infinity();
-  for (const auto& [c, f] : candidates) {
-    if (u_max - config_.beta * c <= best_score) break;
-    const Vec2 f_m = map_.limits().center_of(f);
-    const double u = frontier_utility(f_m, t_s, memory_, config_.utility);
-    ++best.candidates;
-    const double score = u - config_.beta * c;
-    if (score > best_score) {
-      best_score = score;
-      best.target = f;
-      best.target_m = f_m;
-      best.cost_m = c;
-      best.utility = u;
-    }
-  }
-  // A frontier outside a window could still score better: then the caller uses the full grid.
-  if (u_max - config_.beta * field.outside_m > best_score) return std::nullopt;
-  best.waypoints = extract_path(field, start, best.target);
-  return best;
-}
-
-std::vector<Vec2> RobotExplorer::extract_path(const TravelField& travel,
-                                              const CellIndex& start,
+std::vector<Vec2> RobotExplorer::extract_path(const CellIndex& start,
                                               const CellIndex& goal) const {
   // Walk down the Dijkstra field from the goal: each step goes to the predecessor whose cost
-  // plus the step (the grid planner's model, unit cell costs) is smallest.
+  // plus the step is smallest (cells the search did not settle cost more than the goal).
   const double res = map_.limits().resolution_m();
   std::vector<CellIndex> cells{goal};
   CellIndex cur = goal;
   const std::size_t max_steps = map_.limits().cell_count();
   while (!(cur == start) && cells.size() <= max_steps) {
     CellIndex next = cur;
-    double best = std::numeric_limits<double>::infinity();
+    double best = kInfDistance;
     for (const CellIndex& d : kNeighbours8) {
       const CellIndex n{cur.x + d.x, cur.y + d.y};
-      if (!(travel.at(n) < travel.at(cur))) continue;
+      if (!(travel(n) < travel(cur))) continue;
       const bool diagonal = d.x != 0 && d.y != 0;
-      if (diagonal && !(passable(cost_, {cur.x + d.x, cur.y}) && passable(cost_, {cur.x, cur.y + d.y}))) {
+      if (diagonal && !(passable({cur.x + d.x, cur.y}) && passable({cur.x, cur.y + d.y}))) {
         continue;
       }
-      const double via = travel.at(n) + (diagonal ? std::sqrt(2.0) : 1.0) * res;
+      const double via = travel(n) + (diagonal ? kSqrt2 : 1.0) * res;
       if (via < best) {
         best = via;
         next = n;
@@ -260,7 +254,7 @@ std::vector<Vec2> RobotExplorer::extract_path(const TravelField& travel,
       const auto line = mapping::cells_on_segment(map_.limits(), map_.limits().center_of(cells[i]),
                                                   map_.limits().center_of(cells[j]));
       if (std::all_of(line.begin() + 1, line.end(),
-                      [&](const CellIndex& c) { return passable(cost_, c); })) {
+                      [&](const CellIndex& c) { return passable(c); })) {
         break;
       }
     }
@@ -274,7 +268,7 @@ bool RobotExplorer::path_blocked(const std::vector<Vec2>& waypoints, std::size_t
   for (std::size_t i = from; i + 1 < waypoints.size(); ++i) {
     const auto line = mapping::cells_on_segment(map_.limits(), waypoints[i], waypoints[i + 1]);
     for (std::size_t k = (i == from ? 1 : 0); k < line.size(); ++k) {
-      if (!passable(cost_, line[k])) return true;
+      if (!passable(line[k])) return true;  // no search runs: the cost grid
     }
   }
   return false;

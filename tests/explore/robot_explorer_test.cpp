@@ -1,12 +1,15 @@
-// RobotExplorer: target costs against a full Dijkstra of the world planner, windowed against
-// whole-grid selection, extracted paths free and as long as their cost, bumps and merges.
+// RobotExplorer: target costs against a full Dijkstra of the world planner, the early-stopped
+// selection against Eq. 6 over every frontier, extracted paths free and no longer than their
+// cost, bumps and merges.
 #include "rfidslam/explore/robot_explorer.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
+#include <set>
 
+#include "rfidslam/explore/utility.hpp"
 #include "rfidslam/world/grid_planner.hpp"
 
 namespace rfidslam::explore {
@@ -46,7 +49,6 @@ RobotExplorer mapped_room(const ExploreConfig& config) {
 
 TEST(RobotExplorer, TargetCostEqualsWorldDijkstraAndPathIsFree) {
   ExploreConfig config;
-  config.plan_window_m = 0.0;  // whole grid
   const RobotExplorer ex = mapped_room(config);
   ASSERT_GT(ex.frontiers().size(), 10u);
   const Vec2 start(2.0, 2.0);
@@ -69,28 +71,57 @@ TEST(RobotExplorer, TargetCostEqualsWorldDijkstraAndPathIsFree) {
   EXPECT_EQ(ex.map().limits().cell_of(plan->waypoints.back()), plan->target);
 }
 
-TEST(RobotExplorer, WindowedSelectionEqualsWholeGridSelection) {
+// The search stops early (once nothing left can beat the best); against Eq. 6 evaluated over
+// every frontier with a full Dijkstra of the world planner, with F_o cells and other robots'
+// visits in memory so that utilities differ and the search has to go far.
+TEST(RobotExplorer, EarlyStoppedSelectionEqualsBruteForceEquation6) {
   std::mt19937_64 rng(3);
-  std::uniform_real_distribution<double> x(1.0, 5.5), y(1.0, 7.0);
-  ExploreConfig whole;
-  whole.plan_window_m = 0.0;
-  ExploreConfig windowed;
-  windowed.plan_window_m = 3.0;
-  const RobotExplorer a = mapped_room(whole);
-  const RobotExplorer b = mapped_room(windowed);
+  std::uniform_real_distribution<double> x(1.0, 5.5), y(1.0, 7.0), any_x(0.0, 12.0);
+  ExploreConfig config;
+  RobotExplorer ex = mapped_room(config);
+  for (int k = 0; k < 6; ++k) ex.memory().add_other_frontier(Vec2(any_x(rng), y(rng)));
+  for (int k = 0; k < 40; ++k) ex.memory().add_visited(Vec2(any_x(rng), y(rng)), 5.0 * k, RobotId{1});
+  int differing_utilities = 0;
   for (int trial = 0; trial < 20; ++trial) {
     const Vec2 p(x(rng), y(rng));
-    const auto pa = a.select_target(p, 0.0);
-    const auto pb = b.select_target(p, 0.0);
-    ASSERT_EQ(pa.has_value(), pb.has_value());
-    if (!pa) continue;
-    EXPECT_NEAR(pa->cost_m, pb->cost_m, 1e-4) << trial;
+    const double t = 10.0 * trial;
+    const auto plan = ex.select_target(p, t);
+    // Brute force: the world planner's Dijkstra with the start's surroundings opened as the
+    // explorer does (free, not bumped cells within the robot radius).
+    GridMap<float> cost = ex.cost_grid();
+    const CellIndex start = ex.map().limits().cell_of(p);
+    cost.at(start) = 1.0f;
+    const int r = static_cast<int>(std::ceil(config.robot_radius_m / 0.2));
+    for (int dy = -r; dy <= r; ++dy) {
+      for (int dx = -r; dx <= r; ++dx) {
+        const CellIndex c{start.x + dx, start.y + dy};
+        if (std::hypot(dx, dy) * 0.2 <= config.robot_radius_m &&
+            ex.map().state(c) == mapping::CellState::kFree) {
+          cost.at(c) = 1.0f;
+        }
+      }
+    }
+    const GridMap<float> travel = world::travel_cost_from(cost, start);
+    double best = -1e300;
+    std::set<double> utilities;
+    for (const CellIndex& f : ex.frontiers().cells()) {
+      if (!std::isfinite(travel.at(f))) continue;
+      const double u = frontier_utility(ex.map().limits().center_of(f), t, ex.memory(), config.utility);
+      utilities.insert(u);
+      best = std::max(best, u - config.beta * travel.at(f));
+    }
+    ASSERT_EQ(plan.has_value(), best > -1e300) << trial;
+    if (!plan) continue;
+    differing_utilities += utilities.size() > 1;
+    EXPECT_NEAR(plan->utility - config.beta * plan->cost_m, best, 1e-4) << trial;
+    EXPECT_NEAR(plan->cost_m, travel.at(plan->target), 1e-4) << trial;
+    EXPECT_LE(plan->candidates, ex.frontiers().size());
   }
+  EXPECT_GT(differing_utilities, 10) << "the case must exercise the utility, not only the cost";
 }
 
 TEST(RobotExplorer, BumpedCellsAreNeverPlannedThroughAndBlacklistHidesTargets) {
   ExploreConfig config;
-  config.plan_window_m = 0.0;
   RobotExplorer ex = mapped_room(config);
   const Vec2 start(2.0, 2.0);
   const auto first = ex.select_target(start, 0.0);

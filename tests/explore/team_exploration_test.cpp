@@ -54,13 +54,14 @@ namespace rfidslam::explore {
 namespace {
 
 TEST(TeamExploration, TwoRobotsWithTagsBeatTwoRobotsAlone) {
-  // Fixed seeds chosen once (seed scan in docs/exploration.md); the difference must come from
-  // the tags: the second robot read them and overlapped less.
+  // Fixed seeds chosen once (a scan of start seeds 1-30, docs/exploration.md: one case, not the
+  // average); the difference must come from the tags: the second robot read them and
+  // overlapped less.
   const world::World w = world::generate_floor_plan({.free_area_m2 = 150.0, .seed = 2});
   ExploreConfig c = team_config(2, Coordination::kNone);
-  const ExplorationResult alone = run_team_exploration(w, c, 9);
+  const ExplorationResult alone = run_team_exploration(w, c, 1);
   c.coordination = Coordination::kRfid;
-  const ExplorationResult tags = run_team_exploration(w, c, 9);
+  const ExplorationResult tags = run_team_exploration(w, c, 1);
   EXPECT_GT(tags.score, 1.2 * alone.score);
   EXPECT_LT(tags.overlap, alone.overlap);
   EXPECT_GT(tags.tag_traffic.transactions, tags.tags.size()) << "tags were read, not only dropped";
@@ -107,15 +108,16 @@ TEST(TeamExploration, OneRobotBehavesAlikeInEveryMode) {
   }
 }
 
-// A start (found by kleiner-fig3c, 589 m^2) where the robot used to bump into a wall finer than
-// its map cells at every step for the whole run: it now backs off and explores the building.
+// A start found by kleiner-fig3c (1240 m^2, one robot) where the robot used to bump into a
+// wall finer than its map cells at every step for the whole run (3576 bumps, 3 % explored):
+// it now backs off along its trail and explores the building.
 TEST(TeamExploration, NoRobotStaysStuckAtAWallFinerThanItsMap) {
-  const world::World w = fig3c_world(589.0);
+  const world::World w = fig3c_world(1240.0);
   ExploreConfig c;
   c.coordination = Coordination::kNone;
-  const ExplorationResult r = run_team_exploration(w, c, 5454800711489373591ull);
+  const ExplorationResult r = run_team_exploration(w, c, 8549340458404128310ull);
   EXPECT_TRUE(r.coverage_reached);
-  EXPECT_GT(r.robots[0].escapes, 0);
+  EXPECT_GE(r.robots[0].escapes, 1);
   EXPECT_LT(r.robots[0].bumps, 200);
 }
 

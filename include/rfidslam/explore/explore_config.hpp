@@ -42,7 +42,6 @@ struct ExploreConfig {
   double map_resolution_m = 0.2;      ///< cell size of each robot's occupancy grid [m]
   double map_margin_m = 1.0;          ///< the robot's grid covers the world's bounds + margin [m]
   double beta = 0.1;                  ///< Eq. 6: utility units per metre of travel [1/m]
-  double plan_window_m = 12.0;        ///< Dijkstra window half-width; 0 = whole grid [m]
   double replan_interval_s = 10.0;    ///< re-select the target at least this often [s]
   double min_replan_interval_s = 1.5; ///< a target seen early is replaced after this [s]
   double target_reached_m = 0.4;      ///< a target this close counts as reached [m]
@@ -53,7 +52,7 @@ struct ExploreConfig {
   TagMemoryConfig memory;             ///< resolution and epsilon of V_r, F_o and the tags
   UtilityConfig utility;
   int tags_per_robot = 100;           ///< magazine of the tag dropper
-  double drop_spacing_m = 4.0;        ///< drop when no known tag is closer than this [m]
+  double drop_spacing_m = 2.0;        ///< drop when no known tag is closer (sweep: docs) [m]
   double drop_narrow_spacing_m = 2.0; ///< ... or this, in a narrow passage [m]
   double narrow_clearance_m = 0.8;    ///< walls within this on both sides = narrow passage [m]
   double tag_read_radius_m = 0.3;     ///< HF antenna under the robot reads tags this close [m]

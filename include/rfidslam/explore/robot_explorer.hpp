@@ -57,8 +57,10 @@ class RobotExplorer {
   bool is_blacklisted(const CellIndex& cell) const;
 
   /// Eq. 6 over the reachable, not blacklisted frontier cells; nullopt when there is none.
-  /// Dijkstra runs in a window of plan_window_m around the robot first and on the whole grid
-  /// only when a frontier outside the window could score better (or none is inside).
+  /// One Dijkstra from the robot's cell settles cells in order of travel cost and evaluates
+  /// each frontier as it is settled; it stops once even the largest utility (1 with frontiers
+  /// of others in F_o, else 0) minus beta times the cost reached cannot beat the best so far.
+  /// Ties go to the cheaper cell, then row-major order.
   std::optional<Plan> select_target(const Vec2& position, double t_s) const;
   /// True when a waypoint from index `from` on lies in a blocked cell now.
   bool path_blocked(const std::vector<Vec2>& waypoints, std::size_t from) const;
@@ -73,18 +75,11 @@ class RobotExplorer {
  private:
   void apply_changes(const std::vector<CellIndex>& changed);
   void refresh_cost(const CellIndex& cell);
-  /// Dijkstra travel costs in a window of the cost grid around start.
-  struct TravelField {
-    GridMap<float> travel;  ///< [m], window-local
-    CellIndex offset;       ///< map cell of the window's cell (0, 0)
-    double outside_m;       ///< every cell outside the window is at least this far [m]
-    float at(const CellIndex& map_cell) const;  ///< +inf outside the window
-  };
-  TravelField travel_field(const CellIndex& start, int half_width) const;
-  std::optional<Plan> best_target(const TravelField& field, const CellIndex& start,
-                                  double t_s) const;
-  std::vector<Vec2> extract_path(const TravelField& travel, const CellIndex& start,
-                                 const CellIndex& goal) const;
+  /// Passable for the planner: the cost grid, plus near_start_ cells during a search.
+  bool passable(const CellIndex& cell) const;
+  /// Travel cost [m] of the last search (+inf where it did not reach).
+  double travel(const CellIndex& cell) const;
+  std::vector<Vec2> extract_path(const CellIndex& start, const CellIndex& goal) const;
 
   RobotId id_;
   ExploreConfig config_;
@@ -99,6 +94,10 @@ class RobotExplorer {
   std::vector<CellIndex> disk_;       ///< offsets within the robot radius
   RobotMemory memory_;
   std::vector<CellIndex> change_log_;
+  // Search buffers, reused (only the cells a search touched are reset).
+  mutable std::vector<double> travel_;          ///< per linear cell [m]
+  mutable std::vector<std::uint32_t> touched_;  ///< linear cells with finite travel_
+  mutable GridMap<std::uint8_t> near_start_;    ///< 1 = passable around the start this search
 };
 
 }  // namespace rfidslam::explore

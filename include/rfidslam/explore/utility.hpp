@@ -12,7 +12,7 @@
 namespace rfidslam::explore {
 
 struct UtilityConfig {
-  double gamma = 0.3;      ///< weight of visited locations against k(f) [-]
+  double gamma = 1.0;      ///< weight of visited locations against k(f) (sweep: docs) [-]
   double tau_s = 600.0;    ///< age at which a visit weighs 1/e [s]
   double k_radius_m = 0.75;  ///< an F_o cell this close makes k(f) = 1 [m]
   void validate() const;   ///< throws ConfigError naming the bad fields
