@@ -11,7 +11,7 @@
 #include <sstream>
 
 #include "command.hpp"
-#include "rfidslam/fingerprints/evaluation.hpp"
+#include "rfidslam/experiments/fingerprint_evaluation.hpp"
 #include "rfidslam/fingerprints/online.hpp"
 #include "rfidslam/fingerprints/pipeline.hpp"
 #include "rfidslam/fingerprints/tag_mapping.hpp"
@@ -26,6 +26,7 @@ namespace rfidslam::app {
 namespace {
 
 namespace fp = rfidslam::fingerprints;
+namespace ex = rfidslam::experiments;
 
 struct FingerprintArgs {
   std::string run;
@@ -59,7 +60,7 @@ nlohmann::json stats_json(const eval::ErrorStats& s) {
           {"rmse", s.rmse}, {"count", s.count}};
 }
 
-std::string loops_csv(const fp::FingerprintSlamResult& r, const fp::FingerprintMetrics* m) {
+std::string loops_csv(const fp::FingerprintSlamResult& r, const ex::FingerprintMetrics* m) {
   std::ostringstream out;
   out.precision(17);
   out << "i,j,t_i_s,t_j_s,posterior,sigma_x_m,sigma_y_m,sigma_yaw_rad"
@@ -91,7 +92,7 @@ std::string tags_csv(const std::vector<fp::TagEstimate>& tags) {
 }
 
 nlohmann::json metrics_json(const fp::FingerprintSlamResult& r, const fp::PreparedRun& p,
-                            const fp::FingerprintMetrics* m) {
+                            const ex::FingerprintMetrics* m) {
   nlohmann::json j = {{"inquiries", r.estimate.size()},
                       {"antennas", p.antennas},
                       {"empty_inquiries", p.empty_inquiries},
@@ -131,7 +132,7 @@ nlohmann::json online_json(const fp::OnlineReport& o) {
   return j;
 }
 
-void draw(const fp::FingerprintSlamResult& r, const Run& run, const fp::FingerprintMetrics* m,
+void draw(const fp::FingerprintSlamResult& r, const Run& run, const ex::FingerprintMetrics* m,
           const std::filesystem::path& png) {
   viz::MapScene scene;
   scene.title = "UHF fingerprint SLAM (Vorst & Zell 2010)";
@@ -155,9 +156,9 @@ void run_fingerprints(const FingerprintArgs& args) {
   const auto odometry = fp::odometry_at_inquiries(run);
   const auto raw = fp::make_fingerprints(run, prepared.antennas, odometry);
   const auto tags = fp::map_tags(raw, r.estimate, run.info.robot_description.T_robot_uhf_antennas, config);
-  std::optional<fp::FingerprintMetrics> metrics;
-  if (!run.truth.empty()) metrics = fp::evaluate_against_truth(r, run, tags);
-  const fp::FingerprintMetrics* m = metrics ? &*metrics : nullptr;
+  std::optional<ex::FingerprintMetrics> metrics;
+  if (!run.truth.empty()) metrics = ex::evaluate_against_truth(r, run, tags);
+  const ex::FingerprintMetrics* m = metrics ? &*metrics : nullptr;
   nlohmann::json j = metrics_json(r, prepared, m);
   if (args.online) j["online"] = online_json(fp::run_online(run, config, r));
   io::AtomicDirectory out(args.out);

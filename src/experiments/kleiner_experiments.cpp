@@ -5,6 +5,7 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "rfidslam/experiments/datasets.hpp"
 #include "rfidslam/experiments/kleiner.hpp"
 #include "rfidslam/experiments/table.hpp"
 #include "rfidslam/experiments/tag_slam_pipeline.hpp"
@@ -24,26 +25,9 @@ const std::vector<std::string> kNoiseNames{"clean", "low", "medium", "high", "ba
 const std::vector<std::pair<std::string, std::string>> kDatasetMaps{
     {"houseexpo_15ded3a1", "263"}, {"houseexpo_1eb932a2", "589"}, {"navtut_willow-full", "1240"}};
 
-fs::path datasets_dir() {
-  const char* env = std::getenv("RFIDSLAM_DATASETS");
-  return env != nullptr ? fs::path(env) : fs::path("../shared/datasets");
-}
-
-fs::path map_yaml(const std::string& name) {
-  const fs::path dir = datasets_dir() / "maps" / name;
-  if (!fs::is_directory(dir)) {
-    throw std::runtime_error("map " + name + " not found under " + dir.string() +
-                             " (set RFIDSLAM_DATASETS to the shared datasets folder)");
-  }
-  for (const auto& entry : fs::directory_iterator(dir)) {
-    if (entry.path().extension() == ".yaml") return entry.path();
-  }
-  throw std::runtime_error("no map YAML in " + dir.string());
-}
-
 // A world from a dataset map, with slip zones and obstacles placed and no UHF tags.
 world::World world_from_dataset(const std::string& name) {
-  world::World w = world::world_from_occupancy(io::read_map(map_yaml(name)).grid, {});
+  world::World w = world::world_from_occupancy(io::read_map(dataset_map_yaml(name)).grid, {});
   w.name = name;
   world::PlacementConfig placement;
   Rng rng = make_rng(1, "kleiner-" + name);

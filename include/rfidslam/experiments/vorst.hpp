@@ -2,7 +2,7 @@
 // "vorst" robot through a 195 m^2 shelf world with ~400 tags (or a world from a map file),
 // the pipeline at several posterior thresholds, the errors against truth; and the tables
 // built from many tours, printed next to the paper's numbers.
-// Uses sim, world and eval (linked privately); the pipeline itself does not.
+// Lives in experiments because it drives sim, world and eval; the pipeline needs none of them.
 #pragma once
 
 #include <cstdint>
@@ -15,7 +15,7 @@
 #include "rfidslam/fingerprints/config.hpp"
 #include "rfidslam/world/world.hpp"
 
-namespace rfidslam::fingerprints {
+namespace rfidslam::experiments {
 
 /// One tour of the experiment.
 struct VorstTourSpec {
@@ -27,7 +27,7 @@ struct VorstTourSpec {
   std::shared_ptr<const world::World> world;
   double power_reduction_db = 0.0;      ///< below full power (1 W)
   std::vector<double> thresholds = {0.5, 0.6, 0.7, 0.8, 0.9, 1.0};
-  FingerprintConfig pipeline;
+  fingerprints::FingerprintConfig pipeline;
   double false_loop_m = 1.0;            ///< a constraint is false if its poses lie farther apart
 };
 
@@ -56,4 +56,4 @@ std::string vorst_table2(const std::vector<std::map<std::string, double>>& tours
 std::string vorst_table3(const std::map<double, std::vector<std::map<std::string, double>>>& by_power,
                          double threshold = 0.8);
 
-}  // namespace rfidslam::fingerprints
+}  // namespace rfidslam::experiments

@@ -1,5 +1,5 @@
-// Vorst & Zell's Tables I-III on simulated tours (see experiment.hpp).
-#include "rfidslam/fingerprints/experiment.hpp"
+// Vorst & Zell's Tables I-III on simulated tours (see vorst.hpp).
+#include "rfidslam/experiments/vorst.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -9,14 +9,14 @@
 #include <stdexcept>
 
 #include "rfidslam/eval/error_stats.hpp"
-#include "rfidslam/fingerprints/evaluation.hpp"
+#include "rfidslam/experiments/fingerprint_evaluation.hpp"
 #include "rfidslam/fingerprints/pipeline.hpp"
 #include "rfidslam/sim/robot_config.hpp"
 #include "rfidslam/sim/simulation.hpp"
 #include "rfidslam/sim/tour.hpp"
 #include "rfidslam/world/generator.hpp"
 
-namespace rfidslam::fingerprints {
+namespace rfidslam::experiments {
 namespace {
 
 constexpr double kFullPowerDbm = 30.0;  // 1 W per antenna
@@ -34,10 +34,9 @@ WorldAndTours world_and_tours(const VorstTourSpec& spec) {
   if (spec.world) return {spec.world, sim::vorst_tours(*spec.world, spec.world_seed)};
   auto it = cache.find({spec.world_seed, spec.free_area_m2});
   if (it == cache.end()) {
-    world::FloorPlanConfig c;
+    // The floor plan the vorst preset's odometry was calibrated on (no slip, no debris).
+    world::FloorPlanConfig c = sim::vorst_floor_plan(spec.world_seed);
     c.free_area_m2 = spec.free_area_m2;
-    c.shelves = true;
-    c.seed = spec.world_seed;
     auto w = std::make_shared<const world::World>(world::generate_floor_plan(c));
     WorldAndTours wt{w, sim::vorst_tours(*w, spec.world_seed)};
     it = cache.emplace(std::pair(spec.world_seed, spec.free_area_m2), std::move(wt)).first;
@@ -130,7 +129,7 @@ Run simulate_vorst_tour(const VorstTourSpec& spec) {
 std::map<std::string, double> run_vorst_tour(const VorstTourSpec& spec) {
   const auto start = std::chrono::steady_clock::now();
   const Run run = simulate_vorst_tour(spec);
-  const PreparedRun prepared = prepare_run(run, spec.pipeline);
+  const fingerprints::PreparedRun prepared = fingerprints::prepare_run(run, spec.pipeline);
   std::map<std::string, double> v;
   const auto [tags_mean, tags_max] = tags_per_inquiry(run);
   v["inquiries"] = double(run.uhf_inquiries.size());
@@ -139,9 +138,9 @@ std::map<std::string, double> run_vorst_tour(const VorstTourSpec& spec) {
   v["training_vectors"] = double(prepared.model.training.size());
   v["length_m"] = prepared.combined.empty() ? 0.0 : prepared.combined.back().odometry.travel_m;
   for (const double p : spec.thresholds) {
-    FingerprintConfig config = spec.pipeline;
+    fingerprints::FingerprintConfig config = spec.pipeline;
     config.posterior_threshold = p;
-    const FingerprintSlamResult r = estimate(prepared, config);
+    const fingerprints::FingerprintSlamResult r = fingerprints::estimate(prepared, config);
     const FingerprintMetrics m = evaluate_against_truth(r, run, {}, spec.false_loop_m);
     if (!v.count("odometry_mean_m")) put_stats(v, "odometry_", m.odometry_m);
     put_stats(v, threshold_key(p, ""), m.estimate_m);
@@ -228,4 +227,4 @@ std::string vorst_table3(const std::map<double, std::vector<std::map<std::string
   return out.str();
 }
 
-}  // namespace rfidslam::fingerprints
+}  // namespace rfidslam::experiments

@@ -1,7 +1,7 @@
 // Errors of a fingerprint-SLAM result against a run's ground truth, as Vorst & Zell report
 // them: residual Cartesian error per node after rigid alignment (estimate and odometry), the
 // number and error of the inferred loop-closure constraints, and the tag map's error.
-// Uses eval (linked privately); the pipeline itself does not.
+// Lives in experiments (not fingerprints) because it needs eval; the pipeline does not.
 #pragma once
 
 #include <cstddef>
@@ -12,12 +12,12 @@
 #include "rfidslam/fingerprints/pipeline.hpp"
 #include "rfidslam/fingerprints/tag_mapping.hpp"
 
-namespace rfidslam::fingerprints {
+namespace rfidslam::experiments {
 
 /// One inferred constraint measured against truth: the true distance and turn between its
 /// two poses (the constraint claims 0 for both).
 struct LoopClosureError {
-  LoopCandidate candidate;
+  fingerprints::LoopCandidate candidate;
   double translation_m = 0.0;
   double rotation_rad = 0.0;
   bool is_false = false;  ///< translation_m > false_loop_m
@@ -39,8 +39,8 @@ struct FingerprintMetrics {
 
 /// Compares against run.truth (interpolated at the inquiry times). `tags` may be empty.
 /// Throws std::invalid_argument if the run has no ground truth.
-FingerprintMetrics evaluate_against_truth(const FingerprintSlamResult& result, const Run& run,
-                                          const std::vector<TagEstimate>& tags,
+FingerprintMetrics evaluate_against_truth(const fingerprints::FingerprintSlamResult& result, const Run& run,
+                                          const std::vector<fingerprints::TagEstimate>& tags,
                                           double false_loop_m = 1.0);
 
-}  // namespace rfidslam::fingerprints
+}  // namespace rfidslam::experiments

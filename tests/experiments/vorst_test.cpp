@@ -1,9 +1,9 @@
 // Table builders of the Vorst experiments, against hand-computed statistics over tours.
-#include "rfidslam/fingerprints/experiment.hpp"
+#include "rfidslam/experiments/vorst.hpp"
 
 #include <gtest/gtest.h>
 
-namespace rfidslam::fingerprints {
+namespace rfidslam::experiments {
 namespace {
 
 TEST(VorstTables, TableOneAggregatesTourMeansByHand) {
@@ -30,4 +30,4 @@ TEST(VorstTables, TableThreeShowsPowerRowsAndTags) {
 }
 
 }  // namespace
-}  // namespace rfidslam::fingerprints
+}  // namespace rfidslam::experiments

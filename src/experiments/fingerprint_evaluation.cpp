@@ -1,5 +1,5 @@
-// Errors of a fingerprint-SLAM result against ground truth (see evaluation.hpp).
-#include "rfidslam/fingerprints/evaluation.hpp"
+// Errors of a fingerprint-SLAM result against ground truth (see fingerprint_evaluation.hpp).
+#include "rfidslam/experiments/fingerprint_evaluation.hpp"
 
 #include <cmath>
 #include <map>
@@ -8,7 +8,11 @@
 #include "rfidslam/core/trajectory.hpp"
 #include "rfidslam/eval/ate.hpp"
 
-namespace rfidslam::fingerprints {
+namespace rfidslam::experiments {
+using fingerprints::FingerprintSlamResult;
+using fingerprints::LoopClosure;
+using fingerprints::TagEstimate;
+
 namespace {
 
 Trajectory stamped(const std::vector<double>& t_s, const std::vector<Pose2>& poses) {
@@ -77,4 +81,4 @@ FingerprintMetrics evaluate_against_truth(const FingerprintSlamResult& result, c
   return m;
 }
 
-}  // namespace rfidslam::fingerprints
+}  // namespace rfidslam::experiments

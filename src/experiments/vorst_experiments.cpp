@@ -1,0 +1,189 @@
+// Vorst & Zell (2010) Tables I-III as sweeps over run_vorst_tour (see vorst_experiments.hpp).
+#include "rfidslam/experiments/vorst_experiments.hpp"
+
+#include <map>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+
+#include "rfidslam/experiments/datasets.hpp"
+#include "rfidslam/experiments/table.hpp"
+#include "rfidslam/experiments/vorst.hpp"
+#include "rfidslam/io/atomic_file.hpp"
+#include "rfidslam/io/map_io.hpp"
+#include "rfidslam/world/from_map.hpp"
+#include "rfidslam/world/placement.hpp"
+
+namespace rfidslam::experiments {
+namespace {
+namespace fs = std::filesystem;
+
+using TourValues = std::vector<std::map<std::string, double>>;
+
+const std::vector<double> kThresholds{0.5, 0.6, 0.7, 0.8, 0.9, 1.0};
+const std::vector<std::string> kPowers{"0", "4", "8", "12"};
+constexpr std::size_t kTours = 13;       // Table I/II
+constexpr std::size_t kPowerTours = 7;   // Table III
+constexpr std::uint64_t kWorldSeed = 2010;
+
+/// Dataset maps of about the paper's 195 m^2, and how their free region is read.
+const std::map<std::string, world::FreeRegion> kMaps{
+    {"aws_small_house", world::FreeRegion::kLargestComponent},  // ROS map, 156 m^2
+    {"stage_cave", world::FreeRegion::kEnclosed}};              // Stage bitmap, 196 m^2
+
+std::vector<std::string> tour_names(std::size_t count) {
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < count; ++i) out.push_back(std::to_string(i));
+  return out;
+}
+
+/// A dataset map with UHF tags on its walls at the Vorst density (no slip, no debris, as the
+/// generated Vorst world), built once per name and shared read-only by the runs.
+std::shared_ptr<const world::World> map_world(const std::string& name) {
+  static std::mutex mutex;
+  static std::map<std::string, std::shared_ptr<const world::World>> cache;
+  const std::lock_guard lock(mutex);
+  auto& slot = cache[name];
+  if (!slot) {
+    const auto region = kMaps.find(name);
+    if (region == kMaps.end()) throw std::invalid_argument("vorst: unknown map " + name);
+    world::FromMapOptions options;
+    options.keep = region->second;
+    world::World w = world::world_from_occupancy(io::read_map(dataset_map_yaml(name)).grid, options);
+    w.name = name;
+    Rng rng = make_rng(kWorldSeed, "vorst-" + name);
+    w.uhf_tags = world::place_uhf_tags(w, world::UhfTagPlacement{}, rng);
+    slot = std::make_shared<const world::World>(std::move(w));
+  }
+  return slot;
+}
+
+std::map<std::string, double> vorst_run(const RunSpec& spec) {
+  VorstTourSpec tour;
+  tour.tour = std::stoul(spec.params.at("tour"));
+  tour.seed = spec.seed;
+  tour.world_seed = kWorldSeed;
+  const auto power = spec.params.find("power_db");
+  if (power != spec.params.end()) tour.power_reduction_db = std::stod(power->second);
+  const auto map = spec.params.find("map");
+  if (map != spec.params.end()) tour.world = map_world(map->second);
+  tour.thresholds = kThresholds;
+  std::map<std::string, double> v = run_vorst_tour(tour);
+  if (tour.world) v["world_tags"] = double(tour.world->uhf_tags.size());
+  return v;
+}
+
+/// Full-power runs only (Tables I and II).
+TourValues full_power(const std::vector<RunResult>& results) {
+  TourValues out;
+  for (const RunResult& r : results) {
+    const auto it = r.spec.params.find("power_db");
+    if (it == r.spec.params.end() || std::stod(it->second) == 0.0) out.push_back(r.values);
+  }
+  return out;
+}
+
+/// Table III's grouping; at full power only the first kPowerTours tours, as in the paper.
+std::map<double, TourValues> by_power(const std::vector<RunResult>& results) {
+  std::map<double, TourValues> out;
+  for (const RunResult& r : results) {
+    if (std::stoul(r.spec.params.at("tour")) < kPowerTours) {
+      out[std::stod(r.spec.params.at("power_db"))].push_back(r.values);
+    }
+  }
+  return out;
+}
+
+void write_runs(const std::vector<RunResult>& results, const fs::path& out) {
+  write_summary_csv(out / "summary.csv", summarize_by_cell(results));
+  write_runs_csv(out / "runs.csv", results);
+}
+
+void table1_report(const std::vector<RunResult>& results, const fs::path& out) {
+  write_runs(results, out);
+  io::write_file_atomic(out / "table1.md", vorst_table1(full_power(results), kThresholds));
+}
+
+void table2_report(const std::vector<RunResult>& results, const fs::path& out) {
+  write_runs(results, out);
+  io::write_file_atomic(out / "table2.md", vorst_table2(full_power(results), kThresholds));
+}
+
+void table3_report(const std::vector<RunResult>& results, const fs::path& out) {
+  write_runs(results, out);
+  io::write_file_atomic(out / "table3.md", vorst_table3(by_power(results), 0.8));
+}
+
+void maps_report(const std::vector<RunResult>& results, const fs::path& out) {
+  write_runs(results, out);
+  std::map<std::string, std::vector<RunResult>> per_map;
+  for (const RunResult& r : results) per_map[r.spec.params.at("map")].push_back(r);
+  for (const auto& [map, runs] : per_map) {
+    const TourValues full = full_power(runs);
+    io::write_file_atomic(out / ("table1_" + map + ".md"), vorst_table1(full, kThresholds));
+    io::write_file_atomic(out / ("table2_" + map + ".md"), vorst_table2(full, kThresholds));
+    io::write_file_atomic(out / ("table3_" + map + ".md"), vorst_table3(by_power(runs), 0.8));
+  }
+}
+
+/// 13 tours at full power and the first seven at each reduced power, per map (if any).
+std::vector<Params> power_cells(const std::vector<std::string>& maps) {
+  std::vector<Params> cells;
+  for (const std::string& map : maps) {
+    for (const std::string& power : kPowers) {
+      for (std::size_t t = 0; t < (power == "0" ? kTours : kPowerTours); ++t) {
+        Params p{{"power_db", power}, {"tour", std::to_string(t)}};
+        if (!map.empty()) p["map"] = map;
+        cells.push_back(p);
+      }
+    }
+  }
+  return cells;
+}
+
+}  // namespace
+
+Experiment vorst_table1_experiment() {
+  return {"vorst-table1",
+          "Vorst Table I: residual error per threshold, 13 tours, full power",
+          1,
+          [] { return cartesian_cells({{"tour", tour_names(kTours)}}); },
+          vorst_run,
+          table1_report};
+}
+
+Experiment vorst_table2_experiment() {
+  return {"vorst-table2",
+          "Vorst Table II: error and number of inferred constraints",
+          1,
+          [] { return cartesian_cells({{"tour", tour_names(kTours)}}); },
+          vorst_run,
+          table2_report};
+}
+
+Experiment vorst_table3_experiment() {
+  return {"vorst-table3",
+          "Vorst Table III: power full, -4, -8, -12 dB on seven tours",
+          1,
+          [] {
+            return cartesian_cells(
+                {{"power_db", kPowers}, {"tour", tour_names(kPowerTours)}});
+          },
+          vorst_run,
+          table3_report};
+}
+
+Experiment vorst_maps_experiment() {
+  return {"vorst-maps",
+          "Vorst Tables I-III on dataset maps (aws_small_house 156 m^2, stage_cave 196 m^2)",
+          1,
+          [] {
+            std::vector<std::string> maps;
+            for (const auto& [name, region] : kMaps) maps.push_back(name);
+            return power_cells(maps);
+          },
+          vorst_run,
+          maps_report};
+}
+
+}  // namespace rfidslam::experiments
