@@ -5,6 +5,8 @@
 #include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cassert>
+#include <cmath>
+#include <limits>
 #include <numeric>
 #include <utility>
 
@@ -74,6 +76,56 @@ int to_int(std::size_t v) { return static_cast<int>(v); }
 std::size_t to_size(int v) { return static_cast<std::size_t>(v); }
 
 bool is_odometry(VertexId from, VertexId to) { return to.value == from.value + 1; }
+
+// Fill-reducing order of the block graph (symmetric pattern, both triangles stored), new ->
+// old: CHOLMOD's AMD, or its nested dissection (NESDIS, METIS-based) when that needs fewer
+// factorisation flops. NESDIS costs ~3.6 us per block (36 ms on city10000, AMD 5 ms) and saves
+// a quarter of the flops on dense, city-like graphs (city10000: 98 M scalar flops with Eigen's
+// AMD -> 72 M), nothing on corridors (ais2klinik); it is tried only when AMD's block flops per
+// block exceed kTryNestedDissection, where ~7 factorisations repay it (docs/benchmarks.md).
+constexpr double kTryNestedDissection = 150.0;
+
+std::vector<int> fill_reducing_order(SparseMatrix& pattern) {
+  const int n = static_cast<int>(pattern.rows());
+  std::vector<int> order(to_size(n));
+  std::iota(order.begin(), order.end(), 0);
+  if (n < 2) return order;
+  cholmod_sparse A{};
+  A.nrow = A.ncol = to_size(n);
+  A.nzmax = to_size(static_cast<int>(pattern.nonZeros()));
+  A.p = pattern.outerIndexPtr();
+  A.i = pattern.innerIndexPtr();
+  A.stype = 1;  // the upper triangle is read
+  A.itype = CHOLMOD_INT;
+  A.xtype = CHOLMOD_PATTERN;
+  A.dtype = CHOLMOD_DOUBLE;
+  A.sorted = 1;
+  A.packed = 1;
+  double best_flops = std::numeric_limits<double>::infinity();
+  for (const int method : {CHOLMOD_AMD, CHOLMOD_NESDIS}) {
+    if (method == CHOLMOD_NESDIS && best_flops <= kTryNestedDissection * n) break;
+    cholmod_common common;
+    cholmod_start(&common);
+    common.nmethods = 1;
+    common.method[0].ordering = method;
+    common.supernodal = CHOLMOD_SIMPLICIAL;
+    common.postorder = 1;
+    cholmod_factor* L = cholmod_analyze(&A, &common);
+    if (L != nullptr && common.status == CHOLMOD_OK && common.fl < best_flops) {
+      best_flops = common.fl;
+      const int* perm = static_cast<const int*>(L->Perm);
+      std::copy(perm, perm + n, order.begin());
+    }
+    cholmod_free_factor(&L, &common);
+    cholmod_finish(&common);
+  }
+  if (!std::isfinite(best_flops)) {  // CHOLMOD failed (out of memory): Eigen's AMD
+    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> amd(n);
+    Eigen::AMDOrdering<int>()(pattern, amd);
+    for (int k = 0; k < n; ++k) order[to_size(k)] = amd.indices()(k);
+  }
+  return order;
+}
 
 }  // namespace
 
@@ -145,11 +197,9 @@ void NormalEquations::assign_blocks(const PoseGraph& graph, const Gauge& gauge) 
   }
   SparseMatrix pattern(blocks, blocks);
   pattern.setFromTriplets(triplets.begin(), triplets.end());
-  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> order(blocks);  // new -> old
-  order.setIdentity();
-  if (blocks > 0) Eigen::AMDOrdering<int>()(pattern, order);
+  const std::vector<int> order = fill_reducing_order(pattern);  // new -> old
   std::vector<int> new_of_old(to_size(blocks));
-  for (int k = 0; k < blocks; ++k) new_of_old[to_size(order.indices()(k))] = k;
+  for (int k = 0; k < blocks; ++k) new_of_old[to_size(order[to_size(k)])] = k;
 
   auto rename = [&](int& b) { b = b < 0 ? -1 : new_of_old[to_size(b)]; };
   std::for_each(pose_block_.begin(), pose_block_.end(), rename);
