@@ -2,6 +2,10 @@
 // one target selection, and the tag codec.
 #include <benchmark/benchmark.h>
 
+#include <atomic>
+#include <thread>
+#include <vector>
+
 #include "rfidslam/explore/fig3c.hpp"
 #include "rfidslam/explore/tag_codec.hpp"
 
@@ -32,6 +36,42 @@ BENCHMARK(BM_TeamRun)
     ->Args({1240, 5, static_cast<int>(Coordination::kFull)})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
+
+// The Fig. 3c goal: 100 runs of 5 robots on the 1240 m^2 building (rfid, the slowest mode:
+// it evaluates the utility of many more frontiers) on two threads, wall time.
+void BM_Fig3cCell100Runs(benchmark::State& state) {
+  const world::World w = fig3c_world(1240.0);
+  ExploreConfig config;
+  config.robots = 5;
+  config.coordination = static_cast<Coordination>(state.range(0));
+  constexpr int kRuns = 100;
+  constexpr int kThreads = 2;
+  double robot_seconds = 0.0;
+  for (auto _ : state) {
+    std::atomic<int> next{0};
+    std::vector<double> per_thread(kThreads, 0.0);
+    std::vector<std::thread> threads;
+    for (int k = 0; k < kThreads; ++k) {
+      threads.emplace_back([&, k] {
+        for (int i = next++; i < kRuns; i = next++) {
+          const ExplorationResult r = run_team_exploration(w, config, 1000 + i);
+          for (const RobotTrack& t : r.robots) per_thread[k] += std::max(0.0, r.end_s - t.start_s);
+        }
+      });
+    }
+    for (std::thread& t : threads) t.join();
+    for (const double s : per_thread) robot_seconds += s;
+  }
+  state.counters["robot_s"] = benchmark::Counter(robot_seconds, benchmark::Counter::kIsRate);
+  // Wall seconds per simulated robot-second (both threads together).
+  state.counters["s_per_robot_s"] = benchmark::Counter(
+      robot_seconds, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_Fig3cCell100Runs)
+    ->Arg(static_cast<int>(Coordination::kRfid))
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime()
+    ->Iterations(1);
 
 void BM_TagCodecRoundTrip(benchmark::State& state) {
   TagContent c;

@@ -1,13 +1,19 @@
 #include "rfidslam/experiments/paper_experiments.hpp"
 
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
 #include <map>
 #include <memory>
 #include <mutex>
 
+#include "rfidslam/experiments/datasets.hpp"
 #include "rfidslam/experiments/table.hpp"
 #include "rfidslam/explore/fig3c.hpp"
 #include "rfidslam/io/atomic_file.hpp"
+#include "rfidslam/io/map_io.hpp"
 #include "rfidslam/viz/plot.hpp"
+#include "rfidslam/world/from_map.hpp"
 
 namespace rfidslam::experiments {
 namespace {
@@ -18,59 +24,108 @@ void write_common(const std::vector<RunResult>& results, const fs::path& out) {
   write_runs_csv(out / "runs.csv", results);
 }
 
-// One building per area, shared read-only by the runs (as in the paper: runs differ only in
-// the robots' start positions).
-const world::World& fig3c_world_cached(double area) {
+// Kleiner's three building sizes (generated, one fixed building per area) and the dataset
+// maps of similar size (../shared/datasets/maps, HouseExpo and Willow Garage).
+const std::vector<std::string> kFig3cMaps{"263", "589", "1240", "houseexpo_15ded3a1",
+                                          "houseexpo_1eb932a2", "navtut_willow-full"};
+const std::vector<std::string> kFig3cModes{"none", "rfid", "full", "radio"};
+
+// One world per map, shared read-only by the runs (as in the paper: runs differ only in the
+// robots' start positions).
+const world::World& fig3c_world_cached(const std::string& map) {
   static std::mutex mutex;
-  static std::map<double, std::unique_ptr<world::World>> cache;
+  static std::map<std::string, std::unique_ptr<world::World>> cache;
   const std::lock_guard lock(mutex);
-  auto& slot = cache[area];
-  if (!slot) slot = std::make_unique<world::World>(explore::fig3c_world(area));
+  auto& slot = cache[map];
+  if (!slot) {
+    const bool generated = !map.empty() && std::isdigit(static_cast<unsigned char>(map[0]));
+    if (generated) {
+      slot = std::make_unique<world::World>(explore::fig3c_world(std::stod(map)));
+    } else {
+      world::World w = world::world_from_occupancy(io::read_map(dataset_map_yaml(map)).grid,
+                                                   world::FromMapOptions{});
+      w.name = map;
+      slot = std::make_unique<world::World>(std::move(w));
+    }
+  }
   return *slot;
 }
 
+// One run = the same start positions explored in every mode (paired: the modes' differences
+// are not buried under the spread of start positions). Values "<mode>.<name>", and per run
+// the ratios rfid/full and rfid/none of the score.
 std::map<std::string, double> fig3c_run(const RunSpec& spec) {
-  return explore::run_fig3c(fig3c_world_cached(std::stod(spec.params.at("map"))),
-                            std::stoi(spec.params.at("robots")),
-                            explore::parse_coordination(spec.params.at("mode")), spec.seed);
+  const world::World& w = fig3c_world_cached(spec.params.at("map"));
+  const int robots = std::stoi(spec.params.at("robots"));
+  std::map<std::string, double> out;
+  for (const std::string& mode : kFig3cModes) {
+    for (const auto& [name, value] :
+         explore::run_fig3c(w, robots, explore::parse_coordination(mode), spec.seed)) {
+      out[mode + "." + name] = value;
+    }
+  }
+  out["rfid_over_full"] = out.at("rfid.score") / out.at("full.score");
+  out["rfid_over_none"] = out.at("rfid.score") / out.at("none.score");
+  return out;
 }
 
-// Per map: exploration score by team size, one bar per coordination mode, 95 % CI.
+std::string plus_minus(const CellStat& s) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.3f ± %.3f", s.mean, s.ci95);
+  return text;
+}
+
+// Per map: exploration score by team size, one bar per coordination mode, 95 % CI; table.md
+// with every cell and the paired ratios.
 void fig3c_report(const std::vector<RunResult>& results, const fs::path& out) {
   write_common(results, out);
   const std::vector<SummaryRow> rows = summarize_by_cell(results);
-  std::map<std::string, std::map<std::string, std::map<std::string, CellStat>>> by_map;
-  for (const SummaryRow& row : rows) {
-    by_map[row.params.at("map")][row.params.at("mode")][row.params.at("robots")] =
-        row.stats.at("score");
-  }
-  for (const auto& [map, modes] : by_map) {
-    viz::BarPlot plot{
-        "Exploration score, " + map + " m^2", "explored area / distance [m]", {}, {}, {}};
-    for (const auto& [robots, stat] : modes.begin()->second) plot.categories.push_back(robots);
-    for (const auto& [mode, by_robots] : modes) {
+  std::map<std::string, std::vector<const SummaryRow*>> by_map;
+  for (const SummaryRow& row : rows) by_map[row.params.at("map")].push_back(&row);
+  std::string table =
+      "| map | robots | runs | none | rfid | full | radio | rfid / full (paired) | rfid / none "
+      "(paired) |\n|---|---|---|---|---|---|---|---|---|\n";
+  for (const std::string& map : kFig3cMaps) {
+    const auto it = by_map.find(map);
+    if (it == by_map.end()) continue;
+    std::vector<const SummaryRow*> cells = it->second;
+    std::sort(cells.begin(), cells.end(), [](const SummaryRow* a, const SummaryRow* b) {
+      return std::stoi(a->params.at("robots")) < std::stoi(b->params.at("robots"));
+    });
+    viz::BarPlot plot{"Exploration score, map " + map, "explored area / distance [m]", {}, {}, {}};
+    for (const SummaryRow* row : cells) plot.categories.push_back(row->params.at("robots"));
+    for (const std::string& mode : kFig3cModes) {
       viz::BarSeries s{mode, {}, {}, {}};
-      for (const std::string& robots : plot.categories) {
-        const auto it = by_robots.find(robots);
-        s.values.push_back(it == by_robots.end() ? 0.0 : it->second.mean);
-        s.errors.push_back(it == by_robots.end() ? 0.0 : it->second.ci95);
+      for (const SummaryRow* row : cells) {
+        const CellStat& stat = row->stats.at(mode + ".score");
+        s.values.push_back(stat.mean);
+        s.errors.push_back(stat.ci95);
       }
       plot.series.push_back(std::move(s));
     }
     viz::render_plot(plot, out / ("fig3c_" + map + ".png"));
+    for (const SummaryRow* row : cells) {
+      table += "| " + map + " | " + row->params.at("robots") + " | " +
+               std::to_string(row->stats.at("rfid.score").count) + " |";
+      for (const std::string& mode : kFig3cModes) {
+        table += " " + plus_minus(row->stats.at(mode + ".score")) + " |";
+      }
+      table += " " + plus_minus(row->stats.at("rfid_over_full")) + " | " +
+               plus_minus(row->stats.at("rfid_over_none")) + " |\n";
+    }
   }
+  io::write_file_atomic(out / "table.md", table);
 }
 
 }  // namespace
 
 Experiment kleiner_fig3c_experiment() {
   return {"kleiner-fig3c",
-          "Kleiner Fig. 3c: exploration score, 1-5 robots, none/rfid/full/radio",
+          "Kleiner Fig. 3c: exploration score, 1-5 robots, none/rfid/full/radio on the same starts",
           100,
           [] {
-            return cartesian_cells({{"map", {"263", "589", "1240"}},
-                                    {"robots", {"1", "2", "3", "4", "5"}},
-                                    {"mode", {"none", "rfid", "full", "radio"}}});
+            return cartesian_cells(
+                {{"map", kFig3cMaps}, {"robots", {"1", "2", "3", "4", "5"}}});
           },
           fig3c_run,
           fig3c_report};
