@@ -98,8 +98,9 @@ BENCHMARK_CAPTURE(BM_Dataset, ceres_lm, graph::Backend::kCeres,
                   graph::SolverType::kLevenbergMarquardt)
     ->DenseRange(0, 7)->Unit(benchmark::kMillisecond);
 
-// Gauss-Newton on a grid world of state.range(0) poses from dead reckoning.
-void BM_GridWorldGaussNewton(benchmark::State& state) {
+// Gauss-Newton on a grid world of state.range(0) poses from dead reckoning, native or Ceres
+// (Ceres: LM with a 1e12 initial trust radius, its nearest to GN).
+void BM_GridWorld(benchmark::State& state, graph::Backend backend) {
   std::mt19937_64 rng(1);
   const graph::SyntheticGraph s =
       graph::make_grid_world({.poses = static_cast<std::size_t>(state.range(0))}, rng);
@@ -108,12 +109,32 @@ void BM_GridWorldGaussNewton(benchmark::State& state) {
     state.PauseTiming();
     graph::PoseGraph g = s.graph;
     state.ResumeTiming();
-    r = graph::optimize(g, {.solver = graph::SolverType::kGaussNewton});
+    r = graph::optimize(g, {.solver = graph::SolverType::kGaussNewton, .backend = backend});
   }
   state.counters["edges"] = static_cast<double>(s.graph.edge_count());
   report(state, r);
 }
-BENCHMARK(BM_GridWorldGaussNewton)
+BENCHMARK_CAPTURE(BM_GridWorld, GaussNewton, graph::Backend::kNative)
+    ->RangeMultiplier(10)->Range(1000, 1000000)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_GridWorld, Ceres, graph::Backend::kCeres)
+    ->RangeMultiplier(10)->Range(1000, 1000000)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+// Linear Lu & Milios (positions with yaw held) on the same grid worlds.
+void BM_GridWorldLinear(benchmark::State& state) {
+  std::mt19937_64 rng(1);
+  const graph::SyntheticGraph s =
+      graph::make_grid_world({.poses = static_cast<std::size_t>(state.range(0))}, rng);
+  graph::LinearSolveResult r;
+  for (auto _ : state) {
+    state.PauseTiming();
+    graph::PoseGraph g = s.graph;
+    state.ResumeTiming();
+    r = graph::solve_linear_positions(g);
+  }
+  state.counters["chi2"] = r.final_chi2;
+  state.counters["peak_rss_MiB"] = peak_rss_mib();
+}
+BENCHMARK(BM_GridWorldLinear)
     ->RangeMultiplier(10)->Range(1000, 1000000)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 // Linear Lu & Milios on a tag grid of state.range(0) tags.

@@ -64,8 +64,9 @@ void add_block(double* values, const std::array<int, 3>& columns, const M& m) {
   }
 }
 
-template <int N, typename M>
-void add_upper(double* values, const std::array<int, 3>& columns, const M& m) {
+// m is evaluated once into a fixed-size matrix (a lazy product would be recomputed per entry).
+template <int N>
+void add_upper(double* values, const std::array<int, 3>& columns, const Eigen::Matrix<double, N, N>& m) {
   for (int c = 0; c < N; ++c) {
     double* column = values + columns[static_cast<std::size_t>(c)];
     for (int r = 0; r <= c; ++r) column[r] += m(r, c);

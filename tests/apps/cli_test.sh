@@ -90,6 +90,46 @@ case "$case_name" in
     [[ $title == "$expected"* ]] || fail "rendered title is '$title', expected '$expected ...'"
     grep -q '<h2>World</h2>' "$tmp/dom.html" || fail "the rendered page has no World section"
     ;;
+  optimize)
+    # Three poses, odometry 1 m each and a 2.3 m loop: the optimum spreads the 0.3 m evenly.
+    cat > "$tmp/line.g2o" <<G2O
+VERTEX_SE2 0 0 0 0
+VERTEX_SE2 1 0.8 0.1 0.05
+VERTEX_SE2 2 2.5 -0.2 -0.1
+EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1
+EDGE_SE2 1 2 1 0 0 1 0 0 1 0 1
+EDGE_SE2 0 2 2.3 0 0 1 0 0 1 0 1
+G2O
+    for solver in gn lm dogleg; do
+      "$rfidslam" optimize "$tmp/line.g2o" --out "$tmp/out.g2o" --solver $solver > "$tmp/json" \
+        || fail "optimize --solver $solver exited $?"
+      [[ $(wc -l < "$tmp/json") -eq 1 ]] || fail "optimize printed more than one line"
+      for key in vertices edges initial_chi2 final_chi2 iterations seconds converged; do
+        grep -q "\"$key\":" "$tmp/json" || fail "JSON has no $key: $(cat "$tmp/json")"
+      done
+      grep -Eq '"vertices":3[,}]' "$tmp/json" && grep -Eq '"edges":3[,}]' "$tmp/json" \
+        && grep -q '"converged":true' "$tmp/json" || fail "unexpected JSON: $(cat "$tmp/json")"
+      grep -Eq '"final_chi2":0\.0(29999|30000)' "$tmp/json" || fail "final chi2 not 0.03: $(cat "$tmp/json")"
+      # Full precision: x of pose 1 is 1.1 to more than 6 significant digits.
+      grep -Eq '^VERTEX_SE2 1 1\.(10000000|09999999)' "$tmp/out.g2o" || fail "pose 1: $(grep 'VERTEX_SE2 1 ' "$tmp/out.g2o")"
+    done
+    ;;
+  optimize_bad_graph)
+    printf 'VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nVERTEX_SE2 2 5 0 0\nVERTEX_SE2 3 6 0 0\nEDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\nEDGE_SE2 2 3 1 0 0 1 0 0 1 0 1\n' \
+      > "$tmp/two.g2o"
+    "$rfidslam" optimize "$tmp/two.g2o" --out "$tmp/out.g2o" > "$tmp/json" 2> "$tmp/err"
+    code=$?
+    [[ $code -eq 1 ]] || fail "disconnected graph exited $code, expected 1"
+    grep -q '"status":"disconnected"' "$tmp/json" || fail "status not disconnected: $(cat "$tmp/json")"
+    grep -q "2 connected components" "$tmp/err" || fail "error does not count components: $(cat "$tmp/err")"
+    [[ ! -e "$tmp/out.g2o" ]] || fail "output written for a disconnected graph"
+    printf 'VERTEX_SE2 0 0 0 0\nEDGE_SE2 0 7 1 0 0 1 0 0 1 0 1\n' > "$tmp/missing.g2o"
+    "$rfidslam" optimize "$tmp/missing.g2o" --out "$tmp/out.g2o" > /dev/null 2> "$tmp/err"
+    code=$?
+    [[ $code -eq 2 ]] || fail "edge to a missing vertex exited $code, expected 2"
+    grep -q "7" "$tmp/err" || fail "error does not name the missing vertex: $(cat "$tmp/err")"
+    [[ ! -e "$tmp/out.g2o" ]] || fail "output written for a bad graph"
+    ;;
   *)
     fail "unknown case $case_name"
     ;;

@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <iostream>
-#include <random>
 
 #include "graph_test_util.hpp"
 #include "rfidslam/graph/edge_errors.hpp"
@@ -40,30 +39,6 @@ INSTANTIATE_TEST_SUITE_P(Posegraph, LargeG2oReference,
                                            Reference{"posegraph/sesync_ais2klinik.g2o", 172.816}),
                          [](const auto& info) { return info.index == 0 ? "city10000" : "ais2klinik"; });
 
-/// Adds 10 % false loop closures: random pose pairs more than one apart, random relative poses
-/// within 5 m, with the information of an existing loop closure (as in Vertigo's benchmarks).
-PoseGraph with_false_loops(const PoseGraph& clean, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::uniform_int_distribution<std::size_t> pick(0, clean.poses().size() - 1);
-  std::uniform_real_distribution<double> offset(-5.0, 5.0);
-  std::uniform_real_distribution<double> yaw(-kPi, kPi);
-  Info3 loop_info = clean.pose_edges().back().information;
-  for (const PoseEdge& e : clean.pose_edges()) {
-    if (e.to.value != e.from.value + 1) loop_info = e.information;
-  }
-  PoseGraph g = clean;
-  const std::size_t count = clean.pose_edges().size() / 10;
-  for (std::size_t k = 0; k < count;) {
-    const std::size_t i = pick(rng);
-    const std::size_t j = pick(rng);
-    if ((i > j ? i - j : j - i) <= 1) continue;
-    g.add_edge(PoseEdge{clean.poses()[i].id, clean.poses()[j].id,
-                        Pose2(offset(rng), offset(rng), yaw(rng)), loop_info});
-    ++k;
-  }
-  return g;
-}
-
 /// chi2 of the clean graph's edges at the estimate of `solved` (same vertices).
 double clean_chi2_at(const PoseGraph& clean, const PoseGraph& solved) {
   PoseGraph g = clean;
@@ -79,21 +54,26 @@ TEST_P(FalseLoops, DcsStaysWithinFivePercentOfCleanSolution) {
   PoseGraph clean = original;
   ASSERT_TRUE(optimize(clean).converged);
   const double clean_chi2 = chi2(clean);
-  const PoseGraph corrupted = with_false_loops(original, 41);
+  const PoseGraph corrupted = testing::with_false_loops(original, 41);
 
   PoseGraph robust = corrupted;
   const OptimizeResult r =
       optimize(robust, {.robust = {RobustKernelType::kDcs, 1.0, /*odometry_exempt=*/true}});
   EXPECT_TRUE(r.converged) << r.message;
+  // Without ground truth the clean optimum is the reference trajectory: the robust solution
+  // must fit the clean edges within 5 % of the clean chi2 and lie within 1 % of the
+  // trajectory's size of it.
   const double robust_chi2 = clean_chi2_at(original, robust);
   const double robust_ate = testing::rms_translation_difference(robust, clean);
   EXPECT_LE(robust_chi2, 1.05 * clean_chi2);
+  EXPECT_LE(robust_ate, 0.01 * testing::rms_extent(clean));
 
   PoseGraph plain = corrupted;  // the check can fail: without a kernel the solution is ruined
   optimize(plain, {.max_iterations = 20});  // it never converges well; 20 steps show enough
   EXPECT_GT(clean_chi2_at(original, plain), 2.0 * clean_chi2);
   RecordProperty("robust_rms_m", std::to_string(robust_ate));
-  std::cout << GetParam() << ": clean chi2 " << clean_chi2 << ", DCS " << robust_chi2
+  std::cout << GetParam() << ": clean chi2 " << clean_chi2 << " (extent "
+            << testing::rms_extent(clean) << " m)" << ", DCS " << robust_chi2
             << " (RMS deviation " << robust_ate << " m), plain " << clean_chi2_at(original, plain)
             << " (RMS deviation " << testing::rms_translation_difference(plain, clean) << " m)\n";
 }

@@ -50,6 +50,40 @@ inline double max_pose_difference(const PoseGraph& a, const PoseGraph& b) {
   return m;
 }
 
+/// Adds 10 % false loop closures: random pose pairs more than one apart, random relative poses
+/// within 5 m, with the information of an existing loop closure (as in Vertigo's benchmarks).
+inline PoseGraph with_false_loops(const PoseGraph& clean, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<std::size_t> pick(0, clean.poses().size() - 1);
+  std::uniform_real_distribution<double> offset(-5.0, 5.0);
+  std::uniform_real_distribution<double> yaw(-kPi, kPi);
+  Info3 loop_info = clean.pose_edges().back().information;
+  for (const PoseEdge& e : clean.pose_edges()) {
+    if (e.to.value != e.from.value + 1) loop_info = e.information;
+  }
+  PoseGraph g = clean;
+  const std::size_t count = clean.pose_edges().size() / 10;
+  for (std::size_t k = 0; k < count;) {
+    const std::size_t i = pick(rng);
+    const std::size_t j = pick(rng);
+    if ((i > j ? i - j : j - i) <= 1) continue;
+    g.add_edge(PoseEdge{clean.poses()[i].id, clean.poses()[j].id,
+                        Pose2(offset(rng), offset(rng), yaw(rng)), loop_info});
+    ++k;
+  }
+  return g;
+}
+
+/// RMS distance of a graph's poses from their centroid: the size of the trajectory.
+inline double rms_extent(const PoseGraph& g) {
+  Vec2 centroid = Vec2::Zero();
+  for (const PoseVertex& v : g.poses()) centroid += v.pose.translation();
+  centroid /= static_cast<double>(std::max<std::size_t>(1, g.poses().size()));
+  double sum = 0.0;
+  for (const PoseVertex& v : g.poses()) sum += (v.pose.translation() - centroid).squaredNorm();
+  return std::sqrt(sum / static_cast<double>(std::max<std::size_t>(1, g.poses().size())));
+}
+
 /// Three poses on the x axis: 0 -> 1 and 1 -> 2 measure 1 m, the loop 0 -> 2 measures 2.3 m.
 /// With identity information the optimum is x1 = 1.1, x2 = 2.2 (pose 0 is the gauge).
 inline PoseGraph three_pose_line() {
