@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <random>
+#include <utility>
 
 #include "../src/graph/normal_equations.hpp"
 #include "rfidslam/graph/linear_solve.hpp"
@@ -98,19 +99,31 @@ BENCHMARK_CAPTURE(BM_Dataset, ceres_lm, graph::Backend::kCeres,
                   graph::SolverType::kLevenbergMarquardt)
     ->DenseRange(0, 7)->Unit(benchmark::kMillisecond);
 
+// Times solve(copy of graph) per iteration, the copy untimed; returns the last result.
+template <typename Solve>
+auto time_on_copies(benchmark::State& state, const graph::PoseGraph& graph, Solve solve) {
+  decltype(solve(std::declval<graph::PoseGraph&>())) r{};
+  for (auto _ : state) {
+    state.PauseTiming();
+    graph::PoseGraph g = graph;
+    state.ResumeTiming();
+    r = solve(g);
+  }
+  return r;
+}
+
+graph::SyntheticGraph grid_world(const benchmark::State& state) {
+  std::mt19937_64 rng(1);
+  return graph::make_grid_world({.poses = static_cast<std::size_t>(state.range(0))}, rng);
+}
+
 // Gauss-Newton on a grid world of state.range(0) poses from dead reckoning, native or Ceres
 // (Ceres: LM with a 1e12 initial trust radius, its nearest to GN).
 void BM_GridWorld(benchmark::State& state, graph::Backend backend) {
-  std::mt19937_64 rng(1);
-  const graph::SyntheticGraph s =
-      graph::make_grid_world({.poses = static_cast<std::size_t>(state.range(0))}, rng);
-  graph::OptimizeResult r;
-  for (auto _ : state) {
-    state.PauseTiming();
-    graph::PoseGraph g = s.graph;
-    state.ResumeTiming();
-    r = graph::optimize(g, {.solver = graph::SolverType::kGaussNewton, .backend = backend});
-  }
+  const graph::SyntheticGraph s = grid_world(state);
+  const graph::OptimizeResult r = time_on_copies(state, s.graph, [&](graph::PoseGraph& g) {
+    return graph::optimize(g, {.solver = graph::SolverType::kGaussNewton, .backend = backend});
+  });
   state.counters["edges"] = static_cast<double>(s.graph.edge_count());
   report(state, r);
 }
@@ -119,20 +132,16 @@ BENCHMARK_CAPTURE(BM_GridWorld, GaussNewton, graph::Backend::kNative)
 BENCHMARK_CAPTURE(BM_GridWorld, Ceres, graph::Backend::kCeres)
     ->RangeMultiplier(10)->Range(1000, 1000000)->Iterations(1)->Unit(benchmark::kMillisecond);
 
-// Linear Lu & Milios (positions with yaw held) on the same grid worlds.
-void BM_GridWorldLinear(benchmark::State& state) {
-  std::mt19937_64 rng(1);
-  const graph::SyntheticGraph s =
-      graph::make_grid_world({.poses = static_cast<std::size_t>(state.range(0))}, rng);
-  graph::LinearSolveResult r;
-  for (auto _ : state) {
-    state.PauseTiming();
-    graph::PoseGraph g = s.graph;
-    state.ResumeTiming();
-    r = graph::solve_linear_positions(g);
-  }
+graph::LinearSolveResult solve_linear(graph::PoseGraph& g) { return graph::solve_linear_positions(g); }
+
+void report_linear(benchmark::State& state, const graph::LinearSolveResult& r) {
   state.counters["chi2"] = r.final_chi2;
   state.counters["peak_rss_MiB"] = peak_rss_mib();
+}
+
+// Linear Lu & Milios (positions with yaw held) on the same grid worlds.
+void BM_GridWorldLinear(benchmark::State& state) {
+  report_linear(state, time_on_copies(state, grid_world(state).graph, solve_linear));
 }
 BENCHMARK(BM_GridWorldLinear)
     ->RangeMultiplier(10)->Range(1000, 1000000)->Iterations(1)->Unit(benchmark::kMillisecond);
@@ -142,15 +151,7 @@ void BM_LinearTags(benchmark::State& state) {
   std::mt19937_64 rng(2);
   const graph::SyntheticGraph s =
       graph::make_tag_grid({.tags = static_cast<std::size_t>(state.range(0))}, rng);
-  graph::LinearSolveResult r;
-  for (auto _ : state) {
-    state.PauseTiming();
-    graph::PoseGraph g = s.graph;
-    state.ResumeTiming();
-    r = graph::solve_linear_positions(g);
-  }
-  state.counters["chi2"] = r.final_chi2;
-  state.counters["peak_rss_MiB"] = peak_rss_mib();
+  report_linear(state, time_on_copies(state, s.graph, solve_linear));
 }
 BENCHMARK(BM_LinearTags)
     ->RangeMultiplier(10)->Range(100, 1000000)->Unit(benchmark::kMillisecond);
