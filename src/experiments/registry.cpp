@@ -4,6 +4,7 @@
 
 #include "rfidslam/experiments/kleiner.hpp"
 #include "rfidslam/experiments/paper_experiments.hpp"
+#include "rfidslam/experiments/tracking_experiments.hpp"
 #include "rfidslam/experiments/vorst_experiments.hpp"
 
 namespace rfidslam::experiments {
@@ -13,7 +14,8 @@ const std::vector<Experiment>& all_experiments() {
     return std::vector<Experiment>{kleiner_fig3ab_experiment(), kleiner_fig3ab_maps_experiment(),
                                    kleiner_timing_experiment(), kleiner_fig3c_experiment(),
                                    vorst_table1_experiment(),   vorst_table2_experiment(),
-                                   vorst_table3_experiment(),   vorst_maps_experiment()};
+                                   vorst_table3_experiment(),   vorst_maps_experiment(),
+                                   tracking_drift_experiment()};
   }();
   return experiments;
 }

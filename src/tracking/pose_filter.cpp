@@ -87,6 +87,18 @@ void PoseFilter::fuse_relative_to_anchor(const PoseWithCovariance& measurement) 
   delta_ = fuse(delta_, to_anchor_frame(anchor_.pose, measurement));  // Eq. 3-4
 }
 
+void PoseFilter::fuse_yaw_relative_to_anchor(double yaw_world_rad, double variance) {
+  const Cov3& P = delta_.cov;
+  const double S = P(2, 2) + variance;  // innovation variance, H = [0 0 1]
+  if (!(S > 0.0) || !std::isfinite(S)) return;
+  const double innovation = wrap_angle(yaw_world_rad - anchor_.pose.yaw() - delta_.pose.yaw());
+  const Vec3 K = P.col(2) / S;
+  const Vec3 x = delta_.pose.vector() + K * innovation;
+  Cov3 cov = P - K * P.row(2);
+  symmetrize(cov);
+  delta_ = {Pose2(x.x(), x.y(), wrap_angle(x.z())), cov};
+}
+
 PoseWithCovariance PoseFilter::estimate() const {
   Mat3 J_a;
   Mat3 J_r;

@@ -205,6 +205,12 @@ class Tracker {
   }
 
   void insert_keyframe(const ScanPoints& points, ScanLogEntry& entry) {
+    if (use_imu_ && config_.imu_absolute_sigma_rad > 0.0) {
+      // IMU yaw in the world frame: aligned with the start pose at the first reading.
+      const double yaw = imu_.at(entry.t_s) + config_.start_pose.yaw() - run_.imu.front().yaw_rad;
+      filter_.fuse_yaw_relative_to_anchor(
+          yaw, config_.imu_absolute_sigma_rad * config_.imu_absolute_sigma_rad);
+    }
     matcher_.insert(points.points, filter_.estimate().pose);
     filter_.rebase();
     entry.keyframe = true;
@@ -290,6 +296,7 @@ void TrackerConfig::validate() const {
     throw ConfigError("TrackerConfig.track_width_scale must be positive");
   }
   check_positive(tag_passage_gap_s, "TrackerConfig.tag_passage_gap_s");
+  check_positive(imu_absolute_sigma_rad, "TrackerConfig.imu_absolute_sigma_rad");
   if (!initial_cov.allFinite() || !initial_cov.isApprox(initial_cov.transpose()) ||
       initial_cov.diagonal().minCoeff() < 0.0) {
     throw ConfigError("TrackerConfig.initial_cov must be a finite symmetric covariance");

@@ -121,6 +121,26 @@ TEST(PoseFilter, FusingAnEqualEstimateHalvesTheCovariance) {
 }
 
 // Monte Carlo: noise drawn from Sigma_u; the mean NEES of the final pose is ~3 (3 dof).
+// A heading measurement on delta: the scalar Kalman update in closed form, and the position
+// moves through its correlation with the heading.
+TEST(PoseFilter, AbsoluteYawUpdateHasClosedForm) {
+  PoseFilter f(PoseWithCovariance{Pose2(1.0, 2.0, 0.5), Cov3::Zero()});
+  f.predict(Vec2(0.0, 0.1), Cov2(Vec2(0.01, 0.04).asDiagonal()));  // turn, then drive:
+  f.predict(Vec2(2.0, 0.0), Cov2(Vec2(0.01, 1e-6).asDiagonal()));  // position-yaw correlation
+  const PoseWithCovariance before = f.delta();
+  const double c = before.cov(2, 2);
+  const double r = 0.02;
+  const double z = 0.5 + before.pose.yaw() + 0.1;  // world yaw 0.1 rad above the estimate
+  f.fuse_yaw_relative_to_anchor(z, r);
+  const PoseWithCovariance after = f.delta();
+  EXPECT_NEAR(after.pose.yaw() - before.pose.yaw(), c / (c + r) * 0.1, 1e-12);
+  EXPECT_NEAR(after.cov(2, 2), c * r / (c + r), 1e-12);
+  ASSERT_GT(before.cov(1, 2), 0.05);  // the test needs the correlation
+  EXPECT_NEAR(after.pose.x() - before.pose.x(), before.cov(0, 2) / (c + r) * 0.1, 1e-12);
+  EXPECT_NEAR(after.pose.y() - before.pose.y(), before.cov(1, 2) / (c + r) * 0.1, 1e-12);
+  EXPECT_NEAR(after.cov(1, 1), before.cov(1, 1) - before.cov(1, 2) * before.cov(1, 2) / (c + r), 1e-12);
+}
+
 TEST(PoseFilter, PredictionIsConsistent) {
   std::mt19937_64 rng(6);
   const Cov2 Su = Vec2(4e-4, 1e-4).asDiagonal();

@@ -37,6 +37,10 @@ struct TrackerConfig {
   ScanMatcherConfig scan_matcher;
   bool use_scan_matching = true;
   bool use_imu = true;              ///< turn from the IMU when the run has one
+  /// With scan matching, the IMU's yaw is also fused as an absolute heading at each keyframe
+  /// (Kleiner: the IMU is compass-referenced, its error does not accumulate), so that the
+  /// incremental matches cannot walk the heading away. Its std [rad]; 0 = off.
+  double imu_absolute_sigma_rad = 0.0175;
   bool use_slip_detector = true;    ///< needs a SlipModel; without one nothing is detected
   double track_width_scale = 1.0;   ///< effective / geometric track width (skid steering)
   double tag_passage_gap_s = 1.0;   ///< reads of one tag closer in time are one passage
