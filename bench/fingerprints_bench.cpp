@@ -55,12 +55,17 @@ void BM_PipelineScale(benchmark::State& state) {
   }
   state.counters["tags"] = double(run.tag_truth.size());
   state.counters["loops"] = double(r.loop_closures.size());
-  state.counters["fingerprints_s"] = r.times.fingerprints_s;
-  state.counters["training_s"] = r.times.training_s;
-  state.counters["model_s"] = r.times.model_s;
-  state.counters["candidates_s"] = r.times.candidates_s;
-  state.counters["classify_s"] = r.times.classify_s;
-  state.counters["optimize_s"] = r.times.optimize_s;
+  state.counters["pairs"] = double(r.candidates.size());
+  // CPU seconds of all threads per step (on a shared, loaded machine wall time mostly measures
+  // the other processes); wall seconds of the whole pipeline in wall_s.
+  state.counters["wall_s"] = r.times.total();
+  state.counters["cpu_s"] = r.cpu_times.total();
+  state.counters["fingerprints_cpu_s"] = r.cpu_times.fingerprints_s;
+  state.counters["training_cpu_s"] = r.cpu_times.training_s;
+  state.counters["model_cpu_s"] = r.cpu_times.model_s;
+  state.counters["candidates_cpu_s"] = r.cpu_times.candidates_s;
+  state.counters["classify_cpu_s"] = r.cpu_times.classify_s;
+  state.counters["optimize_cpu_s"] = r.cpu_times.optimize_s;
   state.counters["peak_rss_GiB"] = peak_rss_gib();
 }
 BENCHMARK(BM_PipelineScale)

@@ -11,6 +11,7 @@
 #include "rfidslam/eval/error_stats.hpp"
 #include "rfidslam/experiments/fingerprint_evaluation.hpp"
 #include "rfidslam/fingerprints/pipeline.hpp"
+#include "rfidslam/fingerprints/tag_mapping.hpp"
 #include "rfidslam/sim/robot_config.hpp"
 #include "rfidslam/sim/simulation.hpp"
 #include "rfidslam/sim/tour.hpp"
@@ -137,11 +138,17 @@ std::map<std::string, double> run_vorst_tour(const VorstTourSpec& spec) {
   v["max_tags_per_inquiry"] = tags_max;
   v["training_vectors"] = double(prepared.model.training.size());
   v["length_m"] = prepared.combined.empty() ? 0.0 : prepared.combined.back().odometry.travel_m;
+  const std::vector<fingerprints::Fingerprint> raw = fingerprints::make_fingerprints(
+      run, prepared.antennas, fingerprints::odometry_at_inquiries(run));
   for (const double p : spec.thresholds) {
     fingerprints::FingerprintConfig config = spec.pipeline;
     config.posterior_threshold = p;
     const fingerprints::FingerprintSlamResult r = fingerprints::estimate(prepared, config);
-    const FingerprintMetrics m = evaluate_against_truth(r, run, {}, spec.false_loop_m);
+    const std::vector<fingerprints::TagEstimate> tags = fingerprints::map_tags(
+        raw, r.estimate, run.info.robot_description.T_robot_uhf_antennas, config);
+    const FingerprintMetrics m = evaluate_against_truth(r, run, tags, spec.false_loop_m);
+    v[threshold_key(p, "tag_error_mean_m")] = m.tags_m.mean;
+    v[threshold_key(p, "tag_error_median_m")] = m.tags_m.median;
     if (!v.count("odometry_mean_m")) put_stats(v, "odometry_", m.odometry_m);
     put_stats(v, threshold_key(p, ""), m.estimate_m);
     v[threshold_key(p, "loops")] = double(m.loops.size());

@@ -28,8 +28,7 @@ constexpr std::uint64_t kWorldSeed = 2010;
 
 /// Dataset maps of about the paper's 195 m^2, and how their free region is read.
 const std::map<std::string, world::FreeRegion> kMaps{
-    {"aws_small_house", world::FreeRegion::kLargestComponent},  // ROS map, 156 m^2
-    {"stage_cave", world::FreeRegion::kEnclosed}};              // Stage bitmap, 196 m^2
+    {"aws_small_house", world::FreeRegion::kLargestComponent}};  // ROS map, 156 m^2
 
 std::vector<std::string> tour_names(std::size_t count) {
   std::vector<std::string> out;
@@ -175,7 +174,7 @@ Experiment vorst_table3_experiment() {
 
 Experiment vorst_maps_experiment() {
   return {"vorst-maps",
-          "Vorst Tables I-III on dataset maps (aws_small_house 156 m^2, stage_cave 196 m^2)",
+          "Vorst Tables I-III on a dataset map (aws_small_house, 156 m^2)",
           1,
           [] {
             std::vector<std::string> maps;

@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <tbb/parallel_for.h>
+
 namespace rfidslam::fingerprints {
 namespace {
 
@@ -157,21 +159,27 @@ std::vector<Fingerprint> make_fingerprints(const Run& run, std::size_t antennas,
   if (odometry.size() != run.uhf_inquiries.size()) {
     throw std::invalid_argument("fingerprints: one odometry sample per inquiry required");
   }
-  std::vector<Fingerprint> out(run.uhf_inquiries.size());
-  for (std::size_t k = 0; k < out.size(); ++k) {
+  // Checked first, serially, so the error names the first bad inquiry.
+  for (std::size_t k = 0; k < run.uhf_inquiries.size(); ++k) {
     const UhfInquiry& q = run.uhf_inquiries[k];
-    std::vector<SparseCounts> per_antenna(antennas);
     for (const UhfAntennaReads& reads : q.antennas) {
       if (reads.antenna >= antennas) {
         throw std::invalid_argument(antenna_error(k, q.t_s, reads.antenna, antennas));
       }
+    }
+  }
+  std::vector<Fingerprint> out(run.uhf_inquiries.size());
+  tbb::parallel_for(std::size_t{0}, out.size(), [&](std::size_t k) {
+    const UhfInquiry& q = run.uhf_inquiries[k];
+    std::vector<SparseCounts> per_antenna(antennas);
+    for (const UhfAntennaReads& reads : q.antennas) {
       for (const UhfTagCount& c : reads.tags) {
         if (c.count > 0) per_antenna[reads.antenna].push_back({c.tag, double(c.count)});
       }
     }
     for (SparseCounts& a : per_antenna) a = merge_entries(std::move(a));
     out[k] = Fingerprint{.inquiry = k, .odometry = odometry[k], .antennas = std::move(per_antenna)};
-  }
+  });
   return out;
 }
 
@@ -203,9 +211,9 @@ Fingerprint combine_one(const std::vector<Fingerprint>& raw, std::size_t t,
 
 std::vector<Fingerprint> combine_fingerprints(const std::vector<Fingerprint>& raw,
                                               const FingerprintConfig& config) {
-  std::vector<Fingerprint> out;
-  out.reserve(raw.size());
-  for (std::size_t t = 0; t < raw.size(); ++t) out.push_back(combine_one(raw, t, config));
+  std::vector<Fingerprint> out(raw.size());  // each G_t depends only on raw: any order
+  tbb::parallel_for(std::size_t{0}, raw.size(),
+                    [&](std::size_t t) { out[t] = combine_one(raw, t, config); });
   return out;
 }
 

@@ -68,10 +68,18 @@ std::vector<Neighbour> KnnClassifier::neighbours(std::span<const double> query,
 }
 
 double KnnClassifier::posterior(std::span<const double> query) const {
-  const std::vector<Neighbour> nn = neighbours(query, k_);
+  if (query.size() != dim()) throw std::invalid_argument("KnnClassifier: query dimension differs");
+  // The hot path of candidate classification: per-thread scratch instead of three vectors.
+  thread_local std::vector<std::uint32_t> index;
+  thread_local std::vector<double> dist_sq;
+  const std::size_t count = std::min(k_, size());
+  index.resize(count);
+  dist_sq.resize(count);
+  const std::size_t found = tree_->index.knnSearch(query.data(), count, index.data(),
+                                                   dist_sq.data());
   std::size_t positives = 0;
-  for (const Neighbour& n : nn) positives += positive_[n.index];
-  return double(positives) / double(nn.size());  // Eq. (8)
+  for (std::size_t n = 0; n < found; ++n) positives += positive_[index[n]];
+  return double(positives) / double(found);  // Eq. (8)
 }
 
 double KnnClassifier::posterior_without(std::size_t i) const {

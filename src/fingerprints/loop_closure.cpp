@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 namespace rfidslam::fingerprints {
@@ -49,9 +50,12 @@ void TagIndex::add(std::size_t index, const Fingerprint& f) {
 }
 
 std::vector<std::size_t> TagIndex::query(const Fingerprint& f, std::size_t horizon,
-                                         std::size_t count, std::size_t max_posting) {
-  if (shared_.size() < next_) shared_.resize(next_, 0);
-  touched_.clear();
+                                         std::size_t count, std::size_t max_posting,
+                                         Scratch& scratch) const {
+  std::vector<std::uint32_t>& shared = scratch.shared;
+  std::vector<std::uint32_t>& touched = scratch.touched;
+  if (shared.size() < next_) shared.resize(next_, 0);
+  touched.clear();
   for (const TagId id : tag_ids(f)) {
     const auto it = lists_.find(id);
     if (it == lists_.end()) continue;
@@ -59,19 +63,24 @@ std::vector<std::size_t> TagIndex::query(const Fingerprint& f, std::size_t horiz
     const auto end = std::lower_bound(list.begin(), list.end(), horizon);
     const auto begin = end - std::min<std::ptrdiff_t>(end - list.begin(), std::ptrdiff_t(max_posting));
     for (auto p = begin; p != end; ++p) {
-      if (shared_[*p]++ == 0) touched_.push_back(*p);
+      if (shared[*p]++ == 0) touched.push_back(*p);
     }
   }
   const auto better = [&](std::uint32_t a, std::uint32_t b) {
-    return shared_[a] != shared_[b] ? shared_[a] > shared_[b] : a < b;
+    return shared[a] != shared[b] ? shared[a] > shared[b] : a < b;
   };
-  const std::size_t keep = std::min(count, touched_.size());
-  std::partial_sort(touched_.begin(), touched_.begin() + std::ptrdiff_t(keep), touched_.end(),
+  const std::size_t keep = std::min(count, touched.size());
+  std::partial_sort(touched.begin(), touched.begin() + std::ptrdiff_t(keep), touched.end(),
                     better);
-  std::vector<std::size_t> out(touched_.begin(), touched_.begin() + std::ptrdiff_t(keep));
-  for (const std::uint32_t j : touched_) shared_[j] = 0;
+  std::vector<std::size_t> out(touched.begin(), touched.begin() + std::ptrdiff_t(keep));
+  for (const std::uint32_t j : touched) shared[j] = 0;
   std::sort(out.begin(), out.end());
   return out;
+}
+
+std::vector<std::size_t> TagIndex::query(const Fingerprint& f, std::size_t horizon,
+                                         std::size_t count, std::size_t max_posting) {
+  return query(f, horizon, count, max_posting, scratch_);
 }
 
 std::vector<std::size_t> candidate_partners(const std::vector<Fingerprint>& combined,
@@ -90,12 +99,31 @@ std::vector<std::size_t> candidate_partners(const std::vector<Fingerprint>& comb
 std::vector<std::pair<std::size_t, std::size_t>> candidate_pairs(
     const std::vector<Fingerprint>& combined, const FingerprintConfig& config) {
   std::vector<std::pair<std::size_t, std::size_t>> pairs;
-  TagIndex index;
-  for (std::size_t i = 0; i < combined.size(); ++i) {
-    for (const std::size_t j : candidate_partners(combined, i, index, config)) {
-      pairs.emplace_back(i, j);
+  if (config.search == CandidateSearch::kExhaustive) {
+    TagIndex unused;
+    for (std::size_t i = 0; i < combined.size(); ++i) {
+      for (const std::size_t j : candidate_partners(combined, i, unused, config)) {
+        pairs.emplace_back(i, j);
+      }
     }
-    if (config.search == CandidateSearch::kInvertedIndex) index.add(i, combined[i]);
+    return pairs;
+  }
+  // Every query reads only postings below its horizon (< i), so one index over all
+  // fingerprints answers each exactly as the growing index of the online mode does.
+  TagIndex index;
+  for (std::size_t i = 0; i < combined.size(); ++i) index.add(i, combined[i]);
+  std::vector<std::vector<std::size_t>> partners(combined.size());
+  tbb::enumerable_thread_specific<TagIndex::Scratch> scratches;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, combined.size(), 1024), [&](const auto& r) {
+    TagIndex::Scratch& scratch = scratches.local();
+    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+      partners[i] = index.query(combined[i], loop_horizon(combined, i, config.min_loop_travel_m),
+                                config.index_candidates_per_query, config.index_max_posting,
+                                scratch);
+    }
+  });
+  for (std::size_t i = 0; i < combined.size(); ++i) {
+    for (const std::size_t j : partners[i]) pairs.emplace_back(i, j);
   }
   return pairs;
 }

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -14,9 +15,23 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
+/// Wall clock and process CPU time (all threads) since construction or the last lap.
+class Stopwatch {
+ public:
+  /// Adds the time since the last lap to `wall` and `cpu` and restarts.
+  void lap(double& wall, double& cpu) {
+    const auto now = Clock::now();
+    const std::clock_t now_cpu = std::clock();
+    wall += std::chrono::duration<double>(now - wall_).count();
+    cpu += double(now_cpu - cpu_) / CLOCKS_PER_SEC;
+    wall_ = now;
+    cpu_ = now_cpu;
+  }
+
+ private:
+  Clock::time_point wall_ = Clock::now();
+  std::clock_t cpu_ = std::clock();
+};
 
 std::size_t count_empty(const std::vector<Fingerprint>& raw) {
   return static_cast<std::size_t>(std::count_if(raw.begin(), raw.end(), [](const Fingerprint& f) {
@@ -105,13 +120,16 @@ graph::PoseEdge loop_edge(const LoopClosure& loop) {  // Sect. IV-C.3: expected 
 
 PreparedRun prepare_run(const Run& run, const FingerprintConfig& config) {
   config.validate();
-  const auto start = Clock::now();
+  Stopwatch watch;
   const std::size_t antennas = antenna_count(run);
   const std::vector<Fingerprint> raw =
       make_fingerprints(run, antennas, odometry_at_inquiries(run));
-  const double raw_s = seconds_since(start);
+  double raw_s = 0.0;
+  double raw_cpu_s = 0.0;
+  watch.lap(raw_s, raw_cpu_s);
   PreparedRun p = prepare_fingerprints(raw, antennas, config);
   p.times.fingerprints_s += raw_s;
+  p.cpu_times.fingerprints_s += raw_cpu_s;
   return p;
 }
 
@@ -119,11 +137,11 @@ PreparedRun prepare_fingerprints(const std::vector<Fingerprint>& raw, std::size_
                                  const FingerprintConfig& config) {
   config.validate();
   PreparedRun p;
-  auto start = Clock::now();
+  Stopwatch watch;
   p.antennas = antennas;
   p.empty_inquiries = count_empty(raw);
   p.combined = combine_fingerprints(raw, config);
-  p.times.fingerprints_s = seconds_since(start);
+  watch.lap(p.times.fingerprints_s, p.cpu_times.fingerprints_s);
   if (p.empty_inquiries == raw.size()) {
     p.notes.push_back("no inquiry detected any tag: no loop closures can be inferred");
     return p;
@@ -133,28 +151,24 @@ PreparedRun prepare_fingerprints(const std::vector<Fingerprint>& raw, std::size_
                       " inquiries detected no tag");
   }
 
-  start = Clock::now();
   TrainingSet training = make_training_set(p.combined, config);
-  p.times.training_s = seconds_since(start);
-  start = Clock::now();
+  watch.lap(p.times.training_s, p.cpu_times.training_s);
   p.model = fit_model(std::move(training), config);
-  p.times.model_s = seconds_since(start);
+  watch.lap(p.times.model_s, p.cpu_times.model_s);
   if (!p.model.classifier) {
     p.notes.push_back("no LC+ training pairs: no loop closures can be inferred");
     return p;
   }
 
-  start = Clock::now();
   const auto pairs = candidate_pairs(p.combined, config);
   p.pairs_classified = pairs.size();
-  p.times.candidates_s = seconds_since(start);
+  watch.lap(p.times.candidates_s, p.cpu_times.candidates_s);
 
-  start = Clock::now();
   FingerprintConfig lowest = config;
   lowest.posterior_threshold = 0.5;
   p.lc_positive = classify_pairs(p.combined, pairs,
                                  LoopModel{p.model.training.scaler, *p.model.classifier}, lowest);
-  p.times.classify_s = seconds_since(start);
+  watch.lap(p.times.classify_s, p.cpu_times.classify_s);
   return p;
 }
 
@@ -162,19 +176,19 @@ FingerprintSlamResult estimate(const PreparedRun& prepared, const FingerprintCon
   config.validate();
   FingerprintSlamResult r;
   r.times = prepared.times;
-  auto start = Clock::now();
+  r.cpu_times = prepared.cpu_times;
+  Stopwatch watch;
   for (const LoopCandidate& c : prepared.lc_positive) {
     if (c.posterior >= config.posterior_threshold) r.candidates.push_back(c);
   }
   const std::vector<LoopCandidate> screened =
       screen_candidates(r.candidates, prepared.combined, config);
   if (!screened.empty()) r.loop_closures = to_loop_closures(screened, prepared.model.table);
-  r.times.screen_s = seconds_since(start);
+  watch.lap(r.times.screen_s, r.cpu_times.screen_s);
 
-  start = Clock::now();
   r.graph = build_pose_graph(prepared.combined, r.loop_closures, config);
   if (!r.loop_closures.empty()) r.optimization = graph::optimize(r.graph, config.optimizer);
-  r.times.optimize_s = seconds_since(start);
+  watch.lap(r.times.optimize_s, r.cpu_times.optimize_s);
   for (std::size_t k = 0; k < prepared.combined.size(); ++k) {
     r.odometry.push_back(prepared.combined[k].odometry.pose);
     r.estimate.push_back(r.graph.poses()[k].pose);

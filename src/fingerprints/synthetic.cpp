@@ -6,6 +6,8 @@
 #include <random>
 #include <stdexcept>
 
+#include <tbb/parallel_for.h>
+
 #include "rfidslam/core/random.hpp"
 
 namespace rfidslam::fingerprints {
@@ -23,6 +25,10 @@ struct TagGrid {
   std::vector<std::vector<std::uint32_t>> cells;
 
   std::vector<std::uint32_t>* at(int ix, int iy) {
+    if (ix < 0 || iy < 0 || ix >= nx || iy >= ny) return nullptr;
+    return &cells[std::size_t(iy) * std::size_t(nx) + std::size_t(ix)];
+  }
+  const std::vector<std::uint32_t>* at(int ix, int iy) const {
     if (ix < 0 || iy < 0 || ix >= nx || iy >= ny) return nullptr;
     return &cells[std::size_t(iy) * std::size_t(nx) + std::size_t(ix)];
   }
@@ -115,7 +121,7 @@ int shelves_between(const Warehouse& w, double ya, double yt) {
 }
 
 /// Detections of one antenna at one pose.
-UhfAntennaReads read_antenna(const SyntheticConfig& c, Warehouse& w, const Pose2& T_world_antenna,
+UhfAntennaReads read_antenna(const SyntheticConfig& c, const Warehouse& w, const Pose2& T_world_antenna,
                              std::uint32_t antenna, std::uint64_t place_seed, Rng& rng) {
   UhfAntennaReads reads{.antenna = antenna, .tags = {}};
   const Vec2 p = T_world_antenna.translation();
@@ -181,14 +187,20 @@ Run synthetic_uhf_run(const SyntheticConfig& c) {
   run.info.robot_description.name = "synthetic-uhf";
   run.info.robot_description.T_robot_uhf_antennas = c.T_robot_antennas;
   const std::uint64_t place_seed = derive_seed(c.seed, "fingerprints.synthetic.fading");
-  for (std::size_t k = 0; k < truth.size(); ++k) {
-    const double t_s = double(k) * c.inquiry_spacing_m / c.speed_m_s;
-    UhfInquiry q{.t_s = t_s, .power_dbm = 30.0, .antennas = {}};
+  // One detection stream per inquiry, so inquiries are drawn in parallel and in any order.
+  const std::uint64_t read_seed = derive_seed(c.seed, "fingerprints.synthetic.reads");
+  run.uhf_inquiries.resize(truth.size());
+  tbb::parallel_for(std::size_t{0}, truth.size(), [&](std::size_t k) {
+    Rng reads_rng(derive_seed(read_seed, std::uint64_t(k)));
+    UhfInquiry& q = run.uhf_inquiries[k];
+    q = {.t_s = double(k) * c.inquiry_spacing_m / c.speed_m_s, .power_dbm = 30.0, .antennas = {}};
     for (std::size_t a = 0; a < c.T_robot_antennas.size(); ++a) {
       q.antennas.push_back(read_antenna(c, w, truth[k] * c.T_robot_antennas[a], std::uint32_t(a),
-                                        place_seed, rng));
+                                        place_seed, reads_rng));
     }
-    run.uhf_inquiries.push_back(std::move(q));
+  });
+  for (std::size_t k = 0; k < truth.size(); ++k) {
+    const double t_s = run.uhf_inquiries[k].t_s;
     run.truth.push_back({.t_s = t_s, .pose = truth[k]});
     run.odometry.push_back({t_s, odo[k]});
   }

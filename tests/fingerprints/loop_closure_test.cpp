@@ -86,6 +86,32 @@ TEST(TagIndex, MatchesBruteForceSharedTagCounts) {
   }
 }
 
+TEST(CandidatePairs, IndexBuiltOnceAnswersAsTheGrowingIndex) {
+  // candidate_pairs builds one index over all fingerprints and queries in parallel; each query
+  // must see exactly what the growing index of the online mode sees (postings capped at 3).
+  std::mt19937_64 rng(5);
+  std::uniform_int_distribution<std::uint64_t> tag(0, 40);
+  std::vector<Fingerprint> f;
+  for (int i = 0; i < 2500; ++i) {
+    std::set<std::uint64_t> ids;
+    for (int k = 0; k < 5; ++k) ids.insert(tag(rng));
+    SparseCounts c;
+    for (auto id : ids) c.push_back({TagId{id}, 1.0});
+    f.push_back(fingerprint(0.25 * i, 0.0, {c}));
+  }
+  const FingerprintConfig config{.search = CandidateSearch::kInvertedIndex,
+                                 .index_candidates_per_query = 4,
+                                 .index_max_posting = 3};
+  std::vector<std::pair<std::size_t, std::size_t>> growing;
+  TagIndex index;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    for (const std::size_t j : candidate_partners(f, i, index, config)) growing.emplace_back(i, j);
+    index.add(i, f[i]);
+  }
+  EXPECT_GT(growing.size(), 4000u);
+  EXPECT_EQ(candidate_pairs(f, config), growing);
+}
+
 TEST(ScreenCandidates, KeepsTheBestWithinTheWindowByHand) {
   // Outgoing nodes at travel 20, 20.8, 21.6, 30, 30.5; node 4 has more tag ids than node 3.
   const auto f = tagged({{0, {1}},

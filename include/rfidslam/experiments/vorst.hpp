@@ -37,7 +37,8 @@ Run simulate_vorst_tour(const VorstTourSpec& spec);
 /// Runs one tour and returns named numbers: "length_m", "inquiries", "tags_per_inquiry",
 /// "max_tags_per_inquiry", "training_vectors", "odometry_mean_m" (..._std_m, _median_m, _max_m),
 /// and per threshold p (as "p0.80_"): "mean_m", "std_m", "median_m", "max_m", "loops",
-/// "false_loops", "loop_error_m", "loop_error_deg"; "seconds".
+/// "false_loops", "loop_error_m", "loop_error_deg", "tag_error_mean_m", "tag_error_median_m"
+/// (map_tags on the estimate, against the tags' truth); "seconds".
 std::map<std::string, double> run_vorst_tour(const VorstTourSpec& spec);
 
 /// Key of a per-threshold value, e.g. threshold_key(0.8, "mean_m") = "p0.80_mean_m".

@@ -12,8 +12,8 @@ Experiment vorst_table1_experiment();
 Experiment vorst_table2_experiment();
 /// Table III: power full, -4, -8, -12 dB on seven tours, with tags per inquiry.
 Experiment vorst_table3_experiment();
-/// Tables I-III on worlds from ../shared/datasets/maps (aws_small_house, 156 m^2; stage_cave,
-/// 196 m^2) with UHF tags placed at the Vorst density: 13 tours at full power and the first
+/// Tables I-III on a world from ../shared/datasets/maps (aws_small_house, a ROS map of a house,
+/// 156 m^2) with UHF tags placed at the Vorst density: 13 tours at full power and the first
 /// seven at -4, -8, -12 dB.
 Experiment vorst_maps_experiment();
 

@@ -45,19 +45,28 @@ class TagIndex {
  public:
   /// Adds fingerprint `index` (must exceed every index added before) under its tag ids.
   void add(std::size_t index, const Fingerprint& f);
+  /// Reusable buffers of a query (one per thread).
+  struct Scratch {
+    std::vector<std::uint32_t> shared;   ///< shared-tag count per fingerprint
+    std::vector<std::uint32_t> touched;  ///< fingerprints with shared > 0
+  };
   /// The up to `count` fingerprints below `horizon` sharing most tag ids with f; per tag only
   /// the latest `max_posting` postings below the horizon are read. Ties: the smaller index.
-  /// Non-const only because it reuses scratch buffers (one query at a time).
+  /// Reads only postings below the horizon, so an index holding later fingerprints too gives
+  /// the same answer (candidate_pairs builds it once and queries in parallel).
+  std::vector<std::size_t> query(const Fingerprint& f, std::size_t horizon, std::size_t count,
+                                 std::size_t max_posting, Scratch& scratch) const;
+  /// The same with the index's own scratch (one query at a time).
   std::vector<std::size_t> query(const Fingerprint& f, std::size_t horizon, std::size_t count,
                                  std::size_t max_posting);
   std::size_t postings() const { return postings_; }
+  std::size_t size() const { return next_; }
 
  private:
   std::unordered_map<TagId, std::vector<std::uint32_t>> lists_;
   std::size_t postings_ = 0;
   std::size_t next_ = 0;
-  std::vector<std::uint32_t> shared_;   // scratch: shared-tag count per fingerprint
-  std::vector<std::uint32_t> touched_;  // scratch: fingerprints with shared_ > 0
+  Scratch scratch_;
 };
 
 /// The partners j of query i under config.search (online use): all j below the horizon, or

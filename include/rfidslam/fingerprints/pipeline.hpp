@@ -36,7 +36,7 @@ struct LoopClosure {
   Cov3 covariance = Cov3::Identity();  ///< of the zero relative pose, (x, y, yaw)
 };
 
-/// Wall-clock seconds of each step.
+/// Seconds of each step (wall clock, or CPU time of all threads in `cpu_times`).
 struct StepTimes {
   double fingerprints_s = 0.0;
   double training_s = 0.0;
@@ -59,6 +59,7 @@ struct PreparedRun {
   std::size_t pairs_classified = 0;
   std::vector<LoopCandidate> lc_positive;  ///< all classified pairs with p >= 1/2
   StepTimes times;
+  StepTimes cpu_times;  ///< process CPU time (all threads) of each step
   std::vector<std::string> notes;  ///< diagnostics for the tool to show
 };
 
@@ -72,6 +73,7 @@ struct FingerprintSlamResult {
   std::vector<Pose2> estimate;  ///< optimised pose per inquiry
   std::vector<double> times_s;  ///< inquiry times
   StepTimes times;
+  StepTimes cpu_times;  ///< process CPU time (all threads) of each step
 };
 
 /// Motion-model covariance of the odometry increment `delta` (tangent order x, y, yaw).
