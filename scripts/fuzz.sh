@@ -7,7 +7,10 @@ seconds="${1:-60}"
 scripts/install-deps.sh --test
 if [[ ! -d fuzz ]]; then echo "no fuzzers yet"; exit 0; fi
 cmake --preset fuzz
-cmake --build --preset fuzz -j "$(nproc)"
+# Only the fuzzers and the modules they link, not the whole tree.
+targets=$(for f in fuzz/fuzz_*.cpp; do basename "$f" .cpp; done)
+# shellcheck disable=SC2086
+cmake --build --preset fuzz -j "$(nproc)" --target $targets
 status=0
 for fuzzer in build/fuzz/fuzz/fuzz_*; do
   [[ -x "$fuzzer" ]] || continue
@@ -16,11 +19,13 @@ for fuzzer in build/fuzz/fuzz/fuzz_*; do
   mkdir -p "$corpus"
   seeds="fuzz/seeds/${name#fuzz_}"
   log="build/fuzz/$name.log"
-  if "$fuzzer" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 "$corpus" \
+  if "$fuzzer" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 \
+      -artifact_prefix="build/fuzz/$name-" "$corpus" \
       $( [[ -d "$seeds" ]] && echo "$seeds" ) > "$log" 2>&1; then
     echo "$name: crash-free for ${seconds} s; $(grep -E '^#[0-9]+.*DONE' "$log" | tail -1)"
   else
-    echo "$name: FAILED"; tail -40 "$log"; status=1
+    echo "$name: FAILED (the input that broke it: build/fuzz/$name-crash-*)"; tail -40 "$log"
+    status=1
   fi
 done
 exit $status

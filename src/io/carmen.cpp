@@ -224,12 +224,17 @@ Run parse_scan_json(std::string_view text, const std::string& source, const Lase
     const std::size_t end = std::min(e.byte, text.size());
     const auto line = static_cast<std::size_t>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(end), '\n')) + 1;
     throw IoError(source, line, "", std::string("not JSON: ") + e.what());
+  } catch (const nlohmann::json::exception& e) {  // e.g. out_of_range: a number beyond double
+    throw IoError(source, 0, "", std::string("not readable JSON: ") + e.what());
   }
   if (!doc.is_object() || !doc.contains("map") || !doc["map"].is_object()) {
     throw IoError(source, 0, "map", "expected an object {\"map\": {\"<stamp>\": {...}}}");
   }
   std::vector<RawScan> raw;
-  for (const auto& [key, record] : doc["map"].items()) {
+  for (const auto& item : doc["map"].items()) {
+    // Not a structured binding: clang 14 (the fuzz build) cannot capture one in a lambda.
+    const std::string& key = item.key();
+    const nlohmann::json& record = item.value();
     const std::string field = "map." + key;
     const std::optional<double> stamp = parse_real(key);
     if (!stamp) throw IoError(source, 0, field, "stamp is not a number");

@@ -89,6 +89,9 @@ TEST(ScanJson, ReadsRecordsInStampOrder) {
             std::string::npos);
   EXPECT_NE(error_of([] { parse_scan_json("{\"map\":\n{\"1\": nope}", "s.json"); }).find("s.json:2:"),
             std::string::npos);
+  // A number beyond double's range (found by fuzz_scan_json) is an IoError, not a crash.
+  EXPECT_NE(error_of([] { parse_scan_json(R"({"map": 5e555})", "s.json"); }).find("s.json"),
+            std::string::npos);
 }
 
 TEST(Relations, ParsesAndRejectsShortLines) {
