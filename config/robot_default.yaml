@@ -44,8 +44,10 @@ imu:
   rate_hz: 50
   yaw_noise_rad: 0.0017453292519943296
   rate_noise_rad_s: 0.008726646259971648
-  bias_sigma_rad_s: 2.908882086657216e-05
-  bias_walk_rad_s_sqrt_s: 3.490658503988659e-05
+  offset_sigma_rad: 0.017453292519943295
+  offset_tau_s: 300
+  bias_sigma_rad_s: 0
+  bias_walk_rad_s_sqrt_s: 0
 laser:
   enabled: true
   rate_hz: 10

@@ -62,6 +62,8 @@ void visit_robot(V& v, sim::RobotConfig& r) {
   v.field("rate_hz", r.imu.rate_hz);
   v.field("yaw_noise_rad", r.imu.yaw_noise_rad);
   v.field("rate_noise_rad_s", r.imu.rate_noise_rad_s);
+  v.field("offset_sigma_rad", r.imu.offset_sigma_rad);
+  v.field("offset_tau_s", r.imu.offset_tau_s);
   v.field("bias_sigma_rad_s", r.imu.bias_sigma_rad_s);
   v.field("bias_walk_rad_s_sqrt_s", r.imu.bias_walk_rad_s_sqrt_s);
   v.end();

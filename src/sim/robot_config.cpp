@@ -64,8 +64,10 @@ void validate_sensors(const RobotConfig& r) {
   require_non_negative(r.slip.turn_scrub_share, "slip.turn_scrub_share");
   require_positive(r.imu.rate_hz, "imu.rate_hz");
   require(r.imu.yaw_noise_rad >= 0.0 && r.imu.rate_noise_rad_s >= 0.0 &&
-              r.imu.bias_sigma_rad_s >= 0.0 && r.imu.bias_walk_rad_s_sqrt_s >= 0.0,
+              r.imu.bias_sigma_rad_s >= 0.0 && r.imu.bias_walk_rad_s_sqrt_s >= 0.0 &&
+              r.imu.offset_sigma_rad >= 0.0,
           "imu", "noise values must be >= 0");
+  require_positive(r.imu.offset_tau_s, "imu.offset_tau_s");
   require_positive(r.laser.rate_hz, "laser.rate_hz");
   require(r.laser.fov_rad > 0.0 && r.laser.fov_rad <= 2.0 * kPi, "laser.fov_rad",
           "must be in (0, 2 pi]");

@@ -107,7 +107,10 @@ ImuModel::ImuModel(const ImuConfig& config, Rng& rng) : config_(config) {
 
 void ImuModel::advance(double dt_s, Rng& rng) {
   std::normal_distribution<double> unit(0.0, 1.0);
-  drift_rad_ += bias_rad_s_ * dt_s;
+  // The offset starts at 0 (aligned at the start) and relaxes towards N(0, offset_sigma^2).
+  const double a = std::exp(-dt_s / config_.offset_tau_s);
+  offset_rad_ = a * offset_rad_ + config_.offset_sigma_rad * std::sqrt(1.0 - a * a) * unit(rng);
+  gyro_drift_rad_ += bias_rad_s_ * dt_s;
   bias_rad_s_ += config_.bias_walk_rad_s_sqrt_s * std::sqrt(dt_s) * unit(rng);
 }
 
@@ -115,7 +118,7 @@ ImuReading ImuModel::read(double t_s, double true_yaw_rad, double true_rate_rad_
   std::normal_distribution<double> unit(0.0, 1.0);
   ImuReading r;
   r.t_s = t_s;
-  r.yaw_rad = wrap_angle(true_yaw_rad + drift_rad_ + config_.yaw_noise_rad * unit(rng));
+  r.yaw_rad = wrap_angle(true_yaw_rad + drift_rad() + config_.yaw_noise_rad * unit(rng));
   r.yaw_rate_rad_s = true_rate_rad_s + bias_rad_s_ + config_.rate_noise_rad_s * unit(rng);
   return r;
 }

@@ -129,6 +129,7 @@ TEST(Imu, NoiseAndDriftAsConfigured) {
   ImuConfig c;
   c.bias_sigma_rad_s = 0.0;
   c.bias_walk_rad_s_sqrt_s = 0.0;
+  c.offset_sigma_rad = 0.0;
   Rng rng(9);
   ImuModel imu(c, rng);
   double sum2 = 0.0;
@@ -145,11 +146,39 @@ TEST(Imu, NoiseAndDriftAsConfigured) {
   b.bias_sigma_rad_s = 1e-3;
   b.bias_walk_rad_s_sqrt_s = 0.0;
   b.rate_noise_rad_s = 0.0;
+  b.offset_sigma_rad = 0.0;
   Rng rng2(10);
   ImuModel biased(b, rng2);
   for (int i = 0; i < 1000; ++i) biased.advance(0.1, rng2);
   const double rate = biased.read(100.0, 0.0, 0.0, rng2).yaw_rate_rad_s;
   EXPECT_NEAR(biased.drift_rad(), 100.0 * rate, 0.01);
+}
+
+TEST(Imu, AbsoluteYawErrorStaysBoundedAtItsConfiguredSpread) {
+  // Default IMU (absolute yaw, Kleiner's): the offset is Gauss-Markov, so over many robots its
+  // spread after t is offset_sigma sqrt(1 - exp(-2 t / tau)): it does not grow with time.
+  const ImuConfig c;
+  Rng rng(11);
+  constexpr int kRobots = 400;
+  std::vector<double> at_tau;
+  std::vector<double> at_ten_tau;
+  for (int k = 0; k < kRobots; ++k) {
+    ImuModel imu(c, rng);
+    for (double t = 0.0; t < 10.0 * c.offset_tau_s; t += 1.0) {
+      imu.advance(1.0, rng);
+      if (std::abs(t + 1.0 - c.offset_tau_s) < 0.5) at_tau.push_back(imu.drift_rad());
+    }
+    at_ten_tau.push_back(imu.drift_rad());
+  }
+  const auto rms = [](const std::vector<double>& v) {
+    double s = 0.0;
+    for (const double x : v) s += x * x;
+    return std::sqrt(s / static_cast<double>(v.size()));
+  };
+  // 400 samples: the RMS is within about 7 % (2 sigma) of its expectation.
+  EXPECT_NEAR(rms(at_tau), c.offset_sigma_rad * std::sqrt(1.0 - std::exp(-2.0)),
+              0.08 * c.offset_sigma_rad);
+  EXPECT_NEAR(rms(at_ten_tau), c.offset_sigma_rad, 0.08 * c.offset_sigma_rad);
 }
 
 TEST(UhfReader, CountsMatchConfiguredModelAtOnePlace) {

@@ -73,14 +73,20 @@ struct SlipConfig {
   double turn_scrub_share = 0.05;   ///< ... proportional to the turning speed w B/2 [-]
 };
 
-/// Yaw gyro integrated to an absolute yaw with white noise and a slowly drifting bias.
+/// An orientation sensor like Kleiner's InterSense IMU: absolute yaw (gyro fused with gravity
+/// and the magnetic field), so its error does not accumulate: white noise plus a slowly
+/// wandering offset (first-order Gauss-Markov, bounded by offset_sigma_rad; InertiaCube2
+/// datasheet: 1 deg RMS yaw). An integrated-gyro sensor is configured with a bias rate
+/// (bias_sigma_rad_s, bias_walk_rad_s_sqrt_s), whose yaw error grows without bound.
 struct ImuConfig {
   bool enabled = true;
   double rate_hz = 50.0;
-  double yaw_noise_rad = deg_to_rad(0.1);             ///< white noise on yaw, std
-  double rate_noise_rad_s = deg_to_rad(0.5);          ///< white noise on yaw rate, std
-  double bias_sigma_rad_s = deg_to_rad(0.1) / 60.0;   ///< initial bias rate, std (0.1 deg/min)
-  double bias_walk_rad_s_sqrt_s = deg_to_rad(0.002);  ///< bias-rate random walk [rad/s/sqrt(s)]
+  double yaw_noise_rad = deg_to_rad(0.1);     ///< white noise on yaw, std
+  double rate_noise_rad_s = deg_to_rad(0.5);  ///< white noise on yaw rate, std
+  double offset_sigma_rad = deg_to_rad(1.0);  ///< stationary std of the slow yaw offset
+  double offset_tau_s = 300.0;                ///< correlation time of the yaw offset
+  double bias_sigma_rad_s = 0.0;              ///< integrated gyro: initial bias rate, std
+  double bias_walk_rad_s_sqrt_s = 0.0;        ///< integrated gyro: bias-rate random walk
 };
 
 /// Hokuyo URG-04LX-like laser range finder.

@@ -44,8 +44,9 @@ double drop_probability(const TagDropperConfig& dropper,
                         int local_tags,
                         const SideObstacles& sides);
 
-/// Yaw gyro integrated to an absolute yaw (world frame at the start) with white noise and a
-/// bias rate that starts at N(0, bias_sigma) and walks.
+/// Absolute yaw (world frame at the start) with white noise, a bounded slow offset
+/// (Gauss-Markov) and, for an integrated gyro, a bias rate that starts at N(0, bias_sigma)
+/// and walks (ImuConfig).
 class ImuModel {
  public:
   ImuModel(const ImuConfig& config, Rng& rng);
@@ -53,12 +54,14 @@ class ImuModel {
   void advance(double dt_s, Rng& rng);
   /// A reading of the true yaw and yaw rate at t_s.
   ImuReading read(double t_s, double true_yaw_rad, double true_rate_rad_s, Rng& rng) const;
-  double drift_rad() const { return drift_rad_; }
+  /// The yaw error now, without white noise: offset plus integrated-gyro drift.
+  double drift_rad() const { return offset_rad_ + gyro_drift_rad_; }
 
  private:
   ImuConfig config_;
   double bias_rad_s_ = 0.0;
-  double drift_rad_ = 0.0;
+  double gyro_drift_rad_ = 0.0;
+  double offset_rad_ = 0.0;
 };
 
 /// The UHF reader: every antenna inquires every tag near the robot; the tags come from the
