@@ -1,6 +1,8 @@
 // `rfidslam experiment NAME --out DIR [--runs N] [--jobs J] [--shard K/N] [--seed S]`,
 // `rfidslam experiment merge DIR... --out DIR` and `rfidslam experiment list`.
 #include <charconv>
+#include <map>
+#include <string_view>
 #include <iostream>
 #include <thread>
 
@@ -35,7 +37,36 @@ struct RunArgs {
   std::size_t jobs = 0;
   std::string shard = "0/1";
   std::uint64_t seed = 1;
+  std::vector<std::string> only;  ///< "key=v1,v2" filters on the cells
 };
+
+// "map=589,1240" -> {"map", {"589", "1240"}}.
+std::map<std::string, std::vector<std::string>> parse_only(const std::vector<std::string>& args) {
+  std::map<std::string, std::vector<std::string>> only;
+  for (const std::string& arg : args) {
+    const auto eq = arg.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == arg.size()) {
+      throw UsageError("--only: expected KEY=VALUE[,VALUE...], got '" + arg + "'");
+    }
+    std::vector<std::string>& values = only[arg.substr(0, eq)];
+    std::string_view rest = std::string_view(arg).substr(eq + 1);
+    while (!rest.empty()) {
+      const auto comma = rest.find(',');
+      values.emplace_back(rest.substr(0, comma));
+      rest = comma == std::string_view::npos ? std::string_view() : rest.substr(comma + 1);
+    }
+  }
+  return only;
+}
+
+std::vector<ex::Params> planned_cells(const ex::Experiment& experiment, const RunArgs& args) {
+  if (args.only.empty()) return experiment.cells();
+  try {
+    return ex::select_cells(experiment.cells(), parse_only(args.only));
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--only: ") + e.what());
+  }
+}
 
 void run_experiment(const RunArgs& args) {
   const ex::Experiment& experiment = ex::find_experiment(args.name);
@@ -45,7 +76,8 @@ void run_experiment(const RunArgs& args) {
   options.jobs = args.jobs > 0 ? args.jobs : std::max(1u, std::thread::hardware_concurrency());
   options.shard = parse_shard(args.shard);
   options.progress = terminal_progress();
-  const auto plan = ex::make_plan(experiment.cells(), options.runs_per_cell, args.seed);
+  const auto plan =
+      ex::make_plan(planned_cells(experiment, args), options.runs_per_cell, args.seed);
   const auto results = ex::run_sweep(experiment.name, plan, experiment.run, options, args.out);
   const std::size_t missing = ex::missing_runs(results, plan.size());
   if (missing > 0) {
@@ -84,6 +116,8 @@ void add_experiment_command(CLI::App& app) {
   cmd->add_option("--jobs", args->jobs, "parallel runs (default: all cores)");
   cmd->add_option("--shard", args->shard, "run only shard K of N (K/N), e.g. a job array index");
   cmd->add_option("--seed", args->seed, "master seed");
+  cmd->add_option("--only", args->only,
+                  "run only the cells with these values, KEY=V1[,V2...] (repeatable)");
 
   CLI::App* list = cmd->add_subcommand("list", "List the experiments");
   list->callback([] {

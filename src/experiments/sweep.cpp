@@ -1,8 +1,10 @@
 #include "rfidslam/experiments/sweep.hpp"
 
+
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <atomic>
 #include <fstream>
 #include <mutex>
@@ -126,6 +128,26 @@ std::vector<Params> cartesian_cells(
     cells = std::move(next);
   }
   return cells;
+}
+
+std::vector<Params> select_cells(const std::vector<Params>& cells,
+                                 const std::map<std::string, std::vector<std::string>>& only) {
+  for (const auto& [name, values] : only) {
+    const bool known = std::any_of(cells.begin(), cells.end(),
+                                   [&](const Params& c) { return c.contains(name); });
+    if (!known) throw std::invalid_argument("no cell has a parameter '" + name + "'");
+  }
+  std::vector<Params> selected;
+  for (const Params& cell : cells) {
+    const bool keep = std::all_of(only.begin(), only.end(), [&](const auto& filter) {
+      const auto it = cell.find(filter.first);
+      return it != cell.end() && std::find(filter.second.begin(), filter.second.end(),
+                                           it->second) != filter.second.end();
+    });
+    if (keep) selected.push_back(cell);
+  }
+  if (selected.empty()) throw std::invalid_argument("no cell matches the selection");
+  return selected;
 }
 
 std::vector<RunSpec> make_plan(const std::vector<Params>& cells,

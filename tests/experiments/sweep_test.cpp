@@ -39,6 +39,17 @@ TEST(Sweep, CartesianCellsEnumeratesEveryCombination) {
   EXPECT_EQ(cells[5], (Params{{"a", "2"}, {"b", "z"}}));
 }
 
+TEST(Sweep, SelectCellsKeepsTheMatchingCellsInOrder) {
+  const auto cells = cartesian_cells({{"a", {"1", "2", "3"}}, {"b", {"x", "y"}}});
+  const auto selected = select_cells(cells, {{"a", {"3", "1"}}, {"b", {"y"}}});
+  ASSERT_EQ(selected.size(), 2u);
+  EXPECT_EQ(selected[0], (Params{{"a", "1"}, {"b", "y"}}));
+  EXPECT_EQ(selected[1], (Params{{"a", "3"}, {"b", "y"}}));
+  EXPECT_EQ(select_cells(cells, {}).size(), cells.size());
+  EXPECT_THROW(select_cells(cells, {{"c", {"1"}}}), std::invalid_argument);
+  EXPECT_THROW(select_cells(cells, {{"a", {"4"}}}), std::invalid_argument);
+}
+
 TEST(Sweep, PlanSeedsDependOnlyOnMasterSeedAndIndex) {
   const auto a = make_plan(two_cells(), 3, 42);
   const auto b = make_plan(two_cells(), 3, 42);

@@ -58,6 +58,13 @@ std::vector<RunSpec> make_plan(const std::vector<Params>& cells,
 std::vector<Params> cartesian_cells(
     const std::vector<std::pair<std::string, std::vector<std::string>>>& axes);
 
+/// The cells whose value of every named parameter is one of the given values, e.g.
+/// {{"map", {"1240"}}}: `rfidslam experiment NAME --only map=1240`. A subset is a sweep of its
+/// own (its runs get the seeds of their place in the subset's plan). Throws
+/// std::invalid_argument naming a parameter no cell has, or when no cell is left.
+std::vector<Params> select_cells(const std::vector<Params>& cells,
+                                 const std::map<std::string, std::vector<std::string>>& only);
+
 using RunFunction = std::function<std::map<std::string, double>(const RunSpec&)>;
 
 /// Runs this shard's part of the plan into out_dir, skipping runs already stored there
