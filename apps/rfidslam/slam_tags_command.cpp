@@ -1,10 +1,13 @@
-// `rfidslam slam tags RUN... --out OUT [--nonlinear] [--no-scan-matching]`:
+// `rfidslam slam tags RUN... --out OUT [--nonlinear] [--no-scan-matching] [--slip-model M]`:
 // Kleiner's RFID tag SLAM on one or several runs (merged through shared tags).
 #include <iostream>
+#include <optional>
 
 #include "command.hpp"
 #include "rfidslam/experiments/tag_slam_outputs.hpp"
 #include "rfidslam/io/run_io.hpp"
+#include "rfidslam/io/text_reader.hpp"
+#include "rfidslam/tracking/slip_detector.hpp"
 
 namespace rfidslam::app {
 namespace {
@@ -14,6 +17,7 @@ struct Args {
   std::string out;
   bool nonlinear = false;
   bool no_scan_matching = false;
+  std::string slip_model;  ///< from `rfidslam train-slip`; none = no slip detection
 };
 
 void run(const Args& args) {
@@ -22,7 +26,11 @@ void run(const Args& args) {
   experiments::TagSlamPipelineConfig config;
   config.slam.variant = args.nonlinear ? tags::Variant::kNonlinear : tags::Variant::kLinear;
   config.tracker.use_scan_matching = !args.no_scan_matching;
-  const auto result = experiments::run_tag_slam_pipeline(runs, config);
+  std::optional<tracking::SlipModel> model;
+  if (!args.slip_model.empty()) {
+    model = tracking::slip_model_from_text(io::read_text_file(args.slip_model), args.slip_model);
+  }
+  const auto result = experiments::run_tag_slam_pipeline(runs, config, model ? &*model : nullptr);
   experiments::write_tag_slam_outputs(args.out, result, config);
   std::cout << experiments::tag_slam_metrics(result, config).dump(2) << "\n";
 }
@@ -36,6 +44,8 @@ void add_slam_tags_command(CLI::App& parent) {
   cmd->add_flag("--nonlinear", args->nonlinear, "estimate orientation too (non-linear variant)");
   cmd->add_flag("--no-scan-matching", args->no_scan_matching,
                 "track with odometry and IMU only (the paper's Fig. 3 setting)");
+  cmd->add_option("--slip-model", args->slip_model,
+                  "slip detector from 'rfidslam train-slip' (default: no slip detection)");
   cmd->callback([args] { run(*args); });
 }
 

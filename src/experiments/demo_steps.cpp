@@ -3,8 +3,10 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "rfidslam/experiments/explore_outputs.hpp"
 #include "rfidslam/experiments/kleiner.hpp"
 #include "rfidslam/experiments/tag_slam_outputs.hpp"
+#include "rfidslam/experiments/tracking_experiments.hpp"
 
 namespace rfidslam::experiments {
 namespace {
@@ -26,7 +28,8 @@ void tag_slam_demo_step(viz::DemoState& state) {
                                  .max_tour_m = 400.0};
   const Run run = simulate_kleiner_run(*state.world, scenario);
   TagSlamPipelineConfig config;
-  const TagSlamPipelineResult result = run_tag_slam_pipeline({run}, config);
+  const TagSlamPipelineResult result =
+      run_tag_slam_pipeline({run}, config, &kleiner_slip_models(scenario.noise).tree);
   const std::vector<std::string> pictures =
       write_tag_slam_outputs(state.out_dir / "tag_slam", result, config);
   state.metrics["tag_slam"] = tag_slam_metrics(result, config);
@@ -44,7 +47,7 @@ void tag_slam_demo_step(viz::DemoState& state) {
   section.blocks.push_back(
       viz::Table{{"trajectory", "mean position error [m]"},
                  {{"raw odometry", metres(robot.odometry_errors)},
-                  {"EKF (odometry, IMU, scan matching)", metres(robot.tracked_errors)},
+                  {"EKF (odometry, IMU, slip detector, scan matching)", metres(robot.tracked_errors)},
                   {"corrected by tag SLAM", metres(robot.corrected_errors)}},
                  "All outputs are in tag_slam/."});
   for (const std::string& notes : result.team.notes)
@@ -58,6 +61,7 @@ void tag_slam_demo_step(viz::DemoState& state) {
 std::vector<viz::DemoStep> mission_demo_steps() {
   std::vector<viz::DemoStep> steps = viz::default_demo_steps();
   steps.push_back({"simulate, track and tag SLAM", tag_slam_demo_step});
+  steps.push_back({"team exploration through RFID tags", team_exploration_demo_step});
   return steps;
 }
 

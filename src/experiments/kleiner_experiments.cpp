@@ -9,6 +9,7 @@
 #include "rfidslam/experiments/kleiner.hpp"
 #include "rfidslam/experiments/table.hpp"
 #include "rfidslam/experiments/tag_slam_pipeline.hpp"
+#include "rfidslam/experiments/tracking_experiments.hpp"
 #include "rfidslam/io/map_io.hpp"
 #include "rfidslam/viz/plot.hpp"
 #include "rfidslam/world/from_map.hpp"
@@ -74,7 +75,9 @@ std::map<std::string, double> fig3ab_run(const RunSpec& spec) {
   TagSlamPipelineConfig config;
   config.tracker.use_scan_matching = false;  // Fig. 3 corrects odometry-based trajectories
   config.build_map = false;
-  const TagSlamPipelineResult r = run_tag_slam_pipeline({run}, config);
+  // The robot's own slip detector, trained on other drives at its noise level (Kleiner Sec. IV).
+  const tracking::SlipModel& slip = kleiner_slip_models(scenario.noise).tree;
+  const TagSlamPipelineResult r = run_tag_slam_pipeline({run}, config, &slip);
   const RobotOutcome& robot = r.robots.front();
   const auto mean = [](const std::optional<TrajectoryErrors>& e) {
     return e ? e->position_m.mean : std::nan("");

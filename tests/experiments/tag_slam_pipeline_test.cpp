@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "rfidslam/experiments/kleiner.hpp"
+#include "rfidslam/experiments/tracking_experiments.hpp"
 
 namespace rfidslam::experiments {
 namespace {
@@ -18,7 +19,10 @@ TEST(TagSlamPipeline, CorrectsASimulatedSearchRun) {
   ASSERT_GE(run.hf_drops.size(), 3u) << "the robot must drop tags";
   TagSlamPipelineConfig config;
   config.tracker.use_scan_matching = false;  // Kleiner's Fig. 3: correction of odometry
-  const TagSlamPipelineResult r = run_tag_slam_pipeline({run}, config);
+  // With its slip detector, as the robot runs (without one, pushing obstacles a quarter of
+  // the time adds phantom travel and the EKF is worse than raw odometry: tracking's tests).
+  const TagSlamPipelineResult r =
+      run_tag_slam_pipeline({run}, config, &kleiner_slip_models(scenario.noise).tree);
   const RobotOutcome& robot = r.robots.at(0);
   ASSERT_TRUE(robot.corrected_errors && robot.odometry_errors);
   ASSERT_GE(robot.track.tag_passages.size(), 3u);

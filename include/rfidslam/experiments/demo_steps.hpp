@@ -12,7 +12,7 @@ namespace rfidslam::experiments {
 /// "Tag SLAM" report section and metrics["tag_slam"].
 void tag_slam_demo_step(viz::DemoState& state);
 
-/// The steps of `rfidslam demo`: the world steps, then tag SLAM.
+/// The steps of `rfidslam demo`: the world steps, tag SLAM, then a team exploration.
 std::vector<viz::DemoStep> mission_demo_steps();
 
 }  // namespace rfidslam::experiments
