@@ -22,7 +22,7 @@ struct OptimizeArgs {
   std::string robust = "none";
   double robust_delta = 1.0;
   bool robust_loops_only = false;
-  std::string linear_solver = "ldlt";
+  std::string linear_solver = "block";
   int max_iterations = 100;
   std::string lm_damping = "marquardt";
   double initial_lambda = 1e-12;
@@ -35,7 +35,8 @@ graph::OptimizerConfig make_config(const OptimizeArgs& a) {
   c.solver = graph::parse_solver(a.solver);
   c.backend = graph::parse_backend(a.backend);
   c.linear_solver = a.linear_solver == "cholmod" ? graph::LinearSolverType::kCholmodSupernodal
-                                                 : graph::LinearSolverType::kSimplicialLdlt;
+                    : a.linear_solver == "ldlt"  ? graph::LinearSolverType::kSimplicialLdlt
+                                                 : graph::LinearSolverType::kBlockCholesky;
   c.max_iterations = a.max_iterations;
   c.lm_damping = a.lm_damping == "levenberg" ? graph::LmDamping::kLevenberg
                                              : graph::LmDamping::kMarquardt;
@@ -117,8 +118,9 @@ void add_optimize_command(CLI::App& app) {
   cmd->add_option("--robust-delta", a->robust_delta, "kernel width (DCS: phi)");
   cmd->add_flag("--robust-loops-only", a->robust_loops_only,
                 "no kernel on odometry edges (ids i -> i+1)");
-  cmd->add_option("--linear-solver", a->linear_solver, "ldlt or cholmod")
-      ->check(CLI::IsMember({"ldlt", "cholmod"}));
+  cmd->add_option("--linear-solver", a->linear_solver,
+                  "block (3x3 block Cholesky), ldlt (Eigen SimplicialLDLT) or cholmod (supernodal)")
+      ->check(CLI::IsMember({"block", "ldlt", "cholmod"}));
   cmd->add_option("--max-iterations", a->max_iterations, "iteration limit");
   cmd->add_option("--lm-damping", a->lm_damping, "LM damping: marquardt (diag H) or levenberg (I)")
       ->check(CLI::IsMember({"marquardt", "levenberg"}));

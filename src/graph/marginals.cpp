@@ -33,7 +33,7 @@ std::vector<Marginal> marginal_covariances(const PoseGraph& graph,
     throw std::invalid_argument("marginals: graph has components without a fixed vertex");
   }
   detail::NormalEquations ne(graph, gauge, false, RobustKernel{},
-                             LinearSolverType::kSimplicialLdlt);
+                             LinearSolverType::kBlockCholesky);
   ne.linearize(graph);
   if (ne.dimension() > 0 && !ne.factorize()) {
     throw std::runtime_error("marginals: normal equations are singular");

@@ -10,6 +10,7 @@
 #include <numeric>
 #include <utility>
 
+#include "block_cholesky.hpp"
 #include "rfidslam/graph/edge_errors.hpp"
 
 namespace rfidslam::graph::detail {
@@ -54,6 +55,27 @@ class CholmodFactorization final : public Factorization {
 
  private:
   Eigen::CholmodSupernodalLLT<SparseMatrix, Eigen::Upper> llt_;
+};
+
+// The 3 x 3 (or 2 x 2) block LDL^T of block_cholesky.hpp, for graphs whose blocks all have one size.
+template <int B>
+class BlockFactorization final : public Factorization {
+ public:
+  void analyze(const SparseMatrix& H) override { ldlt_.analyze(H); }
+  bool factorize(const SparseMatrix& H) override { return ldlt_.factorize(H, kSingularPivot); }
+  Eigen::VectorXd solve(const Eigen::VectorXd& b) const override {
+    Eigen::VectorXd x = b;
+    ldlt_.solve_in_place(x.data());
+    return x;
+  }
+  Eigen::MatrixXd solve(const Eigen::MatrixXd& rhs) const override {
+    Eigen::MatrixXd X = rhs;
+    for (Eigen::Index j = 0; j < X.cols(); ++j) ldlt_.solve_in_place(X.col(j).data());
+    return X;
+  }
+
+ private:
+  BlockCholesky<B> ldlt_;
 };
 
 template <int R, int C, typename M>
@@ -130,9 +152,20 @@ std::vector<int> fill_reducing_order(SparseMatrix& pattern) {
 
 }  // namespace
 
-std::unique_ptr<Factorization> make_factorization(LinearSolverType type) {
+std::unique_ptr<Factorization> make_factorization(LinearSolverType type, const SparseMatrix& H,
+                                                  const std::vector<int>& block_sizes) {
   if (type == LinearSolverType::kCholmodSupernodal) return std::make_unique<CholmodFactorization>();
-  return std::make_unique<LdltFactorization>();
+  if (type == LinearSolverType::kBlockCholesky && !block_sizes.empty()) {
+    const bool uniform = std::all_of(block_sizes.begin(), block_sizes.end(),
+                                     [&](int b) { return b == block_sizes.front(); });
+    if (uniform && block_sizes.front() == 3 && BlockCholesky<3>::fits(H)) {
+      return std::make_unique<BlockFactorization<3>>();
+    }
+    if (uniform && block_sizes.front() == 2 && BlockCholesky<2>::fits(H)) {
+      return std::make_unique<BlockFactorization<2>>();
+    }
+  }
+  return std::make_unique<LdltFactorization>();  // mixed pose and point blocks
 }
 
 NormalEquations::NormalEquations(const PoseGraph& graph, const Gauge& gauge,
@@ -140,10 +173,10 @@ NormalEquations::NormalEquations(const PoseGraph& graph, const Gauge& gauge,
                                  LinearSolverType solver)
     : translation_only_(translation_only),
       kernel_(kernel),
-      pose_dim_(translation_only ? 2 : 3),
-      factorization_(make_factorization(solver)) {
+      pose_dim_(translation_only ? 2 : 3) {
   assign_blocks(graph, gauge);
   build_pattern();
+  factorization_ = make_factorization(solver, H_, size_);
   b_.setZero(dim_);
 }
 

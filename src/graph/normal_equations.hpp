@@ -49,7 +49,9 @@ class Factorization {
   virtual Eigen::VectorXd solve(const Eigen::VectorXd& b) const = 0;
   virtual Eigen::MatrixXd solve(const Eigen::MatrixXd& B) const = 0;
 };
-std::unique_ptr<Factorization> make_factorization(LinearSolverType type);
+/// kBlockCholesky falls back to Eigen's SimplicialLDLT unless every block has the same size 2 or 3.
+std::unique_ptr<Factorization> make_factorization(LinearSolverType type, const SparseMatrix& H,
+                                                  const std::vector<int>& block_sizes);
 
 class NormalEquations {
  public:

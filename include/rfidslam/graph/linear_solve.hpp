@@ -26,6 +26,6 @@ struct LinearSolveResult {
 
 /// Solves for all free positions in place. Throws std::invalid_argument for invalid graphs.
 LinearSolveResult solve_linear_positions(
-    PoseGraph& graph, LinearSolverType solver = LinearSolverType::kSimplicialLdlt);
+    PoseGraph& graph, LinearSolverType solver = LinearSolverType::kBlockCholesky);
 
 }  // namespace rfidslam::graph

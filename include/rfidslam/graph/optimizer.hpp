@@ -23,8 +23,10 @@ namespace rfidslam::graph {
 
 enum class SolverType { kGaussNewton, kLevenbergMarquardt, kDogLeg };
 enum class Backend { kNative, kCeres };
-/// Sparse Cholesky of the native back end (both use a block AMD ordering; see docs/graph.md).
-enum class LinearSolverType { kSimplicialLdlt, kCholmodSupernodal };
+/// Sparse Cholesky of the native back end, all on the same fill-reducing block order
+/// (docs/graph.md): Cholesky on 3 x 3 / 2 x 2 blocks (Eigen's SimplicialLDLT when pose and point
+/// blocks are mixed), Eigen's scalar SimplicialLDLT, or CHOLMOD's supernodal LLT.
+enum class LinearSolverType { kBlockCholesky, kSimplicialLdlt, kCholmodSupernodal };
 /// LM's damping matrix D in (H + lambda D): Marquardt's diag(H), or Levenberg's c I with
 /// c = the largest diagonal entry of the first H (so lambda stays unit-free).
 enum class LmDamping { kMarquardt, kLevenberg };
@@ -35,7 +37,7 @@ enum class LmDamping { kMarquardt, kLevenberg };
 struct OptimizerConfig {
   SolverType solver = SolverType::kDogLeg;
   Backend backend = Backend::kNative;
-  LinearSolverType linear_solver = LinearSolverType::kSimplicialLdlt;
+  LinearSolverType linear_solver = LinearSolverType::kBlockCholesky;
   int max_iterations = 100;          ///< Linearisations (accepted or not)
   double function_tolerance = 1e-7;  ///< Stop when (F_old - F_new) / F_old < this
   double step_tolerance = 1e-9;      ///< Stop when |dx| < this * (|x| + this)
