@@ -1,15 +1,22 @@
 // Simulator benchmarks: real-time factor of a 300 m tour with every sensor, cost growth with
 // world size and UHF tag count, laser rays per second. With --write-uhf-plot=DIR it instead
-// writes the measured-vs-simulated UHF detection curves (CSV + SVG) for docs/simulation.md.
+// writes the measured-vs-simulated UHF detection curves (CSV + SVG) for docs/simulation.md; with
+// --vorst-odometry=SETS it prints the vorst preset's odometry residual after alignment for every
+// tour of SETS sets of the 13 Vorst tours (--noise=scale,track,wheel,turn overrides the preset's
+// encoder noise, for calibration).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <sstream>
 #include <string>
+#include <vector>
 
+#include "rfidslam/sim/odometry_error.hpp"
 #include "rfidslam/sim/scenario.hpp"
 #include "rfidslam/sim/sensors.hpp"
 #include "rfidslam/sim/simulation.hpp"
@@ -183,14 +190,72 @@ void write_uhf_plot(const std::string& dir) {
               sim::rms_difference(model, measured));
 }
 
+// --- Vorst preset calibration: odometry residual after rigid alignment per tour. ---
+
+std::vector<double> parse_numbers(const std::string& text) {
+  std::vector<double> v;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) v.push_back(std::stod(item));
+  return v;
+}
+
+void vorst_odometry(int sets, const std::vector<double>& noise) {
+  sim::RobotConfig robot = sim::robot_preset("vorst");
+  robot.laser.enabled = false;
+  robot.uhf.enabled = false;
+  sim::OdometryNoise& n = robot.encoders.noise;
+  double* fields[] = {&n.scale_sigma, &n.track_sigma, &n.wheel_sigma_m, &n.turn_sigma_rad};
+  for (std::size_t i = 0; i < noise.size() && i < 4; ++i) *fields[i] = noise[i];
+  std::printf("noise scale %g track %g wheel %g turn %g\n", n.scale_sigma, n.track_sigma,
+              n.wheel_sigma_m, n.turn_sigma_rad);
+  const world::World w = world::generate_floor_plan(sim::vorst_floor_plan(2010));
+  std::printf("set,tour,length_m,residual_m,stuck_s,slip_s\n");
+  std::vector<double> all;
+  for (int set = 0; set < sets; ++set) {
+    const std::vector<sim::Tour> tours =
+        sim::vorst_tours(w, 100 + static_cast<std::uint64_t>(set));
+    for (std::size_t i = 0; i < tours.size(); ++i) {
+      sim::SimulationConfig config;
+      config.seed = static_cast<std::uint64_t>(set) * tours.size() + i;
+      const Run run = sim::simulate_robot(w, robot, tours[i].start, tours[i].waypoints, config);
+      const double e = sim::aligned_mean_error(sim::truth_poses(run), run.odometry);
+      all.push_back(e);
+      int stuck = 0;
+      int slipping = 0;
+      for (const TruthState& t : run.truth) {
+        stuck += t.stuck ? 1 : 0;
+        slipping += t.slipping ? 1 : 0;
+      }
+      const double dt = 1.0 / robot.encoders.rate_hz;
+      std::printf("%d,%zu,%.1f,%.3f,%.2f,%.2f\n", set, i, tours[i].length_m, e, stuck * dt,
+                  slipping * dt);
+    }
+  }
+  double mean = 0.0;
+  for (const double e : all) mean += e / static_cast<double>(all.size());
+  double var = 0.0;
+  for (const double e : all) var += (e - mean) * (e - mean) / static_cast<double>(all.size() - 1);
+  std::printf("mean %.3f std %.3f over %zu tours (paper 1.27 +- 0.65)\n", mean, std::sqrt(var),
+              all.size());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::vector<double> noise;
+  int sets = 0;
   for (int i = 1; i < argc; ++i) {
     if (std::strncmp(argv[i], "--write-uhf-plot=", 17) == 0) {
       write_uhf_plot(argv[i] + 17);
       return 0;
     }
+    if (std::strncmp(argv[i], "--noise=", 8) == 0) noise = parse_numbers(argv[i] + 8);
+    if (std::strncmp(argv[i], "--vorst-odometry=", 17) == 0) sets = std::atoi(argv[i] + 17);
+  }
+  if (sets > 0) {
+    vorst_odometry(sets, noise);
+    return 0;
   }
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();

@@ -2,6 +2,7 @@
 // generation, each over world sizes 200 -> 20 000 m^2 of free area.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <random>
@@ -41,14 +42,20 @@ std::vector<Vec2> free_points(const w::World& world, std::size_t n, std::uint64_
   return points;
 }
 
-/// Laser-like rays: 4 m, random free origins and angles, in a generated building.
-void BM_CastRay(benchmark::State& state) {
-  const w::World& world = world_of(double(state.range(0)));
-  const std::vector<Vec2> origins = free_points(world, 4096, 1);
+/// 4096 random angles (ray i uses angles[(i * 7) & 4095] from origins[i & 4095]).
+std::vector<double> random_angles() {
   std::mt19937_64 rng(2);
   std::uniform_real_distribution<double> angle(-3.14159, 3.14159);
   std::vector<double> angles(4096);
   for (double& a : angles) a = angle(rng);
+  return angles;
+}
+
+/// Laser-like rays: 4 m, random free origins and angles, in a generated building.
+void BM_CastRay(benchmark::State& state) {
+  const w::World& world = world_of(double(state.range(0)));
+  const std::vector<Vec2> origins = free_points(world, 4096, 1);
+  const std::vector<double> angles = random_angles();
   double mean_range = 0.0;
   for (std::size_t k = 0; k < 4096; ++k) {
     mean_range += w::cast_ray(world, origins[k], angles[(k * 7) & 4095], 4.0).range_m / 4096.0;
@@ -64,6 +71,33 @@ void BM_CastRay(benchmark::State& state) {
   state.counters["mean_range_m"] = mean_range;
 }
 BENCHMARK(BM_CastRay)->Arg(200)->Arg(2000)->Arg(20000);
+
+/// Brute-force peer of BM_CastRay on the same rays: march along the ray in steps of half a cell
+/// (the naive ray caster of many simulators; it can still clip corners the DDA never misses).
+void BM_CastRayMarching(benchmark::State& state) {
+  const w::World& world = world_of(double(state.range(0)));
+  const std::vector<Vec2> origins = free_points(world, 4096, 1);
+  const std::vector<double> angles = random_angles();
+  const rfidslam::MapLimits& L = world.materials.limits();
+  const double step = 0.5 * L.resolution_m();
+  std::size_t i = 0;
+  double sum = 0.0;
+  for (auto _ : state) {
+    const Vec2 o = origins[i & 4095];
+    const double a = angles[(i * 7) & 4095];
+    const Vec2 d(std::cos(a), std::sin(a));
+    double t = 0.0;
+    for (; t < 4.0; t += step) {
+      const auto m = world.materials.get(L.cell_of(o + t * d));
+      if (!m || w::blocks_laser(*m)) break;
+    }
+    sum += std::min(t, 4.0);
+    ++i;
+  }
+  benchmark::DoNotOptimize(sum);
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_CastRayMarching)->Arg(200)->Arg(2000)->Arg(20000);
 
 /// Worst case: every ray runs its full 4 m (80 cells at 0.05 m) through open space.
 void BM_CastRayOpenSpace(benchmark::State& state) {

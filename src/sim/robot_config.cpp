@@ -128,7 +128,10 @@ RobotConfig vorst_preset() {
   // Calibrated: mean residual after rigid alignment over the 13 Vorst tours ~1.27 m
   // (test VorstPreset.OdometryResidualMatchesPaper, docs/simulation.md).
   r.encoders.noise = {
-      .scale_sigma = 0.001, .track_sigma = 0.004, .wheel_sigma_m = 0.005, .turn_sigma_rad = 0.016};
+      .scale_sigma = 0.0012,
+      .track_sigma = 0.0101,
+      .wheel_sigma_m = 0.0106,
+      .turn_sigma_rad = 0.0312};
   return r;
 }
 

@@ -17,6 +17,11 @@ constexpr double kSkipDistanceM = 1.0;           // skip waypoints closer than t
 constexpr double kFinalApproachGain = 0.8;       // [1/s]: slow down near the final waypoint
 constexpr double kFinalApproachMinSpeed = 0.05;  // [m/s]
 constexpr double kMaxWheelSlip = 0.98;           // a wheel's slip ratio stays below this
+constexpr double kSightMarginM = 0.03;           // a pursuit point needs this much room [m]
+constexpr double kSightStepM = 0.05;             // steps of the line-of-sight check [m]
+constexpr int kSightBacktrack = 8;               // waypoints tried before the pursuit point
+constexpr double kRecoveryClearanceM = 0.10;     // recovery goes on until this much room [m]
+constexpr double kRecoveryExtraShare = 1.0;      // ... for at most this share of recovery_s
 
 bool is_right(std::size_t wheel) {
   return wheel == static_cast<std::size_t>(Wheel::kFrontRight) ||
@@ -73,7 +78,23 @@ void RobotSim::set_path(std::vector<Vec2> waypoints) {
   recoveries_here_ = 0;
 }
 
-BodyVelocity RobotSim::command() {
+bool RobotSim::line_clear(const Vec2& from, const Vec2& to, const SharedWorld& shared) const {
+  const GridMap<float>& clearance = shared.clearance_m;
+  // The margin, or as much room as the robot has now (it may already stand closer).
+  const double here = clearance.get(clearance.limits().cell_of(from)).value_or(0.0f);
+  const double need = std::min(
+      here, config_.drive.radius_m + kSightMarginM + 0.5 * clearance.limits().resolution_m());
+  const double length = (to - from).norm();
+  const int steps = static_cast<int>(std::ceil(length / kSightStepM));
+  for (int i = 1; i <= steps; ++i) {
+    const Vec2 q = from + (to - from) * (static_cast<double>(i) / steps);
+    const std::optional<float> c = clearance.get(clearance.limits().cell_of(q));
+    if (!c || *c < need) return false;
+  }
+  return true;
+}
+
+BodyVelocity RobotSim::command(const SharedWorld& shared) {
   const ControllerConfig& c = config_.controller;
   const DriveConfig& d = config_.drive;
   const Vec2 p = pose_.translation();
@@ -86,7 +107,25 @@ BodyVelocity RobotSim::command() {
   }
   if (next_waypoint_ != before) recoveries_here_ = 0;
   if (idle()) return {};
-  const Vec2 to = path_[next_waypoint_] - p;
+  // Pure pursuit with line of sight (as a local planner would check): if the footprint cannot
+  // sweep straight to the pursuit point (the robot is off the path next to a door jamb or a
+  // corner), aim at the latest earlier waypoint it can reach, back towards the path.
+  // Never back past the path point nearest to the robot (it would turn back).
+  const std::size_t first =
+      next_waypoint_ > static_cast<std::size_t>(kSightBacktrack) ? next_waypoint_ - kSightBacktrack
+                                                                  : 0;
+  std::size_t nearest = next_waypoint_;
+  for (std::size_t i = first; i < next_waypoint_; ++i) {
+    if ((path_[i] - p).norm() < (path_[nearest] - p).norm()) nearest = i;
+  }
+  std::size_t target = next_waypoint_;
+  while (target > nearest + 1 && !line_clear(p, path_[target], shared)) --target;
+  // No reachable point, or only one at the robot itself (it would turn on the spot): push on.
+  if (!line_clear(p, path_[target], shared) ||
+      (target != next_waypoint_ && (path_[target] - p).norm() < 0.5 * c.lookahead_m)) {
+    target = next_waypoint_;
+  }
+  const Vec2 to = path_[target] - p;
   const double error = wrap_angle(std::atan2(to.y(), to.x()) - pose_.yaw());
   BodyVelocity u;
   u.w_rad_s = std::clamp(c.heading_gain * error, -d.max_turn_rate_rad_s, d.max_turn_rate_rad_s);
@@ -311,18 +350,29 @@ void RobotSim::step(std::int64_t step, SharedWorld& shared) {
   const std::int64_t k = step - start_step_;
   const double t_s = static_cast<double>(k) * step_s_;
   record(t_s, shared);
-  velocity_ = limit(recovery_left_s_ > 0.0 ? back_off(shared) : command());
+  velocity_ = limit(recovery_left_s_ > 0.0 ? back_off(shared) : command(shared));
   update_slip(shared);
   update_traction();
   const Vec2 before = pose_.translation();
   move(velocity_, shared);
   count_wheels(wheel_speed_);
   if (imu_) imu_->advance(step_s_, imu_rng_);
-  if (recovery_left_s_ > 0.0) recovery_left_s_ -= step_s_;
+  if (recovery_left_s_ > 0.0) {
+    recovery_left_s_ -= step_s_;
+    // Not yet clear of the obstacle (backing off slowly, e.g. on loose ground): keep going.
+    const float room = shared.clearance_m.get(shared.clearance_m.limits().cell_of(pose_.translation()))
+                           .value_or(0.0f);
+    if (recovery_left_s_ <= 0.0 && recovery_extra_s_ > 0.0 &&
+        room < config_.drive.radius_m + kRecoveryClearanceM) {
+      recovery_left_s_ = step_s_;
+      recovery_extra_s_ -= step_s_;
+    }
+  }
   stuck_s_ = stuck_ ? stuck_s_ + step_s_ : 0.0;
   if (stuck_s_ >= config_.controller.stuck_timeout_s) {
     stuck_s_ = 0.0;
     recovery_left_s_ = config_.controller.recovery_s;
+    recovery_extra_s_ = kRecoveryExtraShare * config_.controller.recovery_s;
     if (++recoveries_here_ >= kRecoveriesBeforeSkip) {
       while (next_waypoint_ + 1 < path_.size() &&
              (path_[next_waypoint_] - pose_.translation()).norm() < kSkipDistanceM) {

@@ -66,7 +66,8 @@ class RobotSim {
   int tags_left() const { return tags_left_; }
 
  private:
-  BodyVelocity command();
+  BodyVelocity command(const SharedWorld& shared);
+  bool line_clear(const Vec2& from, const Vec2& to, const SharedWorld& shared) const;
   BodyVelocity back_off(const SharedWorld& shared) const;
   BodyVelocity limit(const BodyVelocity& wanted) const;
   void update_slip(const SharedWorld& shared);
@@ -101,6 +102,7 @@ class RobotSim {
   WheelSpeeds wheel_speed_{};
   double stuck_s_ = 0.0;
   double recovery_left_s_ = 0.0;
+  double recovery_extra_s_ = 0.0;  ///< recovery time left beyond recovery_s, to reach clearance
   int recoveries_here_ = 0;
   double distance_m_ = 0.0;
   // Encoders: systematic errors and cumulative measured travel per wheel.

@@ -62,6 +62,15 @@ TEST(RobotConfig, BadFieldsAreNamed) {
   r.slip.max_loss = 0.5;
   EXPECT_NE(error_of(r).find("slip.min_loss"), std::string::npos);
   r = RobotConfig{};
+  r.slip.correlation_s = 0.0;
+  EXPECT_NE(error_of(r).find("slip.correlation_s"), std::string::npos);
+  r = RobotConfig{};
+  r.slip.wheel_spread = -0.1;
+  EXPECT_NE(error_of(r).find("slip.wheel_spread"), std::string::npos);
+  r = RobotConfig{};
+  r.slip.stuck_grip_max = 1.5;
+  EXPECT_NE(error_of(r).find("slip.stuck_grip_max"), std::string::npos);
+  r = RobotConfig{};
   r.hf.enabled = false;
   EXPECT_NE(error_of(r).find("dropper.enabled"), std::string::npos);
   r = RobotConfig{};

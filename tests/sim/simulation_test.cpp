@@ -230,6 +230,38 @@ TEST(Simulation, PushingAgainstAnObstacleGetsStuck) {
   EXPECT_GT(stuck_sum / stuck_n, 3.0 * free_sum / free_n);
 }
 
+TEST(Simulation, PassesDoorsOnLooseGroundWithoutPushingTheJambs) {
+  // A 0.9 m door in a wall across a room whose floor is loose everywhere; the path goes through
+  // the door's middle and back, laps of it. Slip yaws the body off the path, but the follower
+  // aims only at path points it can reach straight, so it hardly ever pushes a jamb.
+  world::World room = make_room(8.0, 8.0);
+  paint(room, Vec2(0.0, 3.9), Vec2(3.55, 4.1), world::Material::kWall);
+  paint(room, Vec2(4.45, 3.9), Vec2(9.0, 4.1), world::Material::kWall);
+  paint_slip(room, Vec2(0.0, 0.0), Vec2(9.0, 9.0));
+  // Close along the wall (0.3 m from it: 5 cm of room), a sharp turn into the door.
+  std::vector<Vec2> path;
+  for (int lap = 0; lap < 6; ++lap) {
+    for (double x = 1.6; x <= 4.0; x += 0.2) path.emplace_back(x, 3.6);
+    for (double y = 3.8; y <= 6.0; y += 0.2) path.emplace_back(4.0, y);
+    for (double y = 5.8; y >= 3.6; y -= 0.2) path.emplace_back(4.0, y);
+    for (double x = 3.8; x >= 1.5; x -= 0.2) path.emplace_back(x, 3.6);
+  }
+  SimulationConfig config;
+  config.seed = 5;
+  const rfidslam::Run run =
+      simulate_robot(room, bare_robot(), Pose2(1.5, 3.6, 0.0), path, config);
+  int stuck = 0;
+  int slipping = 0;
+  for (const TruthState& s : run.truth) {
+    stuck += s.stuck ? 1 : 0;
+    slipping += s.slipping ? 1 : 0;
+  }
+  const double n = static_cast<double>(run.truth.size());
+  EXPECT_GT(slipping / n, 0.3);
+  EXPECT_LT(stuck / n, 0.02) << stuck << " of " << run.truth.size();
+  EXPECT_LT((run.truth.back().pose.translation() - Vec2(1.5, 3.6)).norm(), 0.3);
+}
+
 TEST(Simulation, NoiseLevelsSpanCleanToWorseThanIntel) {
   // Intel lab robot, raw vs corrected poses over 1 m segments (docs/simulation.md):
   // 0.070 m/m and 3.5 deg/m. The worst level must be no better.

@@ -91,23 +91,31 @@ TEST(VorstScenario, WorldHasAbout400Tags) {
 
 TEST(VorstScenario, OdometryResidualMatchesPaper) {
   // Vorst 2010: odometry alone leaves 1.27 +- 0.65 m mean residual after rigid alignment over
-  // 13 tours. The preset was calibrated on 52 tours (4 tour sets) to a mean of 1.25 m; this set
-  // of 13 must land near it.
+  // 13 tours. The preset was calibrated on 104 tours (8 tour sets, `sim_bench
+  // --vorst-odometry=8`) to 1.274 +- 0.676 m, set means 1.03-1.56 and spreads 0.44-0.92; this
+  // set (1.38 +- 0.92: one tour pushes a shelf corner for 3.5 s) must land near the paper's.
   RobotConfig robot = robot_preset("vorst");
   robot.laser.enabled = false;
   robot.uhf.enabled = false;
   const std::vector<Tour>& tours = vorst_tour_set();
-  double sum = 0.0;
+  std::vector<double> errors;
   for (std::size_t i = 0; i < tours.size(); ++i) {
     SimulationConfig config;
     config.seed = i;
     const rfidslam::Run run =
         simulate_robot(vorst_world(), robot, tours[i].start, tours[i].waypoints, config);
-    sum += aligned_mean_error(truth_poses(run), run.odometry);
+    errors.push_back(aligned_mean_error(truth_poses(run), run.odometry));
   }
-  const double mean = sum / static_cast<double>(tours.size());
-  EXPECT_GT(mean, 0.8);
-  EXPECT_LT(mean, 1.8);
+  double mean = 0.0;
+  for (const double e : errors) mean += e / static_cast<double>(errors.size());
+  double variance = 0.0;
+  for (const double e : errors) {
+    variance += (e - mean) * (e - mean) / static_cast<double>(errors.size() - 1);
+  }
+  EXPECT_GT(mean, 0.9);
+  EXPECT_LT(mean, 1.6);
+  EXPECT_GT(std::sqrt(variance), 0.3);
+  EXPECT_LT(std::sqrt(variance), 1.2);
 }
 
 TEST(VorstScenario, TagsPerInquiryFallWithPower) {
