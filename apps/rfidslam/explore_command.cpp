@@ -57,6 +57,12 @@ void add_explore_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--tau", args->config.utility.tau_s, "age at which a visit weighs 1/e [s]")
       ->capture_default_str();
+  cmd->add_option("--tag-spacing", args->config.drop_spacing_m,
+                  "drop a tag when no known tag is this close [m]")
+      ->capture_default_str();
+  cmd->add_option("--k-radius", args->config.utility.k_radius_m,
+                  "k(f) = 1 when a frontier of others is this close [m]; 0: no k(f)")
+      ->capture_default_str();
   cmd->add_option("--out", args->out, "output folder")->required();
   cmd->callback([args] { run_explore(*args); });
 }

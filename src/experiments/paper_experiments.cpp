@@ -59,19 +59,27 @@ std::map<std::string, double> fig3c_run(const RunSpec& spec) {
   const int robots = std::stoi(spec.params.at("robots"));
   std::map<std::string, double> out;
   for (const std::string& mode : kFig3cModes) {
-    for (const auto& [name, value] :
-         explore::run_fig3c(w, robots, explore::parse_coordination(mode), spec.seed)) {
-      out[mode + "." + name] = value;
-    }
+    std::map<std::string, double> values =
+        explore::run_fig3c(w, robots, explore::parse_coordination(mode), spec.seed);
+    // Nobody moved (every start in a room whose door the inflated footprint cannot pass, seen on
+    // HouseExpo maps): the score explored / distance is undefined, so it is left out.
+    if (values.at("distance_m") <= 0.0) values.erase("score");
+    for (const auto& [name, value] : values) out[mode + "." + name] = value;
   }
-  out["rfid_over_full"] = out.at("rfid.score") / out.at("full.score");
-  out["rfid_over_none"] = out.at("rfid.score") / out.at("none.score");
+  auto ratio = [&](const std::string& a, const std::string& b, const std::string& name) {
+    if (out.contains(a) && out.contains(b) && out.at(b) > 0.0) out[name] = out.at(a) / out.at(b);
+  };
+  ratio("rfid.score", "full.score", "rfid_over_full");
+  ratio("rfid.score", "none.score", "rfid_over_none");
   return out;
 }
 
-std::string plus_minus(const CellStat& s) {
+std::string plus_minus(const SummaryRow& row, const std::string& value) {
+  const auto it = row.stats.find(value);
+  if (it == row.stats.end()) return "-";
   char text[64];
-  std::snprintf(text, sizeof text, "%.3f ± %.3f", s.mean, s.ci95);
+  std::snprintf(text, sizeof text, "%.3f ± %.3f (%zu)", it->second.mean, it->second.ci95,
+                it->second.count);
   return text;
 }
 
@@ -83,8 +91,8 @@ void fig3c_report(const std::vector<RunResult>& results, const fs::path& out) {
   std::map<std::string, std::vector<const SummaryRow*>> by_map;
   for (const SummaryRow& row : rows) by_map[row.params.at("map")].push_back(&row);
   std::string table =
-      "| map | robots | runs | none | rfid | full | radio | rfid / full (paired) | rfid / none "
-      "(paired) |\n|---|---|---|---|---|---|---|---|---|\n";
+      "| map | robots | none | rfid | full | radio | rfid / full (paired) | rfid / none (paired) "
+      "|\n|---|---|---|---|---|---|---|---|\n";
   for (const std::string& map : kFig3cMaps) {
     const auto it = by_map.find(map);
     if (it == by_map.end()) continue;
@@ -97,21 +105,20 @@ void fig3c_report(const std::vector<RunResult>& results, const fs::path& out) {
     for (const std::string& mode : kFig3cModes) {
       viz::BarSeries s{mode, {}, {}, {}};
       for (const SummaryRow* row : cells) {
-        const CellStat& stat = row->stats.at(mode + ".score");
-        s.values.push_back(stat.mean);
-        s.errors.push_back(stat.ci95);
+        const auto stat = row->stats.find(mode + ".score");
+        s.values.push_back(stat == row->stats.end() ? 0.0 : stat->second.mean);
+        s.errors.push_back(stat == row->stats.end() ? 0.0 : stat->second.ci95);
       }
       plot.series.push_back(std::move(s));
     }
     viz::render_plot(plot, out / ("fig3c_" + map + ".png"));
     for (const SummaryRow* row : cells) {
-      table += "| " + map + " | " + row->params.at("robots") + " | " +
-               std::to_string(row->stats.at("rfid.score").count) + " |";
+      table += "| " + map + " | " + row->params.at("robots") + " |";
       for (const std::string& mode : kFig3cModes) {
-        table += " " + plus_minus(row->stats.at(mode + ".score")) + " |";
+        table += " " + plus_minus(*row, mode + ".score") + " |";
       }
-      table += " " + plus_minus(row->stats.at("rfid_over_full")) + " | " +
-               plus_minus(row->stats.at("rfid_over_none")) + " |\n";
+      table += " " + plus_minus(*row, "rfid_over_full") + " | " +
+               plus_minus(*row, "rfid_over_none") + " |\n";
     }
   }
   io::write_file_atomic(out / "table.md", table);
