@@ -4,9 +4,11 @@
 #include <stdexcept>
 
 #include "rfidslam/experiments/explore_outputs.hpp"
+#include "rfidslam/experiments/fingerprint_outputs.hpp"
 #include "rfidslam/experiments/kleiner.hpp"
 #include "rfidslam/experiments/tag_slam_outputs.hpp"
 #include "rfidslam/experiments/tracking_experiments.hpp"
+#include "rfidslam/experiments/vorst.hpp"
 
 namespace rfidslam::experiments {
 namespace {
@@ -58,9 +60,43 @@ void tag_slam_demo_step(viz::DemoState& state) {
   state.report.sections.push_back(std::move(section));
 }
 
+void fingerprints_demo_step(viz::DemoState& state) {
+  // Vorst's robot on the fourth of the 13 tours (~125 m, with loops) of the 195 m^2 shelf world.
+  const VorstTourSpec spec{.tour = 3, .seed = state.config.seed};
+  const Run run = simulate_vorst_tour(spec);
+  const FingerprintOutcome outcome = run_fingerprint_outcome(run, spec.pipeline);
+  write_fingerprint_outputs(state.out_dir / "fingerprints", run, outcome);
+  state.metrics["fingerprints"] = fingerprint_metrics(outcome);
+
+  viz::Section section{"UHF fingerprint SLAM (Vorst 2010)", {}};
+  std::string text = "The Vorst robot (4 UHF antennas, odometry) drove a tour of " +
+                     std::to_string(run.uhf_inquiries.size()) + " inquiries through a shelf " +
+                     "world; " + std::to_string(outcome.result.loop_closures.size()) +
+                     " loop closures were inferred from the fingerprints (posterior >= " +
+                     std::to_string(spec.pipeline.posterior_threshold).substr(0, 4) + ").";
+  section.blocks.push_back(viz::Paragraph{text});
+  if (outcome.metrics) {
+    const auto row = [](const eval::ErrorStats& s) {
+      char cell[64];
+      std::snprintf(cell, sizeof cell, "%.3f (max %.3f)", s.mean, s.max);
+      return std::string(cell);
+    };
+    section.blocks.push_back(viz::Table{
+        {"trajectory", "mean residual error [m]"},
+        {{"odometry", row(outcome.metrics->odometry_m)},
+         {"fingerprint estimate", row(outcome.metrics->estimate_m)}},
+        "After rigid alignment to ground truth; " +
+            std::to_string(outcome.metrics->false_loops) +
+            " false loop closures. All outputs are in fingerprints/."});
+  }
+  section.blocks.push_back(viz::Image{"fingerprints/trajectory.png", "trajectory.png"});
+  state.report.sections.push_back(std::move(section));
+}
+
 std::vector<viz::DemoStep> mission_demo_steps() {
   std::vector<viz::DemoStep> steps = viz::default_demo_steps();
   steps.push_back({"simulate, track and tag SLAM", tag_slam_demo_step});
+  steps.push_back({"UHF fingerprint SLAM", fingerprints_demo_step});
   steps.push_back({"team exploration through RFID tags", team_exploration_demo_step});
   return steps;
 }

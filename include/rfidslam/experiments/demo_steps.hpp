@@ -12,7 +12,12 @@ namespace rfidslam::experiments {
 /// "Tag SLAM" report section and metrics["tag_slam"].
 void tag_slam_demo_step(viz::DemoState& state);
 
-/// The steps of `rfidslam demo`: the world steps, tag SLAM, then a team exploration.
+/// Simulates the Vorst robot on a ~125 m tour of the 195 m^2 UHF shelf world, runs the
+/// fingerprint pipeline, writes the outputs of `rfidslam slam fingerprints` into
+/// fingerprints/, and adds the "UHF fingerprint SLAM" section and metrics["fingerprints"].
+void fingerprints_demo_step(viz::DemoState& state);
+
+/// The steps of `rfidslam demo`: the world steps, tag SLAM, fingerprints, team exploration.
 std::vector<viz::DemoStep> mission_demo_steps();
 
 }  // namespace rfidslam::experiments
