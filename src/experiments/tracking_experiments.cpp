@@ -94,11 +94,11 @@ std::map<std::string, double> drift_run(const RunSpec& spec) {
   add_errors(run, ekf, false, "ekf", values);
   add_errors(run, track(run, config, &models.threshold), false, "thr", values);
   add_errors(run, track(run, config, &models.tree), false, "slip", values);
-  // The same with the IMU's heading noise at the simulated gyro's measured drift (~1 deg in
-  // 10 min) instead of the default 0.003 rad/sqrt(s): NEES with an honest heading model.
-  tracking::TrackerConfig tuned = config;
-  tuned.motion.sigma_imu_rad_per_sqrt_s = 0.001;
-  add_errors(run, track(run, tuned, &models.tree), false, "tuned", values);
+  // The same with session 1's IMU heading noise (0.003 rad/sqrt(s), 4x the simulated gyro's
+  // drift of ~1 deg in 10 min): the NEES it gives, beside the default's.
+  tracking::TrackerConfig imu3 = config;
+  imu3.motion.sigma_imu_rad_per_sqrt_s = 0.003;
+  add_errors(run, track(run, imu3, &models.tree), false, "imu3", values);
   config.use_scan_matching = true;
   const tracking::TrackResult scan = track(run, config, &models.tree);
   add_errors(run, scan, false, "scan", values);
@@ -149,8 +149,8 @@ void write_markdown(const std::vector<SummaryRow>& rows, const std::vector<RunRe
   std::ostringstream md;
   md << "| level | slip zones | n |";
   for (const auto& [key, label] : kVariants) md << ' ' << label << " final / mean [m], heading [deg] |";
-  md << " EKF NEES | +slip NEES | +slip NEES, IMU 0.001 | +scan NEES |\n|---|---|---|";
-  for (std::size_t i = 0; i < kVariants.size() + 4; ++i) md << "---|";
+  md << " EKF NEES | +slip NEES | +slip NEES, IMU 0.003 | +scan NEES | +slip in 95 % |\n|---|---|---|";
+  for (std::size_t i = 0; i < kVariants.size() + 5; ++i) md << "---|";
   md << '\n';
   for (const SummaryRow& row : rows) {
     md << "| " << row.params.at("noise") << " | " << row.params.at("slip") << " | "
@@ -160,9 +160,9 @@ void write_markdown(const std::vector<SummaryRow>& rows, const std::vector<RunRe
          << fixed(row.stats.at(key + "_mean_m").mean, 2) << ", "
          << fixed(row.stats.at(key + "_heading_deg").mean, 1) << " |";
     }
-    for (const char* key : {"ekf_nees", "slip_nees", "tuned_nees", "scan_nees"}) {
+    for (const char* key : {"ekf_nees", "slip_nees", "imu3_nees", "scan_nees", "slip_nees_in95"}) {
       const auto it = row.stats.find(key);
-      md << ' ' << (it == row.stats.end() ? "-" : fixed(it->second.mean, 1)) << " |";
+      md << ' ' << (it == row.stats.end() ? "-" : fixed(it->second.mean, 2)) << " |";
     }
     md << '\n';
   }

@@ -1,9 +1,9 @@
 // Scenario test on the simulator: the regression of session 1, where odometry + IMU tracked
 // worse than raw odometry (tag_slam_pipeline_test's run: 120 m^2, high encoder noise). Cause:
-// the robot pushes against obstacles for a quarter of the run; its wheels keep turning, and
-// with the IMU's accurate heading this phantom travel adds up along one direction instead of
-// scattering as it does under raw odometry's wandering heading. The slip detector (trained on
-// other simulated drives) must stop it.
+// the robot pushed against obstacles for a quarter of the run (simulator as of 1c738ae); its
+// wheels kept turning, and with the IMU's accurate heading this phantom travel added up along
+// one direction instead of scattering as under raw odometry's wandering heading. With the
+// slip detector (trained on other simulated drives) the EKF must beat raw odometry.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -67,12 +67,13 @@ TEST(SimulatedDrift, ImuAndSlipDetectorBeatRawOdometryAtHighNoise) {
   const SlipModel tree = train_slip_tree(training, {});
   const SlipModel threshold = train_slip_threshold(training, 0.2);
   const rfidslam::Run run = simulate(3, 4, sim::OdometryNoiseLevel::kHigh, 250.0);
-  // The data has the property the test is about: long pushing against obstacles.
-  double stuck_s = 0.0;
+  // The data has the property the test is about: wheels turning while the body does not
+  // follow (slip zones, pushing against obstacles).
+  double slip_s = 0.0;
   for (std::size_t i = 1; i < run.truth.size(); ++i) {
-    if (run.truth[i].stuck) stuck_s += run.truth[i].t_s - run.truth[i - 1].t_s;
+    if (run.truth[i].stuck || run.truth[i].slipping) slip_s += run.truth[i].t_s - run.truth[i - 1].t_s;
   }
-  ASSERT_GT(stuck_s, 0.1 * run.truth.back().t_s);
+  ASSERT_GT(slip_s, 0.02 * run.truth.back().t_s);
   TrackerConfig config{.use_scan_matching = false, .start_pose = run.truth.front().pose};
   const TrackResult plain = track(run, config);
   const Errors raw = mean_errors(run, plain, true);

@@ -23,7 +23,8 @@ struct MotionNoise {
   double sigma_lateral_m_per_sqrt_m = 0.02;    ///< pose odometry only: sideways drift after 1 m
   double sigma_alpha_rad_per_sqrt_m = 0.05;    ///< encoder turn: std after 1 m travelled [rad]
   double sigma_alpha_rad_per_sqrt_rad = 0.1;   ///< encoder turn: std after 1 rad turned [rad]
-  double sigma_imu_rad_per_sqrt_s = 0.003;     ///< IMU turn: std after 1 s [rad]
+  double sigma_imu_rad_per_sqrt_s = 0.001;     ///< IMU turn: std after 1 s [rad] (the simulated
+                                               ///< gyro drifts ~1 deg in 10 min: 0.0007)
   double slip_sigma_m_per_sqrt_m = 0.5;        ///< on slip: std of the true distance after 1 m
                                                ///< of wheel travel (d itself is set to 0)
   double min_sigma_d_m = 1e-4;                 ///< floor per step (keeps Sigma_u invertible)
