@@ -75,36 +75,53 @@ BENCHMARK(BM_PipelineScale)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();
 
-/// Share of the exhaustive search's candidates (p >= theta_p, before screening) that the
-/// inverted index also proposes, and both searches' times.
+/// Share of the exhaustive search's candidates (p >= theta_p, before screening) and of its
+/// screened loop closures that the inverted index also proposes, at the scale setting (4
+/// partners, 32 postings per tag) and at the library defaults (16, 256) and a wide cap (16,
+/// 4096); and the searches' wall times (exhaustive / index: the same-run ratio).
 void BM_IndexRecallVsExhaustive(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   const Run run = synthetic_uhf_run(warehouse(n));
   FingerprintConfig exhaustive = scalable();
   exhaustive.search = CandidateSearch::kExhaustive;
-  const FingerprintConfig indexed = scalable();
-  double recall = 0.0;
-  double exhaustive_s = 0.0;
-  double indexed_s = 0.0;
-  std::size_t reference = 0;
+  const std::vector<std::pair<std::size_t, std::size_t>> settings = {{4, 32}, {16, 256}, {16, 4096}};
   for (auto _ : state) {
     const FingerprintSlamResult e = run_fingerprint_slam(run, exhaustive);
-    const FingerprintSlamResult x = run_fingerprint_slam(run, indexed);
-    exhaustive_s = e.times.candidates_s + e.times.classify_s;
-    indexed_s = x.times.candidates_s + x.times.classify_s;
-    const std::set<LoopCandidate> found(x.candidates.begin(), x.candidates.end());
-    std::size_t hits = 0;
-    for (const LoopCandidate& c : e.candidates) hits += found.count(c);
-    reference = e.candidates.size();
-    recall = reference == 0 ? 1.0 : double(hits) / double(reference);
+    state.counters["exhaustive_candidates"] = double(e.candidates.size());
+    state.counters["exhaustive_loops"] = double(e.loop_closures.size());
+    state.counters["exhaustive_search_s"] = e.times.candidates_s + e.times.classify_s;
+    for (const auto& [partners, cap] : settings) {
+      FingerprintConfig indexed = scalable();
+      indexed.index_candidates_per_query = partners;
+      indexed.index_max_posting = cap;
+      const FingerprintSlamResult x = run_fingerprint_slam(run, indexed);
+      const std::set<LoopCandidate> found(x.candidates.begin(), x.candidates.end());
+      std::size_t hits = 0;
+      for (const LoopCandidate& c : e.candidates) hits += found.count(c);
+      // A screened exhaustive loop closure counts as found if the index has a candidate whose
+      // outgoing node lies within one screening window of it and pairs the same place (j too).
+      std::size_t loops_found = 0;
+      for (const LoopClosure& l : e.loop_closures) {
+        for (const LoopCandidate& c : x.candidates) {
+          const auto near = [&](std::size_t a, std::size_t b) {
+            return std::abs(double(a) - double(b)) <= 4.0;  // 4 inquiries = 1 m at 0.25 m spacing
+          };
+          if (near(c.i, l.candidate.i) && near(c.j, l.candidate.j)) {
+            ++loops_found;
+            break;
+          }
+        }
+      }
+      const std::string tag = "_" + std::to_string(partners) + "_" + std::to_string(cap);
+      state.counters["recall" + tag] =
+          e.candidates.empty() ? 1.0 : double(hits) / double(e.candidates.size());
+      state.counters["loop_recall" + tag] =
+          e.loop_closures.empty() ? 1.0 : double(loops_found) / double(e.loop_closures.size());
+      state.counters["index_search_s" + tag] = x.times.candidates_s + x.times.classify_s;
+    }
   }
-  state.counters["recall"] = recall;
-  state.counters["exhaustive_candidates"] = double(reference);
-  state.counters["exhaustive_search_s"] = exhaustive_s;
-  state.counters["index_search_s"] = indexed_s;
 }
 BENCHMARK(BM_IndexRecallVsExhaustive)
-    ->Arg(1000)
     ->Arg(3000)
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
