@@ -7,7 +7,11 @@
 #include <vector>
 
 #include "rfidslam/explore/fig3c.hpp"
+#include "rfidslam/explore/robot_explorer.hpp"
 #include "rfidslam/explore/tag_codec.hpp"
+#include "rfidslam/world/grid_planner.hpp"
+#include "rfidslam/world/queries.hpp"
+#include "rfidslam/world/ray_cast.hpp"
 
 namespace rfidslam::explore {
 namespace {
@@ -72,6 +76,61 @@ BENCHMARK(BM_Fig3cCell100Runs)
     ->Unit(benchmark::kSecond)
     ->UseRealTime()
     ->Iterations(1);
+
+/// A robot's map of the 1240 m^2 building after 360-degree scans from every 8th free cell of
+/// its lower-left quarter (a mid-run state: frontiers along the quarter's edge), and a start.
+struct MidRunMap {
+  RobotExplorer explorer;
+  Vec2 start;
+};
+MidRunMap mid_run_map() {
+  const world::World w = fig3c_world(1240.0);
+  const ExploreConfig config;
+  const MapLimits& wl = w.materials.limits();
+  const MapLimits limits(config.map_resolution_m, wl.origin_m() - Vec2(1.0, 1.0),
+                         static_cast<int>((wl.width_m() + 2.0) / config.map_resolution_m),
+                         static_cast<int>((wl.height_m() + 2.0) / config.map_resolution_m));
+  MidRunMap m{RobotExplorer(RobotId{0}, limits, config), Vec2::Zero()};
+  const GridMap<std::uint8_t> free = world::largest_free_component(w);
+  bool have_start = false;
+  for (int y = 0; y < wl.height() / 2; y += 8) {
+    for (int x = 0; x < wl.width() / 2; x += 8) {
+      if (free.at({x, y}) == 0) continue;
+      const Vec2 p = wl.center_of({x, y});
+      LaserScan scan;
+      scan.angle_min_rad = -kPi;
+      scan.angle_increment_rad = 2.0 * kPi / 180;
+      scan.range_max_m = config.laser_range_m;
+      for (int i = 0; i < 180; ++i) {
+        const world::RayHit hit =
+            world::cast_ray(w, p, -kPi + i * scan.angle_increment_rad, config.laser_range_m);
+        scan.ranges_m.push_back(static_cast<float>(hit.hit ? hit.range_m : config.laser_range_m));
+      }
+      m.explorer.insert_scan(Pose2(p, 0.0), scan);
+      if (!have_start) m.start = p;
+      have_start = true;
+    }
+  }
+  return m;
+}
+
+// Peer comparison: one target selection (early-stopped Dijkstra, Eq. 6) against the whole-grid
+// Dijkstra of the world planner that session 1 ran (in a window, then on the whole grid).
+void BM_SelectTarget(benchmark::State& state) {
+  const MidRunMap m = mid_run_map();
+  for (auto _ : state) benchmark::DoNotOptimize(m.explorer.select_target(m.start, 0.0));
+  state.counters["frontiers"] = static_cast<double>(m.explorer.frontiers().size());
+}
+BENCHMARK(BM_SelectTarget)->Unit(benchmark::kMicrosecond);
+
+void BM_WholeGridDijkstra(benchmark::State& state) {
+  const MidRunMap m = mid_run_map();
+  const CellIndex start = m.explorer.map().limits().cell_of(m.start);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(world::travel_cost_from(m.explorer.cost_grid(), start));
+  }
+}
+BENCHMARK(BM_WholeGridDijkstra)->Unit(benchmark::kMicrosecond);
 
 void BM_TagCodecRoundTrip(benchmark::State& state) {
   TagContent c;
