@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -71,7 +72,17 @@ BENCHMARK(BM_Tour300m)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 void BM_WorldSize(benchmark::State& state) {
   const world::World& w = generated(static_cast<double>(state.range(0)), false);
-  run_tour(state, w, 60.0);
+  // Per-run setup (clearance transform of the whole grid, tag index, fading seeds): a run
+  // with an empty path, timed once outside the loop (CPU).
+  const sim::TourPlanner planner(w, sim::PlannerConfig{});
+  Rng rng(3);
+  const Pose2 at(planner.random_point(rng), 0.0);
+  const std::clock_t start = std::clock();
+  const Run idle = sim::simulate_robot(w, sim::robot_preset("default"), at, {}, {});
+  benchmark::DoNotOptimize(idle.truth.size());
+  state.counters["setup_cpu_ms"] =
+      1000.0 * static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC;
+  state.counters["simulated_s"] = run_tour(state, w, 300.0);
   state.counters["uhf_tags"] = static_cast<double>(w.uhf_tags.size());
 }
 BENCHMARK(BM_WorldSize)
