@@ -48,6 +48,9 @@ inline tracking::TrackerConfig default_tracker_config(const Run& run) {
     const double median_step = steps[steps.size() / 2];
     config.scan_matcher.search_linear_m = std::clamp(0.5 * median_step, 0.2, 1.0);
     config.scan_matcher.search_angular_rad = deg_to_rad(median_step > 0.2 ? 12.0 : 6.0);
+    // A log's odometry poses between sparse scans carry no calibrated noise model: search the
+    // whole window instead of the prior's 3 sigma (Intel: 0.247 -> 0.182 m with it off).
+    config.scan_matcher.window_sigmas = 0.0;
   }
   return config;
 }
