@@ -118,7 +118,7 @@ void fig3ab_report(const std::vector<RunResult>& results, const fs::path& out) {
                        {}};
     for (const auto& [key, label] :
          std::vector<std::pair<std::string, std::string>>{{"odometry_mean_m", "odometry"},
-                                                          {"tracked_mean_m", "odometry + IMU"},
+                                                          {"tracked_mean_m", "EKF (odometry, IMU, slip detector)"},
                                                           {"corrected_mean_m", "RFID corrected"}}) {
       viz::Series s{label, {}, {}, {}, {}, true, true};
       for (const SummaryRow* row : cells) {
