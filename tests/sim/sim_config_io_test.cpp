@@ -62,6 +62,8 @@ TEST(RobotConfigYaml, ErrorsNameFileLineAndField) {
   EXPECT_NE(error_of("drive:\n  max_speed_m_s: fast\n").find("drive.max_speed_m_s"),
             std::string::npos);
   EXPECT_THROW(parse_robot_config("uhf:\n  model:\n    rounds: 0\n", "r.yaml"), ConfigError);
+  EXPECT_NE(error_of("slip:\n  wheel_spread: -1\n").find("slip.wheel_spread"), std::string::npos);
+  EXPECT_NE(error_of("slip:\n  spin_up: x\n").find("robot.yaml:2"), std::string::npos);
 }
 
 TEST(Waypoints, ParsesPairsAndRejectsJunk) {
