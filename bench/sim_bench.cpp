@@ -3,9 +3,11 @@
 // writes the measured-vs-simulated UHF detection curves (CSV + SVG) for docs/simulation.md; with
 // --vorst-odometry=SETS it prints the vorst preset's odometry residual after alignment for every
 // tour of SETS sets of the 13 Vorst tours (--noise=scale,track,wheel,turn overrides the preset's
-// encoder noise, for calibration).
+// encoder noise, for calibration); with --vorst-tags the distinct UHF tags per inquiry over the
+// 13 Vorst tours at four power levels.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -251,6 +253,39 @@ void vorst_odometry(int sets, const std::vector<double>& noise) {
               all.size());
 }
 
+// Distinct tags per inquiry (all antennas) of the vorst preset over the 13 Vorst tours (tour
+// seed 100, run seed = tour index), at full power and 4, 8, 12 dB less.
+void vorst_tags() {
+  const world::World w = world::generate_floor_plan(sim::vorst_floor_plan(2010));
+  const std::vector<sim::Tour> tours = sim::vorst_tours(w, 100);
+  for (const double less_db : {0.0, 4.0, 8.0, 12.0}) {
+    sim::RobotConfig robot = sim::robot_preset("vorst");
+    robot.laser.enabled = false;
+    robot.uhf.power_dbm -= less_db;
+    double sum = 0.0;
+    std::size_t inquiries = 0;
+    std::size_t most = 0;
+    for (std::size_t i = 0; i < tours.size(); ++i) {
+      sim::SimulationConfig config;
+      config.seed = i;
+      const Run run = sim::simulate_robot(w, robot, tours[i].start, tours[i].waypoints, config);
+      for (const UhfInquiry& q : run.uhf_inquiries) {
+        std::vector<std::uint64_t> ids;
+        for (const UhfAntennaReads& a : q.antennas) {
+          for (const UhfTagCount& t : a.tags) ids.push_back(t.tag.value);
+        }
+        std::sort(ids.begin(), ids.end());
+        const auto n = static_cast<std::size_t>(std::unique(ids.begin(), ids.end()) - ids.begin());
+        sum += static_cast<double>(n);
+        most = std::max(most, n);
+        ++inquiries;
+      }
+    }
+    std::printf("%.0f dBm: %.2f tags per inquiry (max %zu) over %zu inquiries\n",
+                robot.uhf.power_dbm, sum / static_cast<double>(inquiries), most, inquiries);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -263,6 +298,10 @@ int main(int argc, char** argv) {
     }
     if (std::strncmp(argv[i], "--noise=", 8) == 0) noise = parse_numbers(argv[i] + 8);
     if (std::strncmp(argv[i], "--vorst-odometry=", 17) == 0) sets = std::atoi(argv[i] + 17);
+    if (std::strcmp(argv[i], "--vorst-tags") == 0) {
+      vorst_tags();
+      return 0;
+    }
   }
   if (sets > 0) {
     vorst_odometry(sets, noise);
