@@ -82,6 +82,20 @@ TEST(PosePointEdgeError, JacobiansMatchNumerical) {
   }
 }
 
+// The assembly (normal_equations.cpp) uses J_i = -I, J_j = I for XY-XY edges without calling
+// a Jacobian function: check that convention numerically too.
+TEST(PointEdgeError, JacobiansMatchNumerical) {
+  const Vec2 p_i(1.5, -0.3);
+  const Vec2 p_j(-2.0, 4.1);
+  const Vec2 z(0.7, 0.2);
+  const Mat2 N_i = numerical_jacobian<2, 2>(
+      [&](const Vec2& d) { return point_edge_error(p_i + d, p_j, z); }, Vec2::Zero());
+  const Mat2 N_j = numerical_jacobian<2, 2>(
+      [&](const Vec2& d) { return point_edge_error(p_i, p_j + d, z); }, Vec2::Zero());
+  EXPECT_MATRIX_NEAR(N_i, Mat2(-Mat2::Identity()), 1e-8);
+  EXPECT_MATRIX_NEAR(N_j, Mat2(Mat2::Identity()), 1e-8);
+}
+
 TEST(Chi2, SumsWeightedSquaredErrorsWithoutHalf) {
   PoseGraph g;
   g.add_pose({VertexId{0}, Pose2(0, 0, 0)});
