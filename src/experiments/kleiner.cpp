@@ -1,5 +1,7 @@
 #include "rfidslam/experiments/kleiner.hpp"
 
+#include <string>
+
 #include "rfidslam/core/random.hpp"
 #include "rfidslam/sim/robot_config.hpp"
 #include "rfidslam/sim/simulation.hpp"
@@ -17,21 +19,50 @@ world::World kleiner_world(const KleinerScenario& scenario) {
   return world::generate_floor_plan(config);
 }
 
-Run simulate_kleiner_run(const world::World& world, const KleinerScenario& scenario) {
+namespace {
+
+sim::RobotConfig kleiner_robot(const KleinerScenario& scenario) {
   sim::RobotConfig robot = sim::robot_preset("kleiner");
   robot.encoders.noise = sim::odometry_noise(scenario.noise);
   // The tag falls under the reader's antenna, so the drop itself is the tag's first passage
   // (the tag's position is then known from the pose at the drop, as in Kleiner's robot).
   robot.dropper.T_robot_dropper = robot.hf.T_robot_antenna;
+  return robot;
+}
+
+sim::Tour search_tour(const world::World& world, const KleinerScenario& scenario,
+                      double max_length_m, const std::string& stream) {
   const sim::CoverageConfig coverage{.covered_share = scenario.covered_share,
-                                     .max_length_m = scenario.max_tour_m};
+                                     .max_length_m = max_length_m};
   const sim::TourPlanner planner(world, coverage.planner);
-  Rng rng = make_rng(scenario.run_seed, "kleiner-start");
+  Rng rng = make_rng(scenario.run_seed, stream);
   const Vec2 start = planner.random_point(rng);
-  const sim::Tour tour = planner.coverage_tour(coverage, start);
+  return planner.coverage_tour(coverage, start);
+}
+
+}  // namespace
+
+Run simulate_kleiner_run(const world::World& world, const KleinerScenario& scenario) {
+  const sim::Tour tour = search_tour(world, scenario, scenario.max_tour_m, "kleiner-start");
   sim::SimulationConfig config;
   config.seed = scenario.run_seed;
-  return sim::simulate_robot(world, robot, tour.start, tour.waypoints, config);
+  return sim::simulate_robot(world, kleiner_robot(scenario), tour.start, tour.waypoints, config);
+}
+
+std::vector<Run> simulate_kleiner_team(const world::World& world, const KleinerScenario& scenario,
+                                       std::size_t robots, double start_interval_s) {
+  sim::SimulationConfig config;
+  config.seed = scenario.run_seed;
+  sim::Simulation simulation(world, config);
+  for (std::size_t k = 0; k < robots; ++k) {
+    const sim::Tour tour = search_tour(world, scenario, scenario.max_tour_m / double(robots),
+                                       "kleiner-team-start-" + std::to_string(k));
+    const RobotId id = simulation.add_robot(kleiner_robot(scenario), tour.start,
+                                            start_interval_s * double(k));
+    simulation.set_path(id, tour.waypoints);
+  }
+  simulation.run_until_idle();
+  return simulation.take_runs();
 }
 
 }  // namespace rfidslam::experiments

@@ -9,6 +9,7 @@
 #include "rfidslam/experiments/kleiner.hpp"
 #include "rfidslam/experiments/table.hpp"
 #include "rfidslam/experiments/tag_slam_pipeline.hpp"
+#include "rfidslam/eval/ate.hpp"
 #include "rfidslam/experiments/tracking_experiments.hpp"
 #include "rfidslam/io/map_io.hpp"
 #include "rfidslam/viz/plot.hpp"
@@ -134,6 +135,49 @@ void fig3ab_report(const std::vector<RunResult>& results, const fs::path& out) {
   }
 }
 
+// Position errors of a team's corrected trajectories in their group's frame, under ONE rigid
+// alignment for all of them (a merged map is only as good as the robots agree): NaN when the
+// robots are not all in one group.
+double team_error_m(const TagSlamPipelineResult& r) {
+  std::vector<eval::PosePair> pairs;
+  for (const RobotOutcome& robot : r.robots) {
+    if (robot.truth.empty()) return std::nan("");
+    const eval::Association a = eval::associate(robot.corrected, robot.truth);
+    pairs.insert(pairs.end(), a.pairs.begin(), a.pairs.end());
+  }
+  if (r.team.groups.size() != 1 || pairs.size() < 2) return std::nan("");
+  return eval::absolute_trajectory_error(pairs).position_m.mean;
+}
+
+std::map<std::string, double> team_run(const RunSpec& spec) {
+  const std::string& map = spec.params.at("map");
+  const std::size_t robots = std::stoul(spec.params.at("robots"));
+  const KleinerScenario scenario{.noise = sim::OdometryNoiseLevel::kMedium,
+                                 .run_seed = spec.seed};
+  const std::vector<Run> runs = simulate_kleiner_team(cached_world(map), scenario, robots);
+  TagSlamPipelineConfig config;
+  config.tracker.use_scan_matching = false;
+  config.build_map = false;
+  const TagSlamPipelineResult r =
+      run_tag_slam_pipeline(runs, config, &kleiner_slip_models(scenario.noise).tree);
+  double each_robot = 0.0;
+  for (const RobotOutcome& robot : r.robots) {
+    each_robot += robot.corrected_errors ? robot.corrected_errors->position_m.mean : std::nan("");
+  }
+  return {{"groups", static_cast<double>(r.team.groups.size())},
+          {"merged", r.team.groups.size() == 1 ? 1.0 : 0.0},
+          {"team_error_m", team_error_m(r)},
+          {"robot_error_m", each_robot / static_cast<double>(robots)},
+          {"tag_error_m",
+           r.tag_errors_after ? r.tag_errors_after->position_m.mean : std::nan("")},
+          {"tags", static_cast<double>(r.team.group_tags.front().size())}};
+}
+
+void team_report(const std::vector<RunResult>& results, const fs::path& out) {
+  write_summary_csv(out / "summary.csv", summarize_by_cell(results));
+  write_runs_csv(out / "runs.csv", results);
+}
+
 // Synthetic building for the timing sweep: n tags on a square lattice 2 m apart, passed by a
 // lawn-mower sweep along the rows and then along the columns (every tag twice: loops
 // everywhere), with a displacement covariance of 0.05 m^2 per metre.
@@ -231,6 +275,16 @@ Experiment kleiner_fig3ab_maps_experiment() {
           },
           fig3ab_run,
           fig3ab_report};
+}
+
+Experiment kleiner_team_experiment() {
+  return {"kleiner-team",
+          "Kleiner Sec. IV: 1-3 robots starting at unknown places and times, merged through "
+          "shared tags: team vs single-robot error",
+          20,
+          [] { return cartesian_cells({{"map", {"589", "1240"}}, {"robots", {"1", "2", "3"}}}); },
+          team_run,
+          team_report};
 }
 
 Experiment kleiner_timing_experiment() {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
 #include "rfidslam/core/run_data.hpp"
 #include "rfidslam/sim/odometry_noise.hpp"
@@ -27,6 +28,13 @@ world::World kleiner_world(const KleinerScenario& scenario);
 /// Simulates one run of the scenario in `world` (from kleiner_world).
 Run simulate_kleiner_run(const world::World& world, const KleinerScenario& scenario);
 
+/// A team in one world: `robots` Kleiner robots start one after another (every
+/// start_interval_s) at random free places, each on its own search tour (at most
+/// max_tour_m / robots long), and read each other's dropped tags. One Run per robot, each in
+/// its own time.
+std::vector<Run> simulate_kleiner_team(const world::World& world, const KleinerScenario& scenario,
+                                       std::size_t robots, double start_interval_s = 60.0);
+
 }  // namespace rfidslam::experiments
 
 #include "rfidslam/experiments/registry.hpp"
@@ -41,6 +49,12 @@ Experiment kleiner_fig3ab_experiment();
 /// The same on three worlds from ../shared/datasets/maps of similar size (HouseExpo 262 and
 /// 553 m^2, Willow Garage 1333 m^2); the folder is $RFIDSLAM_DATASETS or ../shared/datasets.
 Experiment kleiner_fig3ab_maps_experiment();
+
+/// Team map merging: 1, 2 or 3 robots (medium noise) start one after another at random places
+/// of the 589 and 1240 m^2 buildings, each on its own search tour; tag SLAM merges them through
+/// the tags they share. Per run: whether all merged, the team's error under one alignment
+/// (team_error_m), the robots' own errors, the merged tag map's error.
+Experiment kleiner_team_experiment();
 
 /// Computation time of the linear correction as the tag graph grows from 50 to 10^5 tags
 /// (synthetic lattice buildings passed twice), beside the paper's 2.19 s (589 m^2) and 9.87 s

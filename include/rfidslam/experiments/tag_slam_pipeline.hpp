@@ -23,6 +23,11 @@ struct TagSlamPipelineConfig {
   tags::TagSlamConfig slam;
   bool build_map = true;
   mapping::MapBuildConfig map;
+  /// Start each robot's track at (0, 0, first IMU yaw): the IMU's yaw is absolute (compass
+  /// referenced, as Kleiner's), so robots that started anywhere share the orientation of their
+  /// frames and the tags that tie them need only give the translations (the linear merge).
+  /// Off: every track starts at tracker.start_pose.
+  bool heading_from_imu = true;
   void validate() const;
 };
 
