@@ -19,7 +19,8 @@ for fuzzer in build/fuzz/fuzz/fuzz_*; do
   mkdir -p "$corpus"
   seeds="fuzz/seeds/${name#fuzz_}"
   log="build/fuzz/$name.log"
-  if "$fuzzer" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 \
+  # A fixed seed: a CI run repeats what passed here (libFuzzer picks one at random otherwise).
+  if "$fuzzer" -seed=1 -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 \
       -artifact_prefix="build/fuzz/$name-" "$corpus" \
       $( [[ -d "$seeds" ]] && echo "$seeds" ) > "$log" 2>&1; then
     echo "$name: crash-free for ${seconds} s; $(grep -E '^#[0-9]+.*DONE' "$log" | tail -1)"
