@@ -26,6 +26,10 @@ struct RawScan {
   std::optional<Pose2> odometry;  // FLASER odom fields
 };
 
+// Ranges are stored as float: anything longer than any laser (and than float) is an error, not
+// an infinity (found by fuzz_carmen: 1.5e77 became inf).
+constexpr double kMaxRangeM = 1.0e6;
+
 std::vector<float> read_ranges(Tokens& tokens, std::size_t count) {
   std::vector<float> ranges;
   ranges.reserve(count);
@@ -33,6 +37,7 @@ std::vector<float> read_ranges(Tokens& tokens, std::size_t count) {
     const std::string field = "range[" + std::to_string(i) + "]";
     const double r = tokens.real(field);
     if (r < 0.0) tokens.fail(field, "negative range");
+    if (r > kMaxRangeM) tokens.fail(field, "range beyond " + std::to_string(kMaxRangeM) + " m");
     ranges.push_back(static_cast<float>(r));
   }
   return ranges;
@@ -257,7 +262,9 @@ Run parse_scan_json(std::string_view text, const std::string& source, const Lase
       const std::string rf = field + ".range[" + std::to_string(i) + "]";
       if (!r.is_number()) throw IoError(source, 0, rf, "not a number");
       const double v = r.get<double>();
-      if (!std::isfinite(v) || v < 0.0) throw IoError(source, 0, rf, "not a finite range >= 0");
+      if (!std::isfinite(v) || v < 0.0 || v > kMaxRangeM) {
+        throw IoError(source, 0, rf, "not a range in [0, " + std::to_string(kMaxRangeM) + "] m");
+      }
       s.ranges.push_back(static_cast<float>(v));
     }
     if (!raw.empty() && s.ranges.size() != raw.front().ranges.size()) {

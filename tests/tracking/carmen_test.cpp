@@ -58,6 +58,9 @@ TEST(CarmenLog, BadLinesNameFileLineAndField) {
   EXPECT_NE(error_of([] { parse_carmen_log("FLASER 2 1.0 nan 0 0 0 0 0 0 1 h 1\n", "a.log"); })
                 .find("a.log:1: range[1]"),
             std::string::npos);
+  EXPECT_NE(error_of([] { parse_carmen_log("FLASER 2 1.0 1.5e77 0 0 0 0 0 0 1 h 1\n", "a.log"); })
+                .find("a.log:1: range[1]: range beyond"),
+            std::string::npos);  // float would make it inf (found by fuzz_carmen)
   EXPECT_NE(error_of([] {
               parse_carmen_log("FLASER 1 1.0 0 0 0 0 0 0 5 h 5\nFLASER 1 1.0 0 0 0 0 0 0 3.5 h 3.5\n", "a.log");
             }).find("a.log:2: ipc_timestamp: time goes backwards"),
@@ -88,6 +91,10 @@ TEST(ScanJson, ReadsRecordsInStampOrder) {
                 .find("map.1.y"),
             std::string::npos);
   EXPECT_NE(error_of([] { parse_scan_json("{\"map\":\n{\"1\": nope}", "s.json"); }).find("s.json:2:"),
+            std::string::npos);
+  // A range beyond any laser (float would make it inf) is an error (found by fuzz_carmen).
+  EXPECT_NE(error_of([] { parse_scan_json(R"({"map":{"1":{"x":0,"y":0,"theta":0,"range":[1e77]}}})", "s.json"); })
+                .find("map.1.range[0]"),
             std::string::npos);
   // A number beyond double's range (found by fuzz_scan_json) is an IoError, not a crash.
   EXPECT_NE(error_of([] { parse_scan_json(R"({"map": 5e555})", "s.json"); }).find("s.json"),
