@@ -6,8 +6,7 @@
 #include "command.hpp"
 #include "rfidslam/experiments/tag_slam_outputs.hpp"
 #include "rfidslam/io/run_io.hpp"
-#include "rfidslam/io/text_reader.hpp"
-#include "rfidslam/tracking/slip_detector.hpp"
+#include "track_common.hpp"
 
 namespace rfidslam::app {
 namespace {
@@ -26,10 +25,7 @@ void run(const Args& args) {
   experiments::TagSlamPipelineConfig config;
   config.slam.variant = args.nonlinear ? tags::Variant::kNonlinear : tags::Variant::kLinear;
   config.tracker.use_scan_matching = !args.no_scan_matching;
-  std::optional<tracking::SlipModel> model;
-  if (!args.slip_model.empty()) {
-    model = tracking::slip_model_from_text(io::read_text_file(args.slip_model), args.slip_model);
-  }
+  const std::optional<tracking::SlipModel> model = load_slip_model(args.slip_model);
   const auto result = experiments::run_tag_slam_pipeline(runs, config, model ? &*model : nullptr);
   experiments::write_tag_slam_outputs(args.out, result, config);
   std::cout << experiments::tag_slam_metrics(result, config).dump(2) << "\n";

@@ -158,10 +158,7 @@ void run_track(const TrackArgs& a) {
   Run run = load_any_run(a.run);
   if (a.laser_range_m > 0.0) io::clip_laser_range(run, a.laser_range_m);
   tracking::TrackerConfig config = make_config(a, run);
-  std::optional<tracking::SlipModel> model;
-  if (!a.slip_model.empty()) {
-    model = tracking::slip_model_from_text(io::read_text_file(a.slip_model), a.slip_model);
-  }
+  const std::optional<tracking::SlipModel> model = load_slip_model(a.slip_model);
   const auto start = std::chrono::steady_clock::now();
   const tracking::TrackResult result = tracking::track(run, config, model ? &*model : nullptr);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,8 @@
 #include "rfidslam/io/carmen.hpp"
 #include "rfidslam/io/metrics.hpp"
 #include "rfidslam/io/run_io.hpp"
+#include "rfidslam/io/text_reader.hpp"
+#include "rfidslam/tracking/slip_detector.hpp"
 #include "rfidslam/tracking/tracker.hpp"
 
 namespace rfidslam::app {
@@ -32,6 +35,12 @@ inline Run load_any_run(const std::filesystem::path& path) {
 
 /// Defaults for the input: start at the first truth (or odometry) pose; logs whose scans are
 /// far apart (subsampled logs such as the intel JSON) get a wider scan-matcher window.
+/// The slip model saved by `rfidslam train-slip` at `path`; none when the path is empty.
+inline std::optional<tracking::SlipModel> load_slip_model(const std::string& path) {
+  if (path.empty()) return std::nullopt;
+  return tracking::slip_model_from_text(io::read_text_file(path), path);
+}
+
 inline tracking::TrackerConfig default_tracker_config(const Run& run) {
   tracking::TrackerConfig config;
   if (!run.truth.empty()) {

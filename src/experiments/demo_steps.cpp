@@ -13,11 +13,15 @@
 namespace rfidslam::experiments {
 namespace {
 
-std::string metres(const std::optional<TrajectoryErrors>& e) {
-  if (!e) return "-";
+// "mean (max max)" of position errors [m], as the report's tables show them.
+std::string metres(const eval::ErrorStats& s) {
   char text[64];
-  std::snprintf(text, sizeof text, "%.3f (max %.3f)", e->position_m.mean, e->position_m.max);
+  std::snprintf(text, sizeof text, "%.3f (max %.3f)", s.mean, s.max);
   return text;
+}
+
+std::string metres(const std::optional<TrajectoryErrors>& e) {
+  return e ? metres(e->position_m) : "-";
 }
 
 }  // namespace
@@ -76,15 +80,10 @@ void fingerprints_demo_step(viz::DemoState& state) {
                      std::to_string(spec.pipeline.posterior_threshold).substr(0, 4) + ").";
   section.blocks.push_back(viz::Paragraph{text});
   if (outcome.metrics) {
-    const auto row = [](const eval::ErrorStats& s) {
-      char cell[64];
-      std::snprintf(cell, sizeof cell, "%.3f (max %.3f)", s.mean, s.max);
-      return std::string(cell);
-    };
     section.blocks.push_back(viz::Table{
         {"trajectory", "mean residual error [m]"},
-        {{"odometry", row(outcome.metrics->odometry_m)},
-         {"fingerprint estimate", row(outcome.metrics->estimate_m)}},
+        {{"odometry", metres(outcome.metrics->odometry_m)},
+         {"fingerprint estimate", metres(outcome.metrics->estimate_m)}},
         "After rigid alignment to ground truth; " +
             std::to_string(outcome.metrics->false_loops) +
             " false loop closures. All outputs are in fingerprints/."});
