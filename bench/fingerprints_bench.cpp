@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <string>
+#include <vector>
 
 #include "rfidslam/fingerprints/pipeline.hpp"
 #include "rfidslam/fingerprints/synthetic.hpp"
@@ -75,49 +77,70 @@ BENCHMARK(BM_PipelineScale)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();
 
-/// Share of the exhaustive search's candidates (p >= theta_p, before screening) and of its
-/// screened loop closures that the inverted index also proposes, at the scale setting (4
-/// partners, 32 postings per tag) and at the library defaults (16, 256) and a wide cap (16,
-/// 4096); and the searches' wall times (exhaustive / index: the same-run ratio).
+/// True if the candidate pairs the same places as the loop closure: both nodes within 4
+/// inquiries (1 m at 0.25 m spacing, one screening window).
+bool near_pair(const LoopCandidate& c, const LoopCandidate& l) {
+  const auto near = [](std::size_t a, std::size_t b) { return std::abs(double(a) - double(b)) <= 4.0; };
+  return near(c.i, l.i) && near(c.j, l.j);
+}
+
+/// Share of `reference` matched by some candidate of `found` (near_pair).
+double share_found(const std::vector<LoopClosure>& reference, const std::vector<LoopCandidate>& found) {
+  if (reference.empty()) return 1.0;
+  std::size_t hits = 0;
+  for (const LoopClosure& l : reference) {
+    hits += std::any_of(found.begin(), found.end(),
+                        [&](const LoopCandidate& c) { return near_pair(c, l.candidate); });
+  }
+  return double(hits) / double(reference.size());
+}
+
+/// Recall of the inverted index against the paper's exhaustive search on one run, per index
+/// setting (partners per query / postings per (tag, antenna) / visit window in dm):
+/// - recall: share of the exhaustive candidates (p >= theta_p, before screening) also proposed;
+/// - loop_recall: share of the exhaustive screened loop closures with an index candidate near
+///   both nodes (near_pair);
+/// - screened_recall: the same against the index's own screened loop closures (what enters
+///   the graph);
+/// - search_cpu_s: CPU seconds of candidate search + classification (exhaustive in
+///   exhaustive_search_cpu_s: the same-run ratio).
 void BM_IndexRecallVsExhaustive(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   const Run run = synthetic_uhf_run(warehouse(n));
   FingerprintConfig exhaustive = scalable();
   exhaustive.search = CandidateSearch::kExhaustive;
-  const std::vector<std::pair<std::size_t, std::size_t>> settings = {{4, 32}, {16, 256}, {16, 4096}};
+  struct Setting {
+    std::size_t partners;
+    std::size_t cap;
+    double window_m;
+  };
+  const std::vector<Setting> settings = {{1, 256, 2.0}, {2, 256, 2.0}, {4, 256, 2.0},
+                                         {8, 256, 2.0}, {16, 256, 2.0}, {4, 32, 2.0},
+                                         {4, 256, 0.0}, {16, 256, 0.0}};
   for (auto _ : state) {
     const FingerprintSlamResult e = run_fingerprint_slam(run, exhaustive);
     state.counters["exhaustive_candidates"] = double(e.candidates.size());
     state.counters["exhaustive_loops"] = double(e.loop_closures.size());
-    state.counters["exhaustive_search_s"] = e.times.candidates_s + e.times.classify_s;
-    for (const auto& [partners, cap] : settings) {
+    state.counters["exhaustive_search_cpu_s"] = e.cpu_times.candidates_s + e.cpu_times.classify_s;
+    for (const Setting& s : settings) {
       FingerprintConfig indexed = scalable();
-      indexed.index_candidates_per_query = partners;
-      indexed.index_max_posting = cap;
+      indexed.index_candidates_per_query = s.partners;
+      indexed.index_max_posting = s.cap;
+      indexed.index_visit_window_m = s.window_m;
       const FingerprintSlamResult x = run_fingerprint_slam(run, indexed);
       const std::set<LoopCandidate> found(x.candidates.begin(), x.candidates.end());
       std::size_t hits = 0;
       for (const LoopCandidate& c : e.candidates) hits += found.count(c);
-      // A screened exhaustive loop closure counts as found if the index has a candidate whose
-      // outgoing node lies within one screening window of it and pairs the same place (j too).
-      std::size_t loops_found = 0;
-      for (const LoopClosure& l : e.loop_closures) {
-        for (const LoopCandidate& c : x.candidates) {
-          const auto near = [&](std::size_t a, std::size_t b) {
-            return std::abs(double(a) - double(b)) <= 4.0;  // 4 inquiries = 1 m at 0.25 m spacing
-          };
-          if (near(c.i, l.candidate.i) && near(c.j, l.candidate.j)) {
-            ++loops_found;
-            break;
-          }
-        }
-      }
-      const std::string tag = "_" + std::to_string(partners) + "_" + std::to_string(cap);
+      std::vector<LoopCandidate> screened;
+      for (const LoopClosure& l : x.loop_closures) screened.push_back(l.candidate);
+      const std::string tag = "_" + std::to_string(s.partners) + "_" + std::to_string(s.cap) +
+                              "_" + std::to_string(int(std::lround(10 * s.window_m)));
       state.counters["recall" + tag] =
           e.candidates.empty() ? 1.0 : double(hits) / double(e.candidates.size());
-      state.counters["loop_recall" + tag] =
-          e.loop_closures.empty() ? 1.0 : double(loops_found) / double(e.loop_closures.size());
-      state.counters["index_search_s" + tag] = x.times.candidates_s + x.times.classify_s;
+      state.counters["loop_recall" + tag] = share_found(e.loop_closures, x.candidates);
+      state.counters["screened_recall" + tag] = share_found(e.loop_closures, screened);
+      state.counters["loops" + tag] = double(x.loop_closures.size());
+      state.counters["search_cpu_s" + tag] = x.cpu_times.candidates_s + x.cpu_times.classify_s;
     }
   }
 }

@@ -36,6 +36,7 @@ void FingerprintConfig::validate() const {
   require(non_negative(screening_window_m), "screening_window_m", "must be >= 0", bad);
   require(index_candidates_per_query > 0, "index_candidates_per_query", "must be > 0", bad);
   require(index_max_posting > 0, "index_max_posting", "must be > 0", bad);
+  require(non_negative(index_visit_window_m), "index_visit_window_m", "must be >= 0", bad);
   require(non_negative(odometry_sigma_xy_per_sqrt_m), "odometry_sigma_xy_per_sqrt_m",
           "must be >= 0", bad);
   require(non_negative(odometry_sigma_yaw_per_sqrt_m), "odometry_sigma_yaw_per_sqrt_m",
@@ -45,6 +46,8 @@ void FingerprintConfig::validate() const {
   require(std::isfinite(online_refit_growth) && online_refit_growth > 1.0,
           "online_refit_growth", "must be > 1", bad);
   require(non_negative(tag_boresight_range_m), "tag_boresight_range_m", "must be >= 0", bad);
+  require(non_negative(graph_keyframe_spacing_m), "graph_keyframe_spacing_m", "must be >= 0",
+          bad);
   require(positive(odometry_min_sigma_xy_m), "odometry_min_sigma_xy_m", "must be > 0", bad);
   require(positive(odometry_min_sigma_yaw_rad), "odometry_min_sigma_yaw_rad", "must be > 0",
           bad);

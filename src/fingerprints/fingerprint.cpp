@@ -97,20 +97,21 @@ OdometrySample interpolate(const std::vector<OdometrySample>& track, double t_s,
   return out;
 }
 
-/// Sorts entries by tag and adds the weights of equal tags.
-SparseCounts merge_entries(SparseCounts entries) {
+/// Sorts entries by tag and adds the weights of equal tags, in place (no second allocation:
+/// this runs once per fingerprint and antenna, twice per inquiry at scale).
+void merge_entries(SparseCounts& entries) {
   std::sort(entries.begin(), entries.end(),
             [](const TagWeight& a, const TagWeight& b) { return a.tag < b.tag; });
-  SparseCounts out;
-  out.reserve(entries.size());
-  for (const TagWeight& e : entries) {
-    if (!out.empty() && out.back().tag == e.tag) {
-      out.back().weight += e.weight;
+  std::size_t out = 0;
+  for (std::size_t k = 0; k < entries.size(); ++k) {
+    if (out > 0 && entries[out - 1].tag == entries[k].tag) {
+      entries[out - 1].weight += entries[k].weight;
     } else {
-      out.push_back(e);
+      entries[out++] = entries[k];
     }
   }
-  return out;
+  entries.resize(out);
+  if (entries.capacity() > 2 * out) entries.shrink_to_fit();  // combined sums shrink ~4x
 }
 
 std::string antenna_error(std::size_t inquiry, double t_s, std::uint32_t antenna,
@@ -177,7 +178,7 @@ std::vector<Fingerprint> make_fingerprints(const Run& run, std::size_t antennas,
         if (c.count > 0) per_antenna[reads.antenna].push_back({c.tag, double(c.count)});
       }
     }
-    for (SparseCounts& a : per_antenna) a = merge_entries(std::move(a));
+    for (SparseCounts& a : per_antenna) merge_entries(a);
     out[k] = Fingerprint{.inquiry = k, .odometry = odometry[k], .antennas = std::move(per_antenna)};
   });
   return out;
@@ -198,14 +199,22 @@ Fingerprint combine_one(const std::vector<Fingerprint>& raw, std::size_t t,
   const Fingerprint& ft = raw.at(t);
   std::vector<SparseCounts> sums(ft.antennas.size());
   // d and r only grow along the run, so the first j that fails Eq. (2) ends the window.
-  for (std::size_t j = t + 1; j-- > 0;) {
+  std::size_t first = t + 1;
+  while (first > 0 && combination_weight(ft.odometry, raw[first - 1].odometry, config) != 0.0) {
+    --first;
+  }
+  for (std::size_t a = 0; a < sums.size(); ++a) {
+    std::size_t entries = 0;
+    for (std::size_t j = first; j <= t; ++j) entries += raw[j].antennas[a].size();
+    sums[a].reserve(entries);
+  }
+  for (std::size_t j = t + 1; j-- > first;) {  // newest first, as the sums were always formed
     const double w = combination_weight(ft.odometry, raw[j].odometry, config);
-    if (w == 0.0) break;
     for (std::size_t a = 0; a < sums.size(); ++a) {
       for (const TagWeight& e : raw[j].antennas[a]) sums[a].push_back({e.tag, w * e.weight});
     }
   }
-  for (SparseCounts& a : sums) a = merge_entries(std::move(a));
+  for (SparseCounts& a : sums) merge_entries(a);
   return Fingerprint{.inquiry = ft.inquiry, .odometry = ft.odometry, .antennas = std::move(sums)};
 }
 

@@ -2,6 +2,8 @@
 #include "rfidslam/fingerprints/loop_closure.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include <tbb/enumerable_thread_specific.h>
@@ -10,14 +12,10 @@
 namespace rfidslam::fingerprints {
 namespace {
 
-std::vector<TagId> tag_ids(const Fingerprint& f) {
-  std::vector<TagId> ids;
-  for (const SparseCounts& a : f.antennas) {
-    for (const TagWeight& e : a) ids.push_back(e.tag);
-  }
-  std::sort(ids.begin(), ids.end());
-  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
-  return ids;
+double antenna_norm(const SparseCounts& a) {
+  double s = 0.0;
+  for (const TagWeight& e : a) s += e.weight * e.weight;
+  return std::sqrt(s);
 }
 
 /// Screening order: true if a beats b (higher posterior, more tag ids at i, smaller (i, j)).
@@ -41,46 +39,83 @@ std::size_t loop_horizon(const std::vector<Fingerprint>& combined, std::size_t i
 }
 
 void TagIndex::add(std::size_t index, const Fingerprint& f) {
-  if (index < next_) throw std::invalid_argument("TagIndex: fingerprints must be added in order");
-  next_ = index + 1;
-  for (const TagId id : tag_ids(f)) {
-    lists_[id].push_back(static_cast<std::uint32_t>(index));
-    ++postings_;
+  if (index < travel_.size()) {
+    throw std::invalid_argument("TagIndex: fingerprints must be added in order");
+  }
+  if (index > std::size_t{0xfffffffeu}) throw std::invalid_argument("TagIndex: index >= 2^32 - 1");
+  if (lists_.size() < f.antennas.size()) lists_.resize(f.antennas.size());
+  travel_.resize(index + 1, f.odometry.travel_m);
+  for (std::size_t a = 0; a < f.antennas.size(); ++a) {
+    const double norm = antenna_norm(f.antennas[a]);
+    if (!(norm > 0.0)) continue;
+    for (const TagWeight& e : f.antennas[a]) {
+      lists_[a][e.tag.value].push_back({std::uint32_t(index), float(e.weight / norm)});
+      ++postings_;
+    }
   }
 }
 
 std::vector<std::size_t> TagIndex::query(const Fingerprint& f, std::size_t horizon,
-                                         std::size_t count, std::size_t max_posting,
-                                         Scratch& scratch) const {
-  std::vector<std::uint32_t>& shared = scratch.shared;
+                                         const IndexQuery& q, Scratch& scratch) const {
+  std::vector<float>& score = scratch.score;
   std::vector<std::uint32_t>& touched = scratch.touched;
-  if (shared.size() < next_) shared.resize(next_, 0);
+  if (score.size() < travel_.size()) score.resize(travel_.size(), 0.0f);
   touched.clear();
-  for (const TagId id : tag_ids(f)) {
-    const auto it = lists_.find(id);
-    if (it == lists_.end()) continue;
-    const std::vector<std::uint32_t>& list = it->second;
-    const auto end = std::lower_bound(list.begin(), list.end(), horizon);
-    const auto begin = end - std::min<std::ptrdiff_t>(end - list.begin(), std::ptrdiff_t(max_posting));
-    for (auto p = begin; p != end; ++p) {
-      if (shared[*p]++ == 0) touched.push_back(*p);
+  horizon = std::min(horizon, travel_.size());
+  constexpr float kTiny = std::numeric_limits<float>::min();  // a touched score stays > 0
+  for (std::size_t a = 0; a < std::min(f.antennas.size(), lists_.size()); ++a) {
+    const double norm = antenna_norm(f.antennas[a]);
+    if (!(norm > 0.0)) continue;
+    for (const TagWeight& e : f.antennas[a]) {
+      const auto it = lists_[a].find(e.tag.value);
+      if (it == lists_[a].end()) continue;
+      const std::vector<Posting>& list = it->second;
+      const auto end = std::lower_bound(
+          list.begin(), list.end(), horizon,
+          [](const Posting& p, std::size_t h) { return std::size_t{p.index} < h; });
+      const auto begin =
+          end - std::min<std::ptrdiff_t>(end - list.begin(), std::ptrdiff_t(q.max_posting));
+      const auto w = float(e.weight / norm);
+      for (auto p = begin; p != end; ++p) {
+        float& s = score[p->index];
+        if (s == 0.0f) touched.push_back(p->index);
+        s += std::max(w * p->weight, kTiny);
+      }
     }
   }
-  const auto better = [&](std::uint32_t a, std::uint32_t b) {
-    return shared[a] != shared[b] ? shared[a] > shared[b] : a < b;
+  const auto better = [&](std::uint32_t x, std::uint32_t y) {
+    return score[x] != score[y] ? score[x] > score[y] : x < y;
   };
-  const std::size_t keep = std::min(count, touched.size());
-  std::partial_sort(touched.begin(), touched.begin() + std::ptrdiff_t(keep), touched.end(),
-                    better);
-  std::vector<std::size_t> out(touched.begin(), touched.begin() + std::ptrdiff_t(keep));
-  for (const std::uint32_t j : touched) shared[j] = 0;
+  // Greedy over the best m (doubled until q.count partners are taken or all are seen).
+  std::vector<std::size_t> out;
+  std::size_t m = std::min(touched.size(), std::max<std::size_t>(8 * q.count, 64));
+  for (;;) {
+    std::partial_sort(touched.begin(), touched.begin() + std::ptrdiff_t(m), touched.end(), better);
+    out.clear();
+    for (std::size_t k = 0; k < m && out.size() < q.count; ++k) {
+      const double d = travel_[touched[k]];
+      const bool apart = std::all_of(out.begin(), out.end(), [&](std::size_t o) {
+        return std::abs(travel_[o] - d) >= q.visit_window_m;
+      });
+      if (apart) out.push_back(touched[k]);
+    }
+    if (out.size() == q.count || m == touched.size()) break;
+    m = std::min(touched.size(), 2 * m);
+  }
+  for (const std::uint32_t j : touched) score[j] = 0.0f;
   std::sort(out.begin(), out.end());
   return out;
 }
 
 std::vector<std::size_t> TagIndex::query(const Fingerprint& f, std::size_t horizon,
-                                         std::size_t count, std::size_t max_posting) {
-  return query(f, horizon, count, max_posting, scratch_);
+                                         const IndexQuery& q) {
+  return query(f, horizon, q, scratch_);
+}
+
+IndexQuery index_query(const FingerprintConfig& config) {
+  return {.count = config.index_candidates_per_query,
+          .max_posting = config.index_max_posting,
+          .visit_window_m = config.index_visit_window_m};
 }
 
 std::vector<std::size_t> candidate_partners(const std::vector<Fingerprint>& combined,
@@ -88,8 +123,7 @@ std::vector<std::size_t> candidate_partners(const std::vector<Fingerprint>& comb
                                             const FingerprintConfig& config) {
   const std::size_t horizon = loop_horizon(combined, i, config.min_loop_travel_m);
   if (config.search == CandidateSearch::kInvertedIndex) {
-    return index.query(combined[i], horizon, config.index_candidates_per_query,
-                       config.index_max_posting);
+    return index.query(combined[i], horizon, index_query(config));
   }
   std::vector<std::size_t> out(horizon);
   for (std::size_t j = 0; j < horizon; ++j) out[j] = j;
@@ -112,14 +146,14 @@ std::vector<std::pair<std::size_t, std::size_t>> candidate_pairs(
   // fingerprints answers each exactly as the growing index of the online mode does.
   TagIndex index;
   for (std::size_t i = 0; i < combined.size(); ++i) index.add(i, combined[i]);
+  const IndexQuery query = index_query(config);
   std::vector<std::vector<std::size_t>> partners(combined.size());
   tbb::enumerable_thread_specific<TagIndex::Scratch> scratches;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, combined.size(), 1024), [&](const auto& r) {
     TagIndex::Scratch& scratch = scratches.local();
     for (std::size_t i = r.begin(); i != r.end(); ++i) {
       partners[i] = index.query(combined[i], loop_horizon(combined, i, config.min_loop_travel_m),
-                                config.index_candidates_per_query, config.index_max_posting,
-                                scratch);
+                                query, scratch);
     }
   });
   for (std::size_t i = 0; i < combined.size(); ++i) {

@@ -104,6 +104,83 @@ graph::PoseGraph build_pose_graph(const std::vector<Fingerprint>& combined,
   return g;
 }
 
+std::vector<std::size_t> keyframes(const std::vector<Fingerprint>& combined,
+                                   const std::vector<LoopClosure>& loops,
+                                   const FingerprintConfig& config) {
+  std::vector<std::size_t> keys;
+  if (combined.empty()) return keys;
+  keys.push_back(0);
+  double last = combined.front().odometry.travel_m;
+  for (std::size_t k = 1; k < combined.size(); ++k) {
+    if (combined[k].odometry.travel_m - last >= config.graph_keyframe_spacing_m) {
+      keys.push_back(k);
+      last = combined[k].odometry.travel_m;
+    }
+  }
+  keys.push_back(combined.size() - 1);
+  for (const LoopClosure& loop : loops) {
+    keys.push_back(loop.candidate.i);
+    keys.push_back(loop.candidate.j);
+  }
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  return keys;
+}
+
+graph::PoseGraph build_keyframe_graph(const std::vector<Fingerprint>& combined,
+                                      const std::vector<LoopClosure>& loops,
+                                      const std::vector<std::size_t>& keys,
+                                      const FingerprintConfig& config) {
+  graph::PoseGraph g;
+  for (std::size_t n = 0; n < keys.size(); ++n) {
+    g.add_pose({.id = VertexId{std::int64_t(keys[n])},
+                .pose = combined.at(keys[n]).odometry.pose,
+                .fixed = n == 0});
+  }
+  for (std::size_t n = 0; n + 1 < keys.size(); ++n) {
+    Cov3 cov = Cov3::Zero();
+    for (std::size_t k = keys[n]; k < keys[n + 1]; ++k) {
+      cov += odometry_covariance(
+          combined[k].odometry.pose.between(combined[k + 1].odometry.pose), config);
+    }
+    g.add_edge({.from = VertexId{std::int64_t(keys[n])},
+                .to = VertexId{std::int64_t(keys[n + 1])},
+                .measurement = combined[keys[n]].odometry.pose.between(
+                    combined[keys[n + 1]].odometry.pose),
+                .information = information_of(cov)});
+  }
+  for (const LoopClosure& loop : loops) g.add_edge(loop_edge(loop));
+  return g;
+}
+
+std::vector<Pose2> interpolate_keyframes(const std::vector<Fingerprint>& combined,
+                                         const graph::PoseGraph& graph,
+                                         const std::vector<std::size_t>& keys) {
+  std::vector<Pose2> out(combined.size());
+  // World-frame correction at each keyframe: T_opt = C * T_odo.
+  std::vector<Pose2> correction(keys.size());
+  for (std::size_t n = 0; n < keys.size(); ++n) {
+    correction[n] = graph.pose(VertexId{std::int64_t(keys[n])}).pose *
+                    combined[keys[n]].odometry.pose.inverse();
+  }
+  for (std::size_t n = 0; n < keys.size(); ++n) {
+    out[keys[n]] = graph.pose(VertexId{std::int64_t(keys[n])}).pose;
+    if (n + 1 == keys.size()) break;
+    const Pose2& ca = correction[n];
+    const Pose2& cb = correction[n + 1];
+    const double da = combined[keys[n]].odometry.travel_m;
+    const double span = combined[keys[n + 1]].odometry.travel_m - da;
+    const double dyaw = wrap_angle(cb.yaw() - ca.yaw());
+    for (std::size_t k = keys[n] + 1; k < keys[n + 1]; ++k) {
+      const double u = span > 0.0 ? (combined[k].odometry.travel_m - da) / span
+                                  : double(k - keys[n]) / double(keys[n + 1] - keys[n]);
+      const Pose2 c((1.0 - u) * ca.translation() + u * cb.translation(), ca.yaw() + u * dyaw);
+      out[k] = c * combined[k].odometry.pose;
+    }
+  }
+  return out;
+}
+
 graph::PoseEdge odometry_edge(std::size_t k, const Pose2& delta, const FingerprintConfig& config) {
   return {.from = VertexId{std::int64_t(k)},
           .to = VertexId{std::int64_t(k + 1)},
@@ -186,13 +263,20 @@ FingerprintSlamResult estimate(const PreparedRun& prepared, const FingerprintCon
   if (!screened.empty()) r.loop_closures = to_loop_closures(screened, prepared.model.table);
   watch.lap(r.times.screen_s, r.cpu_times.screen_s);
 
-  r.graph = build_pose_graph(prepared.combined, r.loop_closures, config);
-  if (!r.loop_closures.empty()) r.optimization = graph::optimize(r.graph, config.optimizer);
+  if (config.graph_keyframe_spacing_m > 0.0) {
+    const std::vector<std::size_t> keys = keyframes(prepared.combined, r.loop_closures, config);
+    r.graph = build_keyframe_graph(prepared.combined, r.loop_closures, keys, config);
+    if (!r.loop_closures.empty()) r.optimization = graph::optimize(r.graph, config.optimizer);
+    r.estimate = interpolate_keyframes(prepared.combined, r.graph, keys);
+  } else {
+    r.graph = build_pose_graph(prepared.combined, r.loop_closures, config);
+    if (!r.loop_closures.empty()) r.optimization = graph::optimize(r.graph, config.optimizer);
+    for (const graph::PoseVertex& v : r.graph.poses()) r.estimate.push_back(v.pose);
+  }
   watch.lap(r.times.optimize_s, r.cpu_times.optimize_s);
-  for (std::size_t k = 0; k < prepared.combined.size(); ++k) {
-    r.odometry.push_back(prepared.combined[k].odometry.pose);
-    r.estimate.push_back(r.graph.poses()[k].pose);
-    r.times_s.push_back(prepared.combined[k].odometry.t_s);
+  for (const Fingerprint& f : prepared.combined) {
+    r.odometry.push_back(f.odometry.pose);
+    r.times_s.push_back(f.odometry.t_s);
   }
   return r;
 }

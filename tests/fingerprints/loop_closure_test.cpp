@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <random>
 #include <set>
@@ -41,49 +42,82 @@ TEST(CandidatePairs, ExhaustiveIsEveryPairFarEnoughApart) {
   EXPECT_EQ(pairs, expected);
 }
 
-TEST(TagIndex, RanksEarlierFingerprintsBySharedTagsByHand) {
+TEST(TagIndex, RanksEarlierFingerprintsBySummedCosineByHand) {
+  // One antenna, unit weights: cos(f4, f0) = 1, cos(f4, f1) = 2 / sqrt(6) = 0.816,
+  // cos(f4, f2) = 1 / sqrt(3) = 0.577, f3 shares no tag.
   const auto f = tagged({{0, {1, 2, 3}}, {1, {2, 3}}, {2, {3}}, {3, {9}}, {30, {1, 2, 3}}});
   TagIndex index;
   for (std::size_t i = 0; i < 4; ++i) index.add(i, f[i]);
   EXPECT_EQ(index.postings(), 7u);
-  EXPECT_EQ(index.query(f[4], 4, 2, 100), (std::vector<std::size_t>{0, 1}));
-  EXPECT_EQ(index.query(f[4], 4, 10, 100), (std::vector<std::size_t>{0, 1, 2}));
-  EXPECT_EQ(index.query(f[4], 1, 10, 100), (std::vector<std::size_t>{0}));
-  // Only the latest posting per tag below the horizon: tag 1 -> 0, tag 2 -> 1, tag 3 -> 2.
-  EXPECT_EQ(index.query(f[4], 4, 10, 1), (std::vector<std::size_t>{0, 1, 2}));
+  const auto q = [](std::size_t count, std::size_t cap, double window) {
+    return IndexQuery{.count = count, .max_posting = cap, .visit_window_m = window};
+  };
+  EXPECT_EQ(index.query(f[4], 4, q(2, 100, 0.0)), (std::vector<std::size_t>{0, 1}));
+  EXPECT_EQ(index.query(f[4], 4, q(10, 100, 0.0)), (std::vector<std::size_t>{0, 1, 2}));
+  EXPECT_EQ(index.query(f[4], 1, q(10, 100, 0.0)), (std::vector<std::size_t>{0}));
+  // One partner per visit: f1 lies 1 m of travel from f0 (taken first), f2 2 m.
+  EXPECT_EQ(index.query(f[4], 4, q(10, 100, 1.5)), (std::vector<std::size_t>{0, 2}));
+  EXPECT_EQ(index.query(f[4], 4, q(10, 100, 2.5)), (std::vector<std::size_t>{0}));
+  // Only the latest posting per tag below the horizon: tag 1 -> f0, tag 2 -> f1, tag 3 -> f2,
+  // so the scores are 1/3, 1/sqrt(6) = 0.408 and 1/sqrt(3) = 0.577.
+  EXPECT_EQ(index.query(f[4], 4, q(2, 1, 0.0)), (std::vector<std::size_t>{1, 2}));
   EXPECT_THROW(index.add(2, f[2]), std::invalid_argument);
 }
 
-TEST(TagIndex, MatchesBruteForceSharedTagCounts) {
+TEST(TagIndex, MatchesTagsOnlyOnTheSameAntenna) {
+  TagIndex index;
+  index.add(0, fingerprint(0, 0, {counts({{5, 1.0}}), {}}));     // tag 5 on antenna 0
+  index.add(1, fingerprint(1, 0, {{}, counts({{5, 1.0}})}));     // tag 5 on antenna 1
+  index.add(2, fingerprint(2, 0, {counts({{5, 1.0}}), counts({{5, 1.0}})}));
+  const IndexQuery q{.count = 1, .max_posting = 100, .visit_window_m = 0.0};
+  const Fingerprint only_0 = fingerprint(30, 0, {counts({{5, 2.0}}), {}});
+  EXPECT_EQ(index.query(only_0, 3, {.count = 3, .max_posting = 100, .visit_window_m = 0.0}),
+            (std::vector<std::size_t>{0, 2}));
+  // Both antennas agree only with f2: score 2 against 1 for f0 and f1.
+  const Fingerprint both = fingerprint(30, 0, {counts({{5, 1.0}}), counts({{5, 3.0}})});
+  EXPECT_EQ(index.query(both, 3, q), (std::vector<std::size_t>{2}));
+}
+
+TEST(TagIndex, MatchesBruteForceGreedyBySummedCosine) {
   std::mt19937_64 rng(3);
   std::uniform_int_distribution<std::uint64_t> tag(0, 60);
+  std::uniform_real_distribution<double> weight(0.2, 3.0);
   std::vector<Fingerprint> f;
   for (int i = 0; i < 300; ++i) {
-    std::set<std::uint64_t> ids;
-    for (int k = 0; k < 6; ++k) ids.insert(tag(rng));
-    SparseCounts c;
-    for (auto id : ids) c.push_back({TagId{id}, 1.0});
-    f.push_back(fingerprint(0.5 * i, 0.0, {c}));
+    std::vector<SparseCounts> antennas(2);
+    for (SparseCounts& c : antennas) {
+      std::set<std::uint64_t> ids;
+      for (int k = 0; k < 6; ++k) ids.insert(tag(rng));
+      for (auto id : ids) c.push_back({TagId{id}, weight(rng)});
+    }
+    f.push_back(fingerprint(0.5 * i, 0.0, antennas));
   }
+  const IndexQuery q{.count = 5, .max_posting = 100000, .visit_window_m = 1.2};
   TagIndex index;
+  std::size_t compared = 0;
   for (std::size_t i = 0; i < f.size(); ++i) {
     const std::size_t horizon = loop_horizon(f, i, 20.0);
-    std::vector<std::pair<int, std::size_t>> brute;  // (-shared, j)
+    std::vector<std::pair<double, std::size_t>> brute;  // (-score, j)
     for (std::size_t j = 0; j < horizon; ++j) {
-      int shared = 0;
-      for (const auto& a : f[i].antennas[0]) {
-        for (const auto& b : f[j].antennas[0]) shared += a.tag == b.tag;
-      }
-      if (shared > 0) brute.emplace_back(-shared, j);
+      double score = 0.0;
+      for (std::size_t a = 0; a < 2; ++a) score += cosine_similarity(f[i].antennas[a], f[j].antennas[a]);
+      if (score > 0.0) brute.emplace_back(-score, j);
     }
     std::sort(brute.begin(), brute.end());
-    brute.resize(std::min<std::size_t>(brute.size(), 5));
     std::vector<std::size_t> expected;
-    for (const auto& b : brute) expected.push_back(b.second);
+    for (const auto& b : brute) {
+      if (expected.size() == q.count) break;
+      const bool apart = std::all_of(expected.begin(), expected.end(), [&](std::size_t o) {
+        return std::abs(f[o].odometry.travel_m - f[b.second].odometry.travel_m) >= q.visit_window_m;
+      });
+      if (apart) expected.push_back(b.second);
+    }
     std::sort(expected.begin(), expected.end());
-    EXPECT_EQ(index.query(f[i], horizon, 5, 100000), expected) << "query " << i;
+    compared += expected.size();
+    EXPECT_EQ(index.query(f[i], horizon, q), expected) << "query " << i;
     index.add(i, f[i]);
   }
+  EXPECT_GT(compared, 1000u);
 }
 
 TEST(CandidatePairs, IndexBuiltOnceAnswersAsTheGrowingIndex) {

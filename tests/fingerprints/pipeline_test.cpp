@@ -104,6 +104,57 @@ TEST(FingerprintSlam, SingleAntennaRunWorks) {
   EXPECT_NO_THROW(estimate(p, kIndexed));
 }
 
+TEST(KeyframeGraph, KeyframesAreSpacedByTravelPlusLoopNodesByHand) {
+  std::vector<Fingerprint> f(11);
+  for (std::size_t k = 0; k < f.size(); ++k) f[k].odometry.travel_m = double(k);
+  FingerprintConfig c;
+  c.graph_keyframe_spacing_m = 3.0;
+  EXPECT_EQ(keyframes(f, {}, c), (std::vector<std::size_t>{0, 3, 6, 9, 10}));
+  const std::vector<LoopClosure> loops = {{.candidate = {.i = 8, .j = 1, .posterior = 1.0}}};
+  EXPECT_EQ(keyframes(f, loops, c), (std::vector<std::size_t>{0, 1, 3, 6, 8, 9, 10}));
+}
+
+TEST(KeyframeGraph, ComposesOdometryAndInterpolatesTheCorrection) {
+  // A straight run along x, 1 m per step; keyframes 0, 2, 4.
+  std::vector<Fingerprint> f(5);
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    f[k].odometry.travel_m = double(k);
+    f[k].odometry.pose = Pose2(double(k), 0.0, 0.0);
+  }
+  const FingerprintConfig c;
+  const std::vector<std::size_t> keys = {0, 2, 4};
+  graph::PoseGraph g = build_keyframe_graph(f, {}, keys, c);
+  ASSERT_EQ(g.poses().size(), 3u);
+  ASSERT_EQ(g.pose_edges().size(), 2u);
+  EXPECT_TRUE(is_near(g.pose_edges()[0].measurement, Pose2(2.0, 0.0, 0.0), 1e-12));
+  // Information of two 1 m steps: 1 / (2 * 0.05^2) in x and y.
+  EXPECT_NEAR(g.pose_edges()[0].information(0, 0), 1.0 / (2.0 * 0.05 * 0.05), 1e-6);
+  // Without loop closures the estimate is the odometry.
+  const std::vector<Pose2> same = interpolate_keyframes(f, g, keys);
+  for (std::size_t k = 0; k < f.size(); ++k) EXPECT_TRUE(is_near(same[k], f[k].odometry.pose, 1e-12));
+  // Keyframe 2 moved up by 0.2 m, keyframe 4 by 0.4 m: inquiries 1 and 3 halfway in between.
+  g.poses()[1].pose = Pose2(2.0, 0.2, 0.0);
+  g.poses()[2].pose = Pose2(4.0, 0.4, 0.0);
+  const std::vector<Pose2> moved = interpolate_keyframes(f, g, keys);
+  EXPECT_TRUE(is_near(moved[1], Pose2(1.0, 0.1, 0.0), 1e-12));
+  EXPECT_TRUE(is_near(moved[3], Pose2(3.0, 0.3, 0.0), 1e-12));
+  EXPECT_TRUE(is_near(moved[4], Pose2(4.0, 0.4, 0.0), 1e-12));
+}
+
+TEST(KeyframeGraph, GivesAboutTheFullGraphsErrorOnAFixedSeedRun) {
+  const RunData& run = scenario_run();
+  const PreparedRun p = prepare_run(run, kIndexed);
+  const FingerprintSlamResult full = estimate(p, kIndexed);
+  FingerprintConfig keyed = kIndexed;
+  keyed.graph_keyframe_spacing_m = 5.0;
+  const FingerprintSlamResult r = estimate(p, keyed);
+  ASSERT_EQ(r.loop_closures.size(), full.loop_closures.size());
+  EXPECT_LT(r.graph.poses().size(), full.graph.poses().size() / 4);
+  const double e_full = mean_ate(full.estimate, run);
+  const double e_key = mean_ate(r.estimate, run);
+  EXPECT_LT(std::abs(e_key - e_full), 0.05) << "full " << e_full << " keyframes " << e_key;
+}
+
 TEST(FingerprintSlam, UnknownAntennaAndEmptyRunAreClearErrors) {
   RunData run = synthetic_uhf_run(SyntheticConfig{.seed = 2, .inquiries = 50});
   run.uhf_inquiries[7].antennas.push_back({.antenna = 9, .tags = {}});

@@ -14,7 +14,7 @@ namespace rfidslam::fingerprints {
 /// How loop-closure candidate pairs are enumerated.
 enum class CandidateSearch {
   kExhaustive,     ///< every pair >= min_loop_travel_m apart (the paper; quadratic)
-  kInvertedIndex,  ///< pairs sharing tags, via tag -> fingerprint postings, top-k per query
+  kInvertedIndex,  ///< top-k per query by summed per-antenna cosine, via (tag, antenna) postings
 };
 
 struct FingerprintConfig {
@@ -44,7 +44,8 @@ struct FingerprintConfig {
   double screening_window_m = 1.0;   ///< theta_w [m]
   CandidateSearch search = CandidateSearch::kExhaustive;
   std::size_t index_candidates_per_query = 16;  ///< inverted index: pairs kept per fingerprint
-  std::size_t index_max_posting = 256;          ///< inverted index: latest postings per tag
+  std::size_t index_max_posting = 256;  ///< inverted index: latest postings per (tag, antenna)
+  double index_visit_window_m = 2.0;    ///< inverted index: partners this far apart in travel [m]
 
   // Online mode: re-train when the training rows have grown by this factor.
   double online_refit_growth = 1.25;
@@ -60,6 +61,10 @@ struct FingerprintConfig {
   double odometry_min_sigma_yaw_rad = 0.002;       ///< floor [rad]
 
   // Optimisation of the pose graph.
+  /// 0: one vertex per inquiry (paper). Else a keyframe graph (scale): vertices at inquiry 0,
+  /// the last, every loop-closure node and the first inquiry past each further spacing of
+  /// travel [m]; odometry composed between them; the other inquiries' poses interpolated.
+  double graph_keyframe_spacing_m = 0.0;
   /// The graph back end's options. Paper: no kernel; a kernel set here acts on loop edges only
   /// (odometry edges join consecutive ids, which odometry_exempt leaves plain).
   graph::OptimizerConfig optimizer{

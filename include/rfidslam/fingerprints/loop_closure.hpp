@@ -30,7 +30,7 @@ struct LoopModel {
 };
 
 /// Pairs (i, j), j < i, to classify: all with d_i - d_j >= min_loop_travel_m (exhaustive), or
-/// those sharing a tag id, the index_candidates_per_query with most shared ids per i.
+/// per i the index's index_candidates_per_query best partners (TagIndex::query).
 std::vector<std::pair<std::size_t, std::size_t>> candidate_pairs(
     const std::vector<Fingerprint>& combined, const FingerprintConfig& config);
 
@@ -39,35 +39,53 @@ std::vector<std::pair<std::size_t, std::size_t>> candidate_pairs(
 std::size_t loop_horizon(const std::vector<Fingerprint>& combined, std::size_t i,
                          double min_loop_travel_m);
 
-/// Inverted index tag id -> fingerprints that saw it (in insertion order), for sub-quadratic
-/// candidate generation; fingerprints are added in order, each after it has been queried.
+/// What a TagIndex query returns: how many partners, from how many postings, how spread out.
+struct IndexQuery {
+  std::size_t count = 16;          ///< partners returned
+  std::size_t max_posting = 256;   ///< per (tag, antenna): only the latest postings below the horizon
+  double visit_window_m = 2.0;     ///< partners lie at least this far apart in travel [m]
+};
+
+/// Inverted index (tag id, antenna) -> fingerprints that saw the tag on that antenna, with the
+/// entry's weight divided by the antenna vector's norm; so one pass over a query's postings
+/// gives every indexed fingerprint's score s_ij = sum_a cos(f_{i,a}, f_{j,a}), the sum of the
+/// classifier's per-antenna cosine features (Eq. 4-5). Fingerprints are added in order.
 class TagIndex {
  public:
-  /// Adds fingerprint `index` (must exceed every index added before) under its tag ids.
+  /// Adds fingerprint `index` (must exceed every index added before).
   void add(std::size_t index, const Fingerprint& f);
   /// Reusable buffers of a query (one per thread).
   struct Scratch {
-    std::vector<std::uint32_t> shared;   ///< shared-tag count per fingerprint
-    std::vector<std::uint32_t> touched;  ///< fingerprints with shared > 0
+    std::vector<float> score;            ///< s_ij per fingerprint (0 when untouched)
+    std::vector<std::uint32_t> touched;  ///< fingerprints with a posting read
   };
-  /// The up to `count` fingerprints below `horizon` sharing most tag ids with f; per tag only
-  /// the latest `max_posting` postings below the horizon are read. Ties: the smaller index.
-  /// Reads only postings below the horizon, so an index holding later fingerprints too gives
-  /// the same answer (candidate_pairs builds it once and queries in parallel).
-  std::vector<std::size_t> query(const Fingerprint& f, std::size_t horizon, std::size_t count,
-                                 std::size_t max_posting, Scratch& scratch) const;
+  /// Up to q.count fingerprints j below `horizon`, greedily by descending s_ij (ties: the
+  /// smaller j), skipping any j less than q.visit_window_m of travel from one already taken
+  /// (one partner per earlier visit of the place). Per (tag, antenna) only the latest
+  /// q.max_posting postings below the horizon are read, so an index holding later fingerprints
+  /// too gives the same answer (candidate_pairs builds it once and queries in parallel).
+  /// Result sorted by j.
+  std::vector<std::size_t> query(const Fingerprint& f, std::size_t horizon, const IndexQuery& q,
+                                 Scratch& scratch) const;
   /// The same with the index's own scratch (one query at a time).
-  std::vector<std::size_t> query(const Fingerprint& f, std::size_t horizon, std::size_t count,
-                                 std::size_t max_posting);
+  std::vector<std::size_t> query(const Fingerprint& f, std::size_t horizon, const IndexQuery& q);
   std::size_t postings() const { return postings_; }
-  std::size_t size() const { return next_; }
+  std::size_t size() const { return travel_.size(); }
 
  private:
-  std::unordered_map<TagId, std::vector<std::uint32_t>> lists_;
+  struct Posting {
+    std::uint32_t index = 0;
+    float weight = 0.0f;  ///< entry weight / norm of the antenna vector
+  };
+  std::vector<std::unordered_map<std::uint64_t, std::vector<Posting>>> lists_;  ///< [antenna][tag]
+  std::vector<double> travel_;  ///< travel_m per fingerprint
   std::size_t postings_ = 0;
-  std::size_t next_ = 0;
   Scratch scratch_;
 };
+
+/// The query settings of a config (index_candidates_per_query, index_max_posting,
+/// index_visit_window_m).
+IndexQuery index_query(const FingerprintConfig& config);
 
 /// The partners j of query i under config.search (online use): all j below the horizon, or
 /// the index's top candidates (the index must hold fingerprints 0..i-1).

@@ -67,7 +67,7 @@ struct PreparedRun {
 struct FingerprintSlamResult {
   std::vector<LoopCandidate> candidates;  ///< p >= theta_p, before screening
   std::vector<LoopClosure> loop_closures; ///< after screening: the graph's loop edges
-  graph::PoseGraph graph;                 ///< optimised; vertex k = inquiry k
+  graph::PoseGraph graph;  ///< optimised; vertex k = inquiry k (keyframe graph: keyframes only)
   graph::OptimizeResult optimization;
   std::vector<Pose2> odometry;  ///< odometric pose per inquiry
   std::vector<Pose2> estimate;  ///< optimised pose per inquiry
@@ -96,6 +96,30 @@ ObservationModel train_model(const std::vector<Fingerprint>& combined,
 graph::PoseGraph build_pose_graph(const std::vector<Fingerprint>& combined,
                                   const std::vector<LoopClosure>& loops,
                                   const FingerprintConfig& config);
+
+/// Vertices of the keyframe graph (config.graph_keyframe_spacing_m > 0), ascending: 0, the last
+/// fingerprint, both nodes of every loop closure, and the first fingerprint at or beyond each
+/// further graph_keyframe_spacing_m of travel since the previous regular keyframe.
+std::vector<std::size_t> keyframes(const std::vector<Fingerprint>& combined,
+                                   const std::vector<LoopClosure>& loops,
+                                   const FingerprintConfig& config);
+
+/// Keyframe pose graph: vertex k (the inquiry's index) for each keyframe at its odometric pose
+/// (the first fixed), one odometry edge between successive keyframes (the composed increment;
+/// covariance the sum of the per-step motion-model covariances, which are isotropic in x, y,
+/// so frame-independent; the lever arm of heading noise on later translation is neglected),
+/// and the loop edges.
+graph::PoseGraph build_keyframe_graph(const std::vector<Fingerprint>& combined,
+                                      const std::vector<LoopClosure>& loops,
+                                      const std::vector<std::size_t>& keys,
+                                      const FingerprintConfig& config);
+
+/// Pose of every fingerprint from an optimised keyframe graph: keyframes as optimised; between
+/// keyframes a and b, the odometric pose moved by the world-frame correction
+/// C = T_opt * T_odo^-1 interpolated (translation and yaw) between C_a and C_b by travel.
+std::vector<Pose2> interpolate_keyframes(const std::vector<Fingerprint>& combined,
+                                         const graph::PoseGraph& graph,
+                                         const std::vector<std::size_t>& keys);
 
 /// Steps 2-7 on raw fingerprints F_t (in inquiry order) of a robot with `antennas` antennas.
 PreparedRun prepare_fingerprints(const std::vector<Fingerprint>& raw, std::size_t antennas,
