@@ -2,6 +2,7 @@
 // [--robust none|huber|cauchy|dcs] [--linear]`: reads a g2o / TORO / GTSAM graph, optimises
 // it, writes g2o at full precision and prints one JSON object with the outcome.
 #include <chrono>
+#include <ctime>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -26,6 +27,8 @@ struct OptimizeArgs {
   int max_iterations = 100;
   std::string lm_damping = "marquardt";
   double initial_lambda = 1e-12;
+  double initial_radius = 1e4;
+  std::string ceres_sparse = "suitesparse";
   bool linear = false;
   bool log = false;
 };
@@ -41,6 +44,8 @@ graph::OptimizerConfig make_config(const OptimizeArgs& a) {
   c.lm_damping = a.lm_damping == "levenberg" ? graph::LmDamping::kLevenberg
                                              : graph::LmDamping::kMarquardt;
   c.initial_lambda = a.initial_lambda;
+  c.initial_radius = a.initial_radius;
+  c.ceres_sparse = graph::parse_ceres_sparse_library(a.ceres_sparse);
   c.robust = {graph::parse_robust_kernel(a.robust), a.robust_delta, a.robust_loops_only};
   c.validate();
   return c;
@@ -92,8 +97,11 @@ void run_optimize(const OptimizeArgs& args) {
   graph::PoseGraph g = io::read_graph(args.in);
   const double read_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::clock_t cpu0 = std::clock();
   const graph::OptimizeResult r = args.linear ? solve_linear(g) : graph::optimize(g, config);
+  const double cpu_s = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
   nlohmann::json j = summary(g, r);
+  j["cpu_seconds"] = cpu_s;  // process CPU time of the optimisation alone (robust to load)
   j["read_seconds"] = read_s;
   if (args.log) j["log"] = iteration_log(r);
   const bool solved = r.status != graph::OptimizeStatus::kDisconnected &&
@@ -125,6 +133,10 @@ void add_optimize_command(CLI::App& app) {
   cmd->add_option("--lm-damping", a->lm_damping, "LM damping: marquardt (diag H) or levenberg (I)")
       ->check(CLI::IsMember({"marquardt", "levenberg"}));
   cmd->add_option("--initial-lambda", a->initial_lambda, "LM initial damping");
+  cmd->add_option("--initial-radius", a->initial_radius, "dog-leg initial trust radius");
+  cmd->add_option("--ceres-sparse", a->ceres_sparse,
+                  "Ceres back end's sparse Cholesky: suitesparse, eigen or cxsparse")
+      ->check(CLI::IsMember({"suitesparse", "eigen", "cxsparse"}));
   cmd->add_flag("--linear", a->linear, "linear Lu & Milios: positions only, yaw held");
   cmd->add_flag("--log", a->log, "include the per-iteration log in the JSON");
   cmd->callback([a] { run_optimize(*a); });

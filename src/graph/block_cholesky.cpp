@@ -1,13 +1,58 @@
 #include "block_cholesky.hpp"
 
-#include <Eigen/Cholesky>
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace rfidslam::graph::detail {
 namespace {
 
 std::size_t to_size(int v) { return static_cast<std::size_t>(v); }
+
+// Forward substitution L z = y for a small lower-triangular L, in place, column by column.
+// Written out because Eigen's triangularView<Lower>().solve() on fixed 3 x 3 blocks goes
+// through its blocked general path (packing, level-3 kernels): on ais2klinik that path cost
+// 0.11 G instructions of the 0.19 G of the 7 factorisations (callgrind, docs/benchmarks.md).
+template <int B, typename M>
+void lower_solve_in_place(const Eigen::Matrix<double, B, B>& L, M& y) {
+  for (int c = 0; c < y.cols(); ++c) {
+    for (int r = 0; r < B; ++r) {
+      double s = y(r, c);
+      for (int q = 0; q < r; ++q) s -= L(r, q) * y(q, c);
+      y(r, c) = s / L(r, r);
+    }
+  }
+}
+
+// Dense Cholesky of a small symmetric block, d = L L^T (lower triangle of d read); false if d
+// is not positive definite. Written out for the same reason (Eigen's LLT on a 3 x 3 block
+// costs ~220 instructions).
+template <int B>
+bool small_cholesky(const Eigen::Matrix<double, B, B>& d, Eigen::Matrix<double, B, B>& L) {
+  L.setZero();
+  for (int j = 0; j < B; ++j) {
+    double pivot = d(j, j);
+    for (int q = 0; q < j; ++q) pivot -= L(j, q) * L(j, q);
+    if (!(pivot > 0.0)) return false;  // also catches NaN
+    L(j, j) = std::sqrt(pivot);
+    for (int r = j + 1; r < B; ++r) {
+      double s = d(r, j);
+      for (int q = 0; q < j; ++q) s -= L(r, q) * L(j, q);
+      L(r, j) = s / L(j, j);
+    }
+  }
+  return true;
+}
+
+// Back substitution L^T x = y for a small lower-triangular L, in place.
+template <int B, typename V>
+void lower_transpose_solve_in_place(const Eigen::Matrix<double, B, B>& L, V& y) {
+  for (int r = B - 1; r >= 0; --r) {
+    double s = y(r);
+    for (int q = r + 1; q < B; ++q) s -= L(q, r) * y(q);
+    y(r) = s / L(r, r);
+  }
+}
 
 }  // namespace
 
@@ -114,7 +159,8 @@ bool BlockCholesky<B>::factorize(const SparseMatrix& H, double min_relative_pivo
     for (; top < n; ++top) {
       const int i = pattern_[to_size(top)];
       // z = L_ii^-1 y_i; L(k, i) = z^T; then A's remaining column k loses L(:, i) z.
-      const Block z = diagonal_[to_size(i)].template triangularView<Eigen::Lower>().solve(y_[to_size(i)]);
+      Block z = y_[to_size(i)];
+      lower_solve_in_place<B>(diagonal_[to_size(i)], z);
       y_[to_size(i)].setZero();
       const int begin = L_start_[to_size(i)];
       const int end = begin + L_count_[to_size(i)];
@@ -124,12 +170,11 @@ bool BlockCholesky<B>::factorize(const SparseMatrix& H, double min_relative_pivo
       L_[to_size(end)] = z.transpose();
       ++L_count_[to_size(i)];
     }
-    const Eigen::LLT<Block> llt(d);
-    if (llt.info() != Eigen::Success) return false;
-    const Vector pivots = llt.matrixLLT().diagonal().cwiseAbs2();  // = scalar LDL^T's D
+    Block& L_kk = diagonal_[to_size(k)];
+    if (!small_cholesky<B>(d, L_kk)) return false;
+    const Vector pivots = L_kk.diagonal().cwiseAbs2();  // = scalar LDL^T's D
     min_pivot = std::min(min_pivot, pivots.minCoeff());
     max_pivot = std::max(max_pivot, pivots.maxCoeff());
-    diagonal_[to_size(k)] = llt.matrixL();
   }
   return n == 0 || min_pivot > min_relative_pivot * max_pivot;
 }
@@ -140,8 +185,9 @@ void BlockCholesky<B>::solve_in_place(double* x) const {
   const int n = blocks_;
   for (int i = 0; i < n; ++i) {  // L u = b
     Map x_i(x + i * B);
-    diagonal_[to_size(i)].template triangularView<Eigen::Lower>().solveInPlace(x_i);
-    const Vector u_i = x_i;
+    Vector u_i = x_i;
+    lower_solve_in_place<B>(diagonal_[to_size(i)], u_i);
+    x_i = u_i;
     const int begin = L_start_[to_size(i)];
     for (int p = begin; p < begin + L_count_[to_size(i)]; ++p) {
       Map(x + L_row_[to_size(p)] * B).noalias() -= L_[to_size(p)] * u_i;
@@ -153,7 +199,7 @@ void BlockCholesky<B>::solve_in_place(double* x) const {
     for (int p = begin; p < begin + L_count_[to_size(i)]; ++p) {
       s.noalias() -= L_[to_size(p)].transpose() * Map(x + L_row_[to_size(p)] * B);
     }
-    diagonal_[to_size(i)].template triangularView<Eigen::Lower>().transpose().solveInPlace(s);
+    lower_transpose_solve_in_place<B>(diagonal_[to_size(i)], s);
     Map(x + i * B) = s;
   }
 }

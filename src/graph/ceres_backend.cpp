@@ -4,6 +4,7 @@
 
 #include <Eigen/Cholesky>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <memory>
 #include <vector>
@@ -176,6 +177,17 @@ void hold_fixed(const PoseGraph& graph, const Gauge& gauge, Parameters& p,
 ceres::Solver::Options solver_options(const OptimizerConfig& config) {
   ceres::Solver::Options options;
   options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  switch (config.ceres_sparse) {
+    case CeresSparseLibrary::kSuiteSparse:
+      options.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+      break;
+    case CeresSparseLibrary::kEigen:
+      options.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
+      break;
+    case CeresSparseLibrary::kCxSparse:
+      options.sparse_linear_algebra_library_type = ceres::CX_SPARSE;
+      break;
+  }
   options.max_num_iterations = config.max_iterations;
   options.function_tolerance = config.function_tolerance;
   options.parameter_tolerance = config.step_tolerance;
@@ -200,6 +212,12 @@ void fill_result(const ceres::Solver::Summary& summary, OptimizeResult& result) 
     result.log.push_back({result.iterations, 2.0 * it.cost, 2.0 * it.cost, it.step_norm,
                           it.trust_region_radius, 0, it.cumulative_time_in_seconds});
   }
+  // Ceres' own timers, in the native back end's phases (the factorisation includes the
+  // triangular solves: Ceres times them together).
+  result.phases.setup += summary.preprocessor_time_in_seconds;
+  result.phases.linearize = summary.residual_evaluation_time_in_seconds +
+                            summary.jacobian_evaluation_time_in_seconds;
+  result.phases.factorize = summary.linear_solver_time_in_seconds;
   result.initial_cost = 2.0 * summary.initial_cost;  // Ceres minimises 1/2 sum rho
   result.final_cost = 2.0 * summary.final_cost;
   if (summary.termination_type == ceres::CONVERGENCE) {
@@ -216,11 +234,13 @@ void fill_result(const ceres::Solver::Summary& summary, OptimizeResult& result) 
 }  // namespace
 
 void optimize_ceres(PoseGraph& graph, const OptimizerConfig& config, OptimizeResult& result) {
+  const auto t0 = std::chrono::steady_clock::now();
   result.initial_chi2 = chi2(graph);
   Parameters p = copy_in(graph);
   ceres::Problem problem;
   add_residuals(graph, config.robust, p, problem);
   hold_fixed(graph, result.gauge, p, problem);
+  result.phases.setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ceres::Solver::Summary summary;
   ceres::Solve(solver_options(config), &problem, &summary);
   copy_out(p, graph);

@@ -14,8 +14,15 @@ Vec2 rotation_transpose_derivative_times(double yaw, const Vec2& v) {
 
 Vec3 pose_edge_error(const Pose2& X_i, const Pose2& X_j, const Pose2& Z, Mat3* J_e_i,
                      Mat3* J_e_j) {
-  const Mat2 Rt_i = X_i.rotation().transpose();
-  const Mat2 Rt_z = Z.rotation().transpose();
+  return pose_edge_error(X_i, X_j, Z, Z.rotation().transpose(), J_e_i, J_e_j);
+}
+
+Vec3 pose_edge_error(const Pose2& X_i, const Pose2& X_j, const Pose2& Z, const Mat2& Rt_z,
+                     Mat3* J_e_i, Mat3* J_e_j) {
+  const double c = std::cos(X_i.yaw());
+  const double s = std::sin(X_i.yaw());
+  Mat2 Rt_i;
+  Rt_i << c, s, -s, c;
   const Vec2 d = X_j.translation() - X_i.translation();
   const Vec2 t_ij = Rt_i * d;  // translation of X_i^-1 X_j
   Vec3 e;
@@ -26,7 +33,8 @@ Vec3 pose_edge_error(const Pose2& X_i, const Pose2& X_j, const Pose2& Z, Mat3* J
     if (J_e_i != nullptr) {
       J_e_i->setZero();
       J_e_i->topLeftCorner<2, 2>() = -A;
-      J_e_i->block<2, 1>(0, 2) = Rt_z * rotation_transpose_derivative_times(X_i.yaw(), d);
+      // d R_i^T / d yaw_i applied to d: [-s c; -c -s] d.
+      J_e_i->block<2, 1>(0, 2) = Rt_z * Vec2(-s * d.x() + c * d.y(), -c * d.x() - s * d.y());
       (*J_e_i)(2, 2) = -1.0;
     }
     if (J_e_j != nullptr) {

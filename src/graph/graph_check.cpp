@@ -13,17 +13,28 @@ std::string edge_name(const char* kind, std::size_t k, VertexId a, VertexId b) {
          " -> " + std::to_string(b.value) + ")";
 }
 
+// What is wrong with an information matrix, or nullptr.
 template <typename Matrix>
-void check_information(const Matrix& info, const std::string& where) {
-  if (!info.allFinite()) throw std::invalid_argument(where + ": information is not finite");
+const char* information_problem(const Matrix& info) {
+  if (!info.allFinite()) return "information is not finite";
   const double scale = info.cwiseAbs().maxCoeff();
   if ((info - info.transpose()).cwiseAbs().maxCoeff() > 1e-9 * scale) {
-    throw std::invalid_argument(where + ": information is not symmetric");
+    return "information is not symmetric";
   }
   const Eigen::LLT<Matrix> llt(info);
   if (scale == 0.0 || llt.info() != Eigen::Success) {
-    throw std::invalid_argument(where + ": information is not positive definite (singular)");
+    return "information is not positive definite (singular)";
   }
+  return nullptr;
+}
+
+// Throws naming the edge (its name is built only then: checking is per edge and cheap).
+template <typename Edge, typename Measurement>
+void check_edge(const char* kind, std::size_t k, VertexId a, VertexId b, const Measurement& z,
+                const Edge& e) {
+  const char* problem = z.allFinite() ? information_problem(e.information)
+                                      : "measurement is not finite";
+  if (problem != nullptr) throw std::invalid_argument(edge_name(kind, k, a, b) + ": " + problem);
 }
 
 void check_vertices(const PoseGraph& graph) {
@@ -43,23 +54,15 @@ void check_vertices(const PoseGraph& graph) {
 void check_edges(const PoseGraph& graph) {
   for (std::size_t k = 0; k < graph.pose_edges().size(); ++k) {
     const PoseEdge& e = graph.pose_edges()[k];
-    const std::string where = edge_name("pose", k, e.from, e.to);
-    if (!e.measurement.vector().allFinite()) {
-      throw std::invalid_argument(where + ": measurement is not finite");
-    }
-    check_information(e.information, where);
+    check_edge("pose", k, e.from, e.to, e.measurement.vector(), e);
   }
   for (std::size_t k = 0; k < graph.pose_point_edges().size(); ++k) {
     const PosePointEdge& e = graph.pose_point_edges()[k];
-    const std::string where = edge_name("pose-point", k, e.pose, e.point);
-    if (!e.measurement.allFinite()) throw std::invalid_argument(where + ": measurement is not finite");
-    check_information(e.information, where);
+    check_edge("pose-point", k, e.pose, e.point, e.measurement, e);
   }
   for (std::size_t k = 0; k < graph.point_edges().size(); ++k) {
     const PointEdge& e = graph.point_edges()[k];
-    const std::string where = edge_name("point", k, e.from, e.to);
-    if (!e.measurement.allFinite()) throw std::invalid_argument(where + ": measurement is not finite");
-    check_information(e.information, where);
+    check_edge("point", k, e.from, e.to, e.measurement, e);
   }
 }
 

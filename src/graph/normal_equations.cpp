@@ -211,6 +211,7 @@ void NormalEquations::assign_blocks(const PoseGraph& graph, const Gauge& gauge) 
   const bool exempt = kernel_.odometry_exempt;
   for (const PoseEdge& e : graph.pose_edges()) {
     pose_edges_.push_back(make_slots(e.from, e.to, !(exempt && is_odometry(e.from, e.to))));
+    measurement_rotation_t_.push_back(e.measurement.rotation().transpose());
   }
   for (const PosePointEdge& e : graph.pose_point_edges()) {
     pose_point_edges_.push_back(make_slots(e.pose, e.point, true));
@@ -336,7 +337,8 @@ Evaluation NormalEquations::evaluate(const PoseGraph& graph) const {
   for (std::size_t k = 0; k < pose_edges_.size(); ++k) {
     const PoseEdge& e = graph.pose_edges()[k];
     const EdgeSlots& s = pose_edges_[k];
-    const Vec3 r = pose_edge_error(poses[to_size(s.vi)].pose, poses[to_size(s.vj)].pose, e.measurement);
+    const Vec3 r = pose_edge_error(poses[to_size(s.vi)].pose, poses[to_size(s.vj)].pose,
+                                   e.measurement, measurement_rotation_t_[k], nullptr, nullptr);
     add(r.dot(e.information * r), s.robust);
   }
   for (std::size_t k = 0; k < pose_point_edges_.size(); ++k) {
@@ -390,21 +392,39 @@ Evaluation NormalEquations::linearize_impl(const PoseGraph& graph) {
     Mat3 J_i;
     Mat3 J_j;
     const Vec3 r = pose_edge_error(poses[to_size(s.vi)].pose, poses[to_size(s.vj)].pose,
-                                   e.measurement, &J_i, &J_j);
+                                   e.measurement, measurement_rotation_t_[k], &J_i, &J_j);
     const Vec3 Omega_r = e.information * r;
-    const Mat3 W = weight(r.dot(Omega_r), s.robust) * e.information;
-    const Eigen::Matrix<double, P, 3> JtW_i = J_i.template leftCols<P>().transpose() * W;
-    const Eigen::Matrix<double, P, 3> JtW_j = J_j.template leftCols<P>().transpose() * W;
+    const double w = weight(r.dot(Omega_r), s.robust);
+    const Mat3 W = w * e.information;
+    // pose_edge_error's Jacobians have the structure J_i = -J_j + u e3^T (u = (J_i(0:1, 2), 0),
+    // e3 the yaw axis), so with M = J_j^T W J_j, q = J_j^T W u, c = u^T W u, g = J_j^T W r:
+    //   H_jj = M,  H_ij = J_i^T W J_j = -M + e3 q^T,  H_ii = M - q e3^T - e3 q^T + c e3 e3^T,
+    //   b_j = -g,  b_i = g - (u^T W r) e3:
+    // about half the flops of the five general 3 x 3 products.
+    const Mat3 M = J_j.transpose() * (W * J_j);
+    const Vec2 u = J_i.template block<2, 1>(0, 2);
+    const Vec3 Wu = W.template leftCols<2>() * u;
+    const Vec3 q = J_j.transpose() * Wu;
+    const Vec3 Wr = w * Omega_r;
+    const Vec3 g = J_j.transpose() * Wr;
     if (s.bi >= 0) {
-      add_upper<P>(values, s.ii, JtW_i * J_i.template leftCols<P>());
-      b_.template segment<P>(offset_[to_size(s.bi)]) -= JtW_i * r;
+      Mat3 H_ii = M;
+      H_ii.row(2) -= q.transpose();
+      H_ii.col(2) -= q;
+      H_ii(2, 2) += u.dot(Wu.template head<2>());
+      Vec3 b_i = g;
+      b_i(2) -= u.dot(Wr.template head<2>());
+      add_upper<P>(values, s.ii, Eigen::Matrix<double, P, P>(H_ii.template topLeftCorner<P, P>()));
+      b_.template segment<P>(offset_[to_size(s.bi)]) += b_i.template head<P>();
     }
     if (s.bj >= 0) {
-      add_upper<P>(values, s.jj, JtW_j * J_j.template leftCols<P>());
-      b_.template segment<P>(offset_[to_size(s.bj)]) -= JtW_j * r;
+      add_upper<P>(values, s.jj, Eigen::Matrix<double, P, P>(M.template topLeftCorner<P, P>()));
+      b_.template segment<P>(offset_[to_size(s.bj)]) -= g.template head<P>();
     }
     if (s.bi >= 0 && s.bj >= 0 && s.bi != s.bj) {
-      const Eigen::Matrix<double, P, P> H_ij = JtW_i * J_j.template leftCols<P>();
+      Mat3 H_ij3 = -M;
+      H_ij3.row(2) += q.transpose();
+      const Eigen::Matrix<double, P, P> H_ij = H_ij3.template topLeftCorner<P, P>();
       if (s.bi < s.bj) {
         add_block<P, P>(values, s.ij, H_ij);
       } else {

@@ -101,6 +101,7 @@ class NormalEquations {
   std::vector<int> offset_, size_;              // per block, in elimination order
   int dim_ = 0;
   std::vector<EdgeSlots> pose_edges_, pose_point_edges_, point_edges_;
+  std::vector<Mat2> measurement_rotation_t_;  // per pose edge: R_z^T (constant)
   SparseMatrix H_;
   Eigen::VectorXd b_;
   Eigen::VectorXd diagonal_;  // undamped diagonal of H

@@ -252,25 +252,45 @@ void Run::dog_leg() {
     if (current_.cost == 0.0) return stop(OptimizeStatus::kConverged, "zero cost");
     if (!factorize(0.0)) return;
     const Eigen::VectorXd h_gn = solve(ne_.b());
-    const Eigen::VectorXd g = ne_.b();
-    const double alpha = g.squaredNorm() / g.dot(ne_.hessian_times(g));
-    const Eigen::VectorXd h_sd = alpha * g;
+    const Eigen::VectorXd& g = ne_.b();
+    const double gn_norm = h_gn.norm();
+    // The model decrease 2 g.h - h'H h needs no product with H for the Gauss-Newton step
+    // (H h_gn = g, so it is g.h_gn), and for the others only H g, computed once when the
+    // Gauss-Newton step first leaves the trust region: h = s g + t h_gn has
+    // h'H h = s^2 g'Hg + 2 s t g.g + t^2 g.h_gn.
+    const double g_h_gn = g.dot(h_gn);
+    const double g_g = g.squaredNorm();
+    double g_H_g = -1.0;  // not yet computed
+    double alpha = 0.0;
     int rejected = 0;
     while (true) {
-      Eigen::VectorXd h;
-      if (h_gn.norm() <= radius) {
-        h = h_gn;
-      } else if (h_sd.norm() >= radius) {
-        h = (radius / g.norm()) * g;
-      } else {  // h_sd + beta (h_gn - h_sd) with |h| = radius
-        const Eigen::VectorXd d = h_gn - h_sd;
-        const double a = d.squaredNorm();
-        const double b = h_sd.dot(d);
-        const double c = h_sd.squaredNorm() - radius * radius;
-        const double beta = (-b + std::sqrt(b * b - a * c)) / a;
-        h = h_sd + beta * d;
+      double s = 0.0;  // h = s g + t h_gn
+      double t = 1.0;
+      if (gn_norm > radius) {
+        if (g_H_g < 0.0) {
+          g_H_g = g.dot(ne_.hessian_times(g));
+          alpha = g_g / g_H_g;
+        }
+        const double sd_norm = alpha * std::sqrt(g_g);
+        if (sd_norm >= radius) {
+          s = radius / std::sqrt(g_g);
+          t = 0.0;
+        } else {  // h_sd + beta (h_gn - h_sd) with |h| = radius
+          const Eigen::VectorXd h_sd = alpha * g;
+          const Eigen::VectorXd d = h_gn - h_sd;
+          const double a = d.squaredNorm();
+          const double b = h_sd.dot(d);
+          const double c = h_sd.squaredNorm() - radius * radius;
+          const double beta = (-b + std::sqrt(b * b - a * c)) / a;
+          s = alpha * (1.0 - beta);
+          t = beta;
+        }
       }
-      const double predicted = 2.0 * g.dot(h) - h.dot(ne_.hessian_times(h));
+      const bool gauss_newton_step = s == 0.0 && t == 1.0;
+      const Eigen::VectorXd h = gauss_newton_step ? h_gn : Eigen::VectorXd(s * g + t * h_gn);
+      const double hHh =
+          gauss_newton_step ? g_h_gn : s * s * g_H_g + 2.0 * s * t * g_g + t * t * g_h_gn;
+      const double predicted = 2.0 * (s * g_g + t * g_h_gn) - hHh;
       const double step_norm = h.norm();
       if (step_is_small(step_norm)) return stop(OptimizeStatus::kConverged, "step below tolerance");
       const Snapshot before(graph_);
@@ -379,6 +399,14 @@ Backend parse_backend(const std::string& name) {
   if (name == "native") return Backend::kNative;
   if (name == "ceres") return Backend::kCeres;
   throw std::invalid_argument("unknown backend '" + name + "' (expected native or ceres)");
+}
+
+CeresSparseLibrary parse_ceres_sparse_library(const std::string& name) {
+  if (name == "suitesparse") return CeresSparseLibrary::kSuiteSparse;
+  if (name == "eigen") return CeresSparseLibrary::kEigen;
+  if (name == "cxsparse") return CeresSparseLibrary::kCxSparse;
+  throw std::invalid_argument("unknown Ceres sparse library '" + name +
+                              "' (expected suitesparse, eigen or cxsparse)");
 }
 
 }  // namespace rfidslam::graph

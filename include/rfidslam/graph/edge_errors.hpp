@@ -20,6 +20,11 @@ using Mat23 = Eigen::Matrix<double, 2, 3>;
 Vec3 pose_edge_error(const Pose2& X_i, const Pose2& X_j, const Pose2& Z, Mat3* J_e_i = nullptr,
                      Mat3* J_e_j = nullptr);
 
+/// The same, with Rt_z = Z.rotation().transpose() given (constant per edge: the optimiser
+/// computes it once instead of once per linearisation).
+Vec3 pose_edge_error(const Pose2& X_i, const Pose2& X_j, const Pose2& Z, const Mat2& Rt_z,
+                     Mat3* J_e_i, Mat3* J_e_j);
+
 /// Error of a point observed from a pose. J_e_x: 2x3 (pose), J_e_p: 2x2 (point).
 Vec2 pose_point_edge_error(const Pose2& X, const Vec2& p, const Vec2& z, Mat23* J_e_x = nullptr,
                            Mat2* J_e_p = nullptr);

@@ -27,6 +27,9 @@ enum class Backend { kNative, kCeres };
 /// (docs/graph.md): Cholesky on 3 x 3 / 2 x 2 blocks (Eigen's SimplicialLDLT when pose and point
 /// blocks are mixed), Eigen's scalar SimplicialLDLT, or CHOLMOD's supernodal LLT.
 enum class LinearSolverType { kBlockCholesky, kSimplicialLdlt, kCholmodSupernodal };
+/// Sparse Cholesky library of the Ceres back end's SPARSE_NORMAL_CHOLESKY (Ceres' default is
+/// SuiteSparse, i.e. CHOLMOD with its own AMD ordering).
+enum class CeresSparseLibrary { kSuiteSparse, kEigen, kCxSparse };
 /// LM's damping matrix D in (H + lambda D): Marquardt's diag(H), or Levenberg's c I with
 /// c = the largest diagonal entry of the first H (so lambda stays unit-free).
 enum class LmDamping { kMarquardt, kLevenberg };
@@ -45,6 +48,7 @@ struct OptimizerConfig {
   LmDamping lm_damping = LmDamping::kMarquardt;
   double initial_radius = 1e4;       ///< Dog-leg trust radius, in the units of x
   RobustKernel robust;               ///< Kernel applied to every edge (see robust_kernel.hpp)
+  CeresSparseLibrary ceres_sparse = CeresSparseLibrary::kSuiteSparse;  ///< Ceres back end only
 
   /// Throws ConfigError naming each bad field.
   void validate() const;
@@ -102,5 +106,7 @@ OptimizeResult optimize(PoseGraph& graph, const OptimizerConfig& config = {});
 /// Parses "gn", "lm", "dogleg" and "native", "ceres"; throws std::invalid_argument.
 SolverType parse_solver(const std::string& name);
 Backend parse_backend(const std::string& name);
+/// Parses "suitesparse", "eigen", "cxsparse"; throws std::invalid_argument.
+CeresSparseLibrary parse_ceres_sparse_library(const std::string& name);
 
 }  // namespace rfidslam::graph
