@@ -1,5 +1,6 @@
 #include "rfidslam/tracking/tracker.hpp"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -126,6 +127,7 @@ class Tracker {
     }
     result_.tag_passages.push_back(p);
     filter_.reset_tag();
+    restart_odometry(group.t_mid_s());
   }
 
   void record(double t) {
@@ -175,6 +177,7 @@ class Tracker {
     Sigma_u(0, 0) = var_d;
     Sigma_u(1, 1) = var_alpha;
     filter_.predict(Vec2(d_used, alpha), Sigma_u);
+    odometry_ = tracking::predict(odometry_, Vec2(d_used, alpha), Sigma_u);
   }
 
   void advance_pose(const Increment& inc, double f, double from, double to) {
@@ -193,6 +196,7 @@ class Tracker {
                                 n.sigma_alpha_rad_per_sqrt_rad * n.sigma_alpha_rad_per_sqrt_rad *
                                     std::abs(motion.yaw()));
     filter_.predict(motion, cov);
+    odometry_ = tracking::predict(odometry_, motion, cov);
   }
 
   void note_slip(double from, double to, double wheel_distance) {
@@ -213,7 +217,22 @@ class Tracker {
     }
     matcher_.insert(points.points, filter_.estimate().pose);
     filter_.rebase();
+    restart_odometry(entry.t_s);
     entry.keyframe = true;
+  }
+
+  // The filter was rebased: the pure odometry since the anchor starts again from zero.
+  void restart_odometry(double t) {
+    odometry_ = {};
+    anchor_t_ = t;
+  }
+
+  // The odometry since the anchor as the prior of a match: with the IMU, its yaw also carries
+  // the white noise of the two readings it is the difference of.
+  PoseWithCovariance odometry_prior() const {
+    PoseWithCovariance prior = odometry_;
+    if (use_imu_) prior.cov(2, 2) += 2.0 * config_.motion.imu_yaw_white_rad * config_.motion.imu_yaw_white_rad;
+    return prior;
   }
 
   void match_scan(const LaserScan& scan, ScanLogEntry& entry) {
@@ -232,23 +251,53 @@ class Tracker {
       insert_keyframe(points, entry);
       return;
     }
-    // The motion since the keyframe is the guess's uncertainty against the map: it sizes the
+    // The odometry since the keyframe is the guess's uncertainty against the map: it sizes the
     // correlative window (rotated into the world frame, where the window is axis-aligned).
     const Pose2& anchor = filter_.anchor().pose;
     Mat3 R = Mat3::Identity();
     R.topLeftCorner<2, 2>() = anchor.rotation();
-    const Cov3 prior = R * filter_.delta().cov * R.transpose();
+    const PoseWithCovariance odometry = odometry_prior();
+    const Cov3 window = R * odometry.cov * R.transpose();
     const std::optional<ScanMatch> match =
-        matcher_.match(points.points, filter_.estimate().pose, &prior);
+        matcher_.match(points.points, filter_.estimate().pose, &window);
     if (!match) {
       entry.status = ScanStatus::kRejected;
       restart_map_if_lost(points, entry);
       return;
     }
-    entry.status = ScanStatus::kMatched;
+    // Both relative to the keyframe: the match (anchor taken as exact, the map is built
+    // around it) and the pure odometry since it.
+    entry.keyframe_t_s = anchor_t_;
+    entry.match_relative = {anchor.between(match->pose.pose), R.transpose() * match->pose.cov * R};
+    symmetrize(entry.match_relative.cov);
+    entry.odometry_relative = odometry;
+    Vec3 innovation = (entry.match_relative.pose.vector() - odometry.pose.vector());
+    innovation.z() = wrap_angle(innovation.z());
+    const Eigen::LDLT<Mat3> S(entry.match_relative.cov + odometry.cov);
+    entry.innovation_nis = innovation.dot(S.solve(innovation));
     entry.score = match->score;
-    filter_.fuse_relative_to_anchor(match->pose);  // Eq. 3-4
-    if (matcher_.wants_keyframe(filter_.estimate().pose)) insert_keyframe(points, entry);
+    if (config_.match_gate_chi2 > 0.0 && !(entry.innovation_nis <= config_.match_gate_chi2)) {
+      entry.status = ScanStatus::kRejected;
+      entry.gated = true;
+      restart_map_if_lost(points, entry);
+      return;
+    }
+    entry.status = ScanStatus::kMatched;
+    // Eq. 3-4 between the odometry since the keyframe and this scan's match. Each match is
+    // fused with the odometry alone, not with the estimate that earlier matches against the
+    // same map already corrected: their errors are those of one map, not independent.
+    filter_.set_delta(fuse(odometry, entry.match_relative));
+    if (matcher_.wants_keyframe(filter_.estimate().pose) || odometry_travel_wants_keyframe()) {
+      insert_keyframe(points, entry);
+    }
+  }
+
+  // A keyframe also when the odometry alone has moved a keyframe distance: a match that lags
+  // behind the robot (a map that ends where the robot drives on) cannot stop the map growing.
+  bool odometry_travel_wants_keyframe() const {
+    const ScanMatcherConfig& c = config_.scan_matcher;
+    return odometry_.pose.translation().norm() >= c.keyframe_distance_m ||
+           std::abs(odometry_.pose.yaw()) >= c.keyframe_angle_rad;
   }
 
   // After travelling far beyond the search window without a match, the local map no longer
@@ -269,6 +318,8 @@ class Tracker {
   ImuYaw imu_;
   bool use_imu_ = false;
   Pose2 dead_reckoning_;
+  PoseWithCovariance odometry_;  // pure odometry since the filter's anchor, in its frame
+  double anchor_t_ = 0.0;        // time of the anchor (keyframe or tag passage)
   TrackResult result_;
 };
 
@@ -285,6 +336,7 @@ void MotionNoise::validate() const {
   check_positive(sigma_alpha_rad_per_sqrt_rad, "MotionNoise.sigma_alpha_rad_per_sqrt_rad");
   check_positive(sigma_imu_rad_per_sqrt_s, "MotionNoise.sigma_imu_rad_per_sqrt_s");
   check_positive(slip_sigma_m_per_sqrt_m, "MotionNoise.slip_sigma_m_per_sqrt_m");
+  check_positive(imu_yaw_white_rad, "MotionNoise.imu_yaw_white_rad");
   if (!(min_sigma_d_m > 0.0)) throw ConfigError("MotionNoise.min_sigma_d_m must be > 0");
   if (!(min_sigma_alpha_rad > 0.0)) throw ConfigError("MotionNoise.min_sigma_alpha_rad must be > 0");
 }
@@ -297,6 +349,7 @@ void TrackerConfig::validate() const {
   }
   check_positive(tag_passage_gap_s, "TrackerConfig.tag_passage_gap_s");
   check_positive(imu_absolute_sigma_rad, "TrackerConfig.imu_absolute_sigma_rad");
+  check_positive(match_gate_chi2, "TrackerConfig.match_gate_chi2");
   if (!initial_cov.allFinite() || !initial_cov.isApprox(initial_cov.transpose()) ||
       initial_cov.diagonal().minCoeff() < 0.0) {
     throw ConfigError("TrackerConfig.initial_cov must be a finite symmetric covariance");

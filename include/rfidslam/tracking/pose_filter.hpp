@@ -52,6 +52,9 @@ class PoseFilter {
   /// Eq. 3-4: fuses a world-frame pose measurement (scan match) whose uncertainty is relative
   /// to the anchor. Throws std::invalid_argument if the covariances are degenerate.
   void fuse_relative_to_anchor(const PoseWithCovariance& measurement);
+  /// Replaces the motion since the anchor (e.g. by the fusion of the odometry since the anchor
+  /// with a scan match, both in the anchor frame).
+  void set_delta(const PoseWithCovariance& delta) { delta_ = delta; }
   /// Kalman update with an absolute world heading (e.g. a compass-referenced IMU) of variance
   /// `variance` [rad^2], measured on delta like the scan matches (anchor taken as exact).
   void fuse_yaw_relative_to_anchor(double yaw_world_rad, double variance);

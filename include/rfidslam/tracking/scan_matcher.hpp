@@ -39,7 +39,11 @@ struct ScanMatcherConfig {
   int coarse_factor = 4;                  ///< coarse cells per fine cell side (branch and bound)
   double min_range_m = 0.05;              ///< closer returns are dropped
   double max_range_m = 0.0;               ///< beams at or beyond read "far"; 0: scan's range_max_m
-  double max_far_fraction = 140.0 / 682.0;  ///< skip scans with more far beams (Kleiner: 140)
+  /// Skip scans with more far beams than this share (Kleiner's rule; he skipped above 140 of
+  /// 682). Since matches are checked against the odometry (TrackerConfig::match_gate_chi2),
+  /// 140/682 skipped a third of the simulated 4 m scans for nothing: 0.6 keeps the rule for
+  /// nearly empty scans only (docs/tracking.md, "Why scan matching did not help").
+  double max_far_fraction = 0.6;
   double max_point_range_m = 30.0;        ///< returns beyond are not used (bounds the map size)
   double point_spacing_m = 0.02;          ///< scan points are thinned to this spacing
   std::size_t min_points = 20;            ///< fewer usable points: no match

@@ -27,6 +27,11 @@ struct MotionNoise {
                                                ///< gyro drifts ~1 deg in 10 min: 0.0007)
   double slip_sigma_m_per_sqrt_m = 0.5;        ///< on slip: std of the true distance after 1 m
                                                ///< of wheel travel (d itself is set to 0)
+  /// White noise on each IMU yaw reading [rad] (the simulated IMU: 0.1 deg). The turn between
+  /// two readings carries it twice; it telescopes over a run, so the filter's own prediction
+  /// ignores it, but the odometry since a keyframe against which a scan match is checked and
+  /// fused carries 2 sigma^2 of it.
+  double imu_yaw_white_rad = 0.0017;
   double min_sigma_d_m = 1e-4;                 ///< floor per step (keeps Sigma_u invertible)
   double min_sigma_alpha_rad = 1e-5;
   void validate() const;
@@ -41,7 +46,13 @@ struct TrackerConfig {
   /// With scan matching, the IMU's yaw is also fused as an absolute heading at each keyframe
   /// (Kleiner: the IMU is compass-referenced, its error does not accumulate), so that the
   /// incremental matches cannot walk the heading away. Its std [rad]; 0 = off.
-  double imu_absolute_sigma_rad = 0.0175;
+  /// 0.005 (0.3 deg): measured best of 1, 0.5 and 0.3 deg on simulated high-noise drives.
+  double imu_absolute_sigma_rad = 0.005;
+  /// A scan match is rejected (odometry only) when its Mahalanobis distance squared to the
+  /// odometry since the keyframe exceeds this (chi^2, 3 dof: 16.27 is the 99.9 % quantile);
+  /// 0 = no gate. Both are relative to the keyframe; the odometry side is the pure odometry
+  /// since it (not the fused estimate), so that matches cannot drag it away step by step.
+  double match_gate_chi2 = 16.27;
   bool use_slip_detector = true;    ///< needs a SlipModel; without one nothing is detected
   double track_width_scale = 1.0;   ///< effective / geometric track width (skid steering)
   double tag_passage_gap_s = 1.0;   ///< reads of one tag closer in time are one passage
@@ -74,6 +85,14 @@ struct ScanLogEntry {
   double score = 0.0;       ///< match score (kMatched)
   double far_fraction = 0.0;
   bool keyframe = false;    ///< inserted into the local map
+  /// Match diagnostics (kMatched, and kRejected by the odometry gate): time of the keyframe
+  /// (or tag passage) both are relative to, the match and the pure odometry since then in that
+  /// frame with their covariances, and the squared Mahalanobis distance between them.
+  double keyframe_t_s = 0.0;
+  PoseWithCovariance match_relative;
+  PoseWithCovariance odometry_relative;
+  double innovation_nis = 0.0;
+  bool gated = false;       ///< rejected by the odometry gate (match_gate_chi2)
 };
 
 /// A period the slip detector flagged: distance set to zero, translation covariance inflated.
