@@ -42,6 +42,7 @@ void ExploreConfig::validate() const {
   positive(dt_s, "dt_s");
   positive(speed_m_s, "speed_m_s");
   positive(robot_radius_m, "robot_radius_m");
+  if (!(inflated_cost >= 1.0)) bad += " inflated_cost";
   positive(laser_range_m, "laser_range_m");
   if (!(laser_fov_rad > 0.0 && laser_fov_rad <= 2.0 * 3.14159265358979323846)) bad += " laser_fov_rad";
   if (laser_beams < 2) bad += " laser_beams";

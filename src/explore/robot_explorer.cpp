@@ -57,9 +57,33 @@ RobotExplorer::RobotExplorer(RobotId id, const MapLimits& limits, const ExploreC
   config_.validate();
 }
 
+bool RobotExplorer::blocking(const CellIndex& cell) const {
+  return map_.limits().contains(cell) &&
+         (map_.state(cell) == CellState::kOccupied || (flags_.at(cell) & kBumped));
+}
+
 void RobotExplorer::refresh_cost(const CellIndex& cell) {
-  const bool free = map_.state(cell) == CellState::kFree && inflation_.at(cell) == 0;
-  cost_.at(cell) = free ? 1.0f : kBlocked;
+  // Blocked: not known free, or bumped, or between blocking cells on opposite sides within the
+  // robot radius (a gap narrower than the footprint). Blocking cells on one side only: the soft
+  // inflation multiplier (a wall or door jamb the robot may pass close to). Else 1.
+  float cost = kBlocked;
+  if (map_.state(cell) == CellState::kFree && !(flags_.at(cell) & kBumped)) {
+    cost = inflation_.at(cell) == 0 ? 1.0f : static_cast<float>(config_.inflated_cost);
+    if (inflation_.at(cell) >= 2) {
+      for (std::size_t i = 0; i < disk_.size() && std::isfinite(cost); ++i) {
+        const CellIndex& a = disk_[i];
+        if (!blocking({cell.x + a.x, cell.y + a.y})) continue;
+        for (std::size_t j = i + 1; j < disk_.size(); ++j) {
+          const CellIndex& b = disk_[j];
+          if (a.x * b.x + a.y * b.y < 0 && blocking({cell.x + b.x, cell.y + b.y})) {
+            cost = kBlocked;
+            break;
+          }
+        }
+      }
+    }
+  }
+  cost_.at(cell) = cost;
 }
 
 void RobotExplorer::apply_changes(const std::vector<CellIndex>& changed) {
@@ -131,11 +155,13 @@ bool RobotExplorer::is_blacklisted(const CellIndex& cell) const {
   return blacklisted_.limits().contains(cell) && blacklisted_.at(cell) != 0;
 }
 
-bool RobotExplorer::passable(const CellIndex& c) const {
-  if (!cost_.limits().contains(c)) return false;
+double RobotExplorer::cell_cost(const CellIndex& c) const {
+  if (!cost_.limits().contains(c)) return kInfDistance;
   const std::size_t i = cost_.limits().linear(c);
-  return std::isfinite(cost_.data()[i]) || near_start_.data()[i] != 0;
+  return near_start_.data()[i] != 0 ? 1.0 : static_cast<double>(cost_.data()[i]);
 }
+
+bool RobotExplorer::passable(const CellIndex& c) const { return std::isfinite(cell_cost(c)); }
 
 double RobotExplorer::travel(const CellIndex& c) const {
   return map_.limits().contains(c) ? travel_[map_.limits().linear(c)] : kInfDistance;
@@ -145,11 +171,9 @@ std::optional<Plan> RobotExplorer::select_target(const Vec2& position, double t_
   const MapLimits& limits = map_.limits();
   const CellIndex start = limits.cell_of(position);
   if (!limits.contains(start)) return std::nullopt;
-  for (const std::uint32_t i : touched_) travel_[i] = kInfDistance;
-  touched_.clear();
   // The robot can always leave where it stands: within its radius the inflation is ignored
-  // (cells known free and not bumped stay passable), so a bump or a wall seen late next to it
-  // cannot trap it.
+  // (cells known free and not bumped cost 1), so a bump or a wall seen late next to it cannot
+  // trap it.
   std::vector<CellIndex> opened{start};
   for (const CellIndex& d : disk_) {
     const CellIndex c{start.x + d.x, start.y + d.y};
@@ -159,8 +183,17 @@ std::optional<Plan> RobotExplorer::select_target(const Vec2& position, double t_
   }
   for (const CellIndex& c : opened) near_start_.at(c) = 1;
 
-  // Dijkstra (unit cell costs: steps of res and res * sqrt 2, no corner cutting), as
-  // world::travel_cost_from, with lazy deletion from a binary heap.
+  std::optional<Plan> plan = search(start, t_s);
+  for (const CellIndex& c : opened) near_start_.at(c) = 0;
+  return plan;
+}
+
+std::optional<Plan> RobotExplorer::search(const CellIndex& start, double t_s) const {
+  const MapLimits& limits = map_.limits();
+  for (const std::uint32_t i : touched_) travel_[i] = kInfDistance;
+  touched_.clear();
+  // Dijkstra (steps of res and res * sqrt 2 times the mean cost of the two cells, no corner
+  // cutting), as world::travel_cost_from, with lazy deletion from a binary heap.
   using Entry = std::pair<double, std::uint32_t>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
   const auto start_index = static_cast<std::uint32_t>(limits.linear(start));
@@ -169,51 +202,56 @@ std::optional<Plan> RobotExplorer::select_target(const Vec2& position, double t_
   open.push({0.0, start_index});
   const double res = limits.resolution_m();
   const double u_max = memory_.other_frontier_count() > 0 ? 1.0 : 0.0;  // U <= k <= u_max
-  Plan best;
-  double best_score = -kInfDistance;
-  bool found = false;
+  // Frontier cells where the footprint is clear (cost 1) come first; frontier cells next to a
+  // wall (inflated) only when no clear one is reachable: chasing the fragments along walls
+  // costs travel, but the last ones left must not be ignored.
+  std::array<Plan, 2> best;  // [0]: clear, [1]: inflated
+  std::array<double, 2> best_score{-kInfDistance, -kInfDistance};
+  std::array<bool, 2> found{false, false};
+  std::size_t candidates = 0;
   while (!open.empty()) {
     const auto [d, i] = open.top();
     open.pop();
     if (d > travel_[i]) continue;  // stale entry
-    if (found && u_max - config_.beta * d < best_score) break;  // nothing left can win
+    if (found[0] && u_max - config_.beta * d < best_score[0]) break;  // nothing left can win
     const CellIndex a = limits.unlinear(i);
     if (frontiers_.contains(a) && !is_blacklisted(a)) {
+      const std::size_t k = cost_.data()[i] > 1.0f ? 1 : 0;
       const Vec2 f_m = limits.center_of(a);
       const double u = frontier_utility(f_m, t_s, memory_, config_.utility);
-      ++best.candidates;
+      ++candidates;
       const double score = u - config_.beta * d;
       // Settled in order of d, so an equal score later is never cheaper; equal d: row-major.
-      if (!found || score > best_score ||
-          (score == best_score && d == best.cost_m && map_order(a, best.target))) {
-        found = true;
-        best_score = score;
-        best.target = a;
-        best.target_m = f_m;
-        best.cost_m = d;
-        best.utility = u;
+      if (!found[k] || score > best_score[k] ||
+          (score == best_score[k] && d == best[k].cost_m && map_order(a, best[k].target))) {
+        found[k] = true;
+        best_score[k] = score;
+        best[k].target = a;
+        best[k].target_m = f_m;
+        best[k].cost_m = d;
+        best[k].utility = u;
       }
     }
+    const double cost_a = cell_cost(a);
     for (const CellIndex& m : kNeighbours8) {
       const CellIndex b{a.x + m.x, a.y + m.y};
-      if (!passable(b)) continue;
+      const double cost_b = cell_cost(b);
+      if (!std::isfinite(cost_b)) continue;
       const bool diagonal = m.x != 0 && m.y != 0;
       if (diagonal && !(passable({a.x + m.x, a.y}) && passable({a.x, a.y + m.y}))) continue;
       const auto j = static_cast<std::uint32_t>(limits.linear(b));
-      const double candidate = d + (diagonal ? kSqrt2 : 1.0) * res;
+      const double candidate = d + (diagonal ? kSqrt2 : 1.0) * res * 0.5 * (cost_a + cost_b);
       if (candidate >= travel_[j]) continue;
       if (!std::isfinite(travel_[j])) touched_.push_back(j);
       travel_[j] = candidate;
       open.push({candidate, j});
     }
   }
-  std::optional<Plan> plan;
-  if (found) {
-    best.waypoints = extract_path(start, best.target);
-    plan = std::move(best);
-  }
-  for (const CellIndex& c : opened) near_start_.at(c) = 0;
-  return plan;
+  if (!found[0] && !found[1]) return std::nullopt;
+  Plan& chosen = found[0] ? best[0] : best[1];
+  chosen.candidates = candidates;
+  chosen.waypoints = extract_path(start, chosen.target);
+  return std::move(chosen);
 }
 
 std::vector<Vec2> RobotExplorer::extract_path(const CellIndex& start,
@@ -234,7 +272,8 @@ std::vector<Vec2> RobotExplorer::extract_path(const CellIndex& start,
       if (diagonal && !(passable({cur.x + d.x, cur.y}) && passable({cur.x, cur.y + d.y}))) {
         continue;
       }
-      const double via = travel(n) + (diagonal ? kSqrt2 : 1.0) * res;
+      const double via =
+          travel(n) + (diagonal ? kSqrt2 : 1.0) * res * 0.5 * (cell_cost(n) + cell_cost(cur));
       if (via < best) {
         best = via;
         next = n;
@@ -245,7 +284,8 @@ std::vector<Vec2> RobotExplorer::extract_path(const CellIndex& start,
     cells.push_back(cur);
   }
   std::reverse(cells.begin(), cells.end());
-  // Shortcut: from each kept waypoint jump to the farthest one in free line of sight.
+  // Shortcut: from each kept waypoint jump to the farthest one in line of sight over cells of
+  // cost 1 (never along a wall through inflated cells; a path through a door keeps its cells).
   std::vector<Vec2> waypoints{map_.limits().center_of(cells.front())};
   std::size_t i = 0;
   while (i + 1 < cells.size()) {
@@ -254,7 +294,7 @@ std::vector<Vec2> RobotExplorer::extract_path(const CellIndex& start,
       const auto line = mapping::cells_on_segment(map_.limits(), map_.limits().center_of(cells[i]),
                                                   map_.limits().center_of(cells[j]));
       if (std::all_of(line.begin() + 1, line.end(),
-                      [&](const CellIndex& c) { return passable(c); })) {
+                      [&](const CellIndex& c) { return cell_cost(c) <= 1.0; })) {
         break;
       }
     }

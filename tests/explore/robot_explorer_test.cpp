@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <random>
+#include <limits>
 #include <set>
 
 #include "rfidslam/explore/utility.hpp"
@@ -56,9 +57,11 @@ TEST(RobotExplorer, TargetCostEqualsWorldDijkstraAndPathIsFree) {
   ASSERT_TRUE(plan.has_value());
   const GridMap<float> travel = world::travel_cost_from(ex.cost_grid(), ex.map().limits().cell_of(start));
   EXPECT_NEAR(plan->cost_m, travel.at(plan->target), 1e-4);
-  // Eq. 6 with no information from others: the cheapest reachable frontier wins.
+  // Eq. 6 with no information from others: the cheapest reachable frontier where the footprint
+  // is clear wins.
+  EXPECT_EQ(ex.cost_grid().at(plan->target), 1.0f);
   for (const CellIndex& f : ex.frontiers().cells()) {
-    if (std::isfinite(travel.at(f))) {
+    if (std::isfinite(travel.at(f)) && ex.cost_grid().at(f) <= 1.0f) {
       EXPECT_GE(travel.at(f), plan->cost_m - 1e-4);
     }
   }
@@ -82,6 +85,7 @@ TEST(RobotExplorer, EarlyStoppedSelectionEqualsBruteForceEquation6) {
   for (int k = 0; k < 6; ++k) ex.memory().add_other_frontier(Vec2(any_x(rng), y(rng)));
   for (int k = 0; k < 40; ++k) ex.memory().add_visited(Vec2(any_x(rng), y(rng)), 5.0 * k, RobotId{1});
   int differing_utilities = 0;
+  int clear_targets = 0;
   for (int trial = 0; trial < 20; ++trial) {
     const Vec2 p(x(rng), y(rng));
     const double t = 10.0 * trial;
@@ -102,14 +106,22 @@ TEST(RobotExplorer, EarlyStoppedSelectionEqualsBruteForceEquation6) {
       }
     }
     const GridMap<float> travel = world::travel_cost_from(cost, start);
+    // Eq. 6 over the frontier cells where the footprint is clear (cost 1 in the explorer's
+    // grid), or over all of them when none of those is reachable.
     double best = -1e300;
+    bool any_clear = false;
     std::set<double> utilities;
-    for (const CellIndex& f : ex.frontiers().cells()) {
-      if (!std::isfinite(travel.at(f))) continue;
-      const double u = frontier_utility(ex.map().limits().center_of(f), t, ex.memory(), config.utility);
-      utilities.insert(u);
-      best = std::max(best, u - config.beta * travel.at(f));
+    for (const bool clear_only : {true, false}) {
+      for (const CellIndex& f : ex.frontiers().cells()) {
+        if (!std::isfinite(travel.at(f)) || (clear_only && ex.cost_grid().at(f) > 1.0f)) continue;
+        const double u = frontier_utility(ex.map().limits().center_of(f), t, ex.memory(), config.utility);
+        utilities.insert(u);
+        best = std::max(best, u - config.beta * travel.at(f));
+        any_clear = any_clear || clear_only;
+      }
+      if (best > -1e300) break;
     }
+    clear_targets += any_clear;
     ASSERT_EQ(plan.has_value(), best > -1e300) << trial;
     if (!plan) continue;
     differing_utilities += utilities.size() > 1;
@@ -118,6 +130,60 @@ TEST(RobotExplorer, EarlyStoppedSelectionEqualsBruteForceEquation6) {
     EXPECT_LE(plan->candidates, ex.frontiers().size());
   }
   EXPECT_GT(differing_utilities, 10) << "the case must exercise the utility, not only the cost";
+  EXPECT_GT(clear_targets, 10);
+}
+
+/// Free space around the origin (one 360-beam scan at max range) with a wall of bumped cells
+/// at x = 0.1 m across the map and a gap of `gap` cells at y = 0.
+RobotExplorer walled(const ExploreConfig& config, int gap) {
+  RobotExplorer ex(RobotId{0}, MapLimits(0.2, Vec2(-5.0, -5.0), 50, 50), config);
+  LaserScan scan;
+  scan.angle_min_rad = -kPi;
+  scan.angle_increment_rad = 2.0 * kPi / 720;
+  scan.range_max_m = 4.0;
+  scan.ranges_m.assign(720, 4.0f);
+  ex.insert_scan(Pose2(Vec2(0.0, 0.0), 0.0), scan);
+  for (int k = -25; k < 25; ++k) {
+    if (k >= 0 && k < gap) continue;
+    EXPECT_TRUE(ex.mark_blocked(Vec2(0.1, 0.2 * k + 0.1)));
+  }
+  return ex;
+}
+
+// Soft inflation (hand-made walls): a cell with a wall on one side within the radius costs
+// inflated_cost, a gap of one cell (blocking cells on opposite sides) is blocked, a door of two
+// cells is passed at a cost; with inflated_cost = +inf (hard inflation) that door is closed.
+TEST(RobotExplorer, SoftInflationPassesATwoCellDoorButNotAOneCellGap) {
+  ExploreConfig config;
+  const CellIndex left = MapLimits(0.2, Vec2(-5.0, -5.0), 50, 50).cell_of(Vec2(-2.0, 0.1));
+  const CellIndex right = MapLimits(0.2, Vec2(-5.0, -5.0), 50, 50).cell_of(Vec2(2.0, 0.1));
+  {
+    const RobotExplorer ex = walled(config, 2);
+    const MapLimits& l = ex.map().limits();
+    const CellIndex door = l.cell_of(Vec2(0.1, 0.1));
+    EXPECT_FALSE(std::isfinite(ex.cost_grid().at(l.cell_of(Vec2(0.1, -1.0)))));  // the wall
+    EXPECT_FLOAT_EQ(ex.cost_grid().at(l.cell_of(Vec2(-0.1, -1.0))), 5.0f);      // beside it
+    EXPECT_FLOAT_EQ(ex.cost_grid().at(l.cell_of(Vec2(-0.5, -1.0))), 1.0f);      // clear
+    EXPECT_FLOAT_EQ(ex.cost_grid().at(door), 5.0f);
+    EXPECT_FLOAT_EQ(ex.cost_grid().at({door.x, door.y + 1}), 5.0f);
+    const GridMap<float> travel = world::travel_cost_from(ex.cost_grid(), left);
+    ASSERT_TRUE(std::isfinite(travel.at(right)));
+    // Straight through the door: 4 m, and the one door cell at cost 5 makes its two steps
+    // 0.2 * (1 + 5) / 2 = 0.6 m each instead of 0.2 m: 4.8 m.
+    EXPECT_NEAR(travel.at(right), 4.8, 1e-4);
+  }
+  {
+    const RobotExplorer ex = walled(config, 1);
+    EXPECT_FALSE(std::isfinite(ex.cost_grid().at(ex.map().limits().cell_of(Vec2(0.1, 0.1)))));
+    EXPECT_FALSE(std::isfinite(world::travel_cost_from(ex.cost_grid(), left).at(right)));
+  }
+  {
+    config.inflated_cost = std::numeric_limits<double>::infinity();
+    const RobotExplorer ex = walled(config, 2);
+    EXPECT_FALSE(std::isfinite(world::travel_cost_from(ex.cost_grid(), left).at(right)));
+    EXPECT_TRUE(std::isfinite(world::travel_cost_from(ex.cost_grid(), left).at(
+        ex.map().limits().cell_of(Vec2(-2.0, 2.0)))));
+  }
 }
 
 TEST(RobotExplorer, BumpedCellsAreNeverPlannedThroughAndBlacklistHidesTargets) {

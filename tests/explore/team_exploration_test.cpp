@@ -59,9 +59,9 @@ TEST(TeamExploration, TwoRobotsWithTagsBeatTwoRobotsAlone) {
   // overlapped less.
   const world::World w = world::generate_floor_plan({.free_area_m2 = 150.0, .seed = 2});
   ExploreConfig c = team_config(2, Coordination::kNone);
-  const ExplorationResult alone = run_team_exploration(w, c, 1);
+  const ExplorationResult alone = run_team_exploration(w, c, 25);
   c.coordination = Coordination::kRfid;
-  const ExplorationResult tags = run_team_exploration(w, c, 1);
+  const ExplorationResult tags = run_team_exploration(w, c, 25);
   EXPECT_GT(tags.score, 1.2 * alone.score);
   EXPECT_LT(tags.overlap, alone.overlap);
   EXPECT_GT(tags.tag_traffic.transactions, tags.tags.size()) << "tags were read, not only dropped";

@@ -33,6 +33,11 @@ struct ExploreConfig {
   // Kinematic robot.
   double speed_m_s = 0.5;             ///< along the planned path [m/s]
   double robot_radius_m = 0.25;       ///< footprint radius, inflates obstacles for planning [m]
+  /// Cost multiplier of a free map cell with occupied or bumped cells within robot_radius_m on
+  /// one side (a soft inflation: paths keep off walls where there is room but still pass doors
+  /// that the 0.2 m map makes look narrower than the footprint; blocking cells on opposite
+  /// sides block the cell); +inf = hard inflation (session 2) [-]
+  double inflated_cost = 5.0;
   // Laser (world ray casting with fewer beams than a real Hokuyo, for speed).
   double laser_range_m = 4.0;         ///< Hokuyo URG [m]
   double laser_fov_rad = 4.18879;     ///< 240 deg

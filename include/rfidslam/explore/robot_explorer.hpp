@@ -1,6 +1,6 @@
 // One exploring robot's knowledge and decisions: its occupancy grid from its laser, frontier
-// cells kept incrementally, a planning cost grid with the footprint inflated (updated from the
-// same change lists), its tag memory (V_r, F_o), and target selection by Kleiner's Eq. 6,
+// cells kept incrementally, a planning cost grid with the footprint inflated softly (a cost
+// multiplier near walls, updated from the same change lists), its tag memory (V_r, F_o), and target selection by Kleiner's Eq. 6,
 // f* = argmax U(f) - beta C(f), with C from Dijkstra (world::travel_cost_from).
 #pragma once
 
@@ -56,7 +56,9 @@ class RobotExplorer {
   void blacklist(const Vec2& p);
   bool is_blacklisted(const CellIndex& cell) const;
 
-  /// Eq. 6 over the reachable, not blacklisted frontier cells; nullopt when there is none.
+  /// Eq. 6 over the reachable, not blacklisted frontier cells where the footprint is clear
+  /// (cost 1), or, when no such cell is reachable, over those next to a wall (inflated);
+  /// nullopt when there is none.
   /// One Dijkstra from the robot's cell settles cells in order of travel cost and evaluates
   /// each frontier as it is settled; it stops once even the largest utility (1 with frontiers
   /// of others in F_o, else 0) minus beta times the cost reached cannot beat the best so far.
@@ -75,10 +77,16 @@ class RobotExplorer {
  private:
   void apply_changes(const std::vector<CellIndex>& changed);
   void refresh_cost(const CellIndex& cell);
-  /// Passable for the planner: the cost grid, plus near_start_ cells during a search.
+  /// Occupied or bumped (false outside the grid).
+  bool blocking(const CellIndex& cell) const;
+  /// Planner cost multiplier of a cell: the cost grid, 1 for near_start_ cells during a search,
+  /// +inf outside the grid.
+  double cell_cost(const CellIndex& cell) const;
   bool passable(const CellIndex& cell) const;
   /// Travel cost [m] of the last search (+inf where it did not reach).
   double travel(const CellIndex& cell) const;
+  /// Eq. 6 by one Dijkstra from start (near_start_ set).
+  std::optional<Plan> search(const CellIndex& start, double t_s) const;
   std::vector<Vec2> extract_path(const CellIndex& start, const CellIndex& goal) const;
 
   RobotId id_;
@@ -90,7 +98,9 @@ class RobotExplorer {
   static constexpr std::uint8_t kCounted = 2;  ///< this cell is counted in inflation_
   GridMap<std::uint8_t> flags_;
   GridMap<std::uint8_t> blacklisted_;
-  GridMap<float> cost_;               ///< 1 = passable, +inf = blocked (grid planner model)
+  /// 1 = clear, inflated_cost = a wall on one side within the radius, +inf = blocked or a gap
+  /// narrower than the footprint (grid planner model)
+  GridMap<float> cost_;
   std::vector<CellIndex> disk_;       ///< offsets within the robot radius
   RobotMemory memory_;
   std::vector<CellIndex> change_log_;
