@@ -4,12 +4,14 @@
 #include <memory>
 #include <mutex>
 #include <stdexcept>
+#include <tuple>
+#include <unordered_map>
 
+#include "rfidslam/eval/ate.hpp"
 #include "rfidslam/experiments/datasets.hpp"
 #include "rfidslam/experiments/kleiner.hpp"
 #include "rfidslam/experiments/table.hpp"
 #include "rfidslam/experiments/tag_slam_pipeline.hpp"
-#include "rfidslam/eval/ate.hpp"
 #include "rfidslam/experiments/tracking_experiments.hpp"
 #include "rfidslam/io/map_io.hpp"
 #include "rfidslam/viz/plot.hpp"
@@ -68,39 +70,91 @@ double path_length(const Trajectory& t) {
   return length;
 }
 
+double mean_error(const std::optional<TrajectoryErrors>& e) {
+  return e ? e->position_m.mean : std::nan("");
+}
+
+double mean_error(const std::optional<TagErrors>& e) {
+  return e ? e->position_m.mean : std::nan("");
+}
+
+// Do the linear graph's edge covariances reflect the edges' actual error? For every edge
+// between two tags, the normalised error e^T C^-1 e of its displacement against the true
+// displacement of the tags (rotated into the tracked frame by the tracked trajectory's
+// alignment to ground truth): chi^2 with 2 degrees of freedom if C is right, so mean 2 and
+// 5 % of the edges above 5.99. Returns {mean, share above 5.99}; NaN without edges.
+std::pair<double, double> edge_consistency(const TagSlamPipelineResult& r, const Run& run) {
+  const RobotOutcome& robot = r.robots.front();
+  if (r.team.group_graphs.empty() || robot.truth.empty() || robot.tracked.empty()) {
+    return {std::nan(""), std::nan("")};
+  }
+  const Mat2 R_estimate_truth = eval::absolute_trajectory_error(robot.tracked, robot.truth)
+                                    .T_truth_estimate.rotation()
+                                    .transpose();
+  std::unordered_map<TagId, Vec2> truth;
+  for (const TagTruth& t : run.tag_truth) truth[t.tag] = t.position;
+  const tags::TagGraph& g = r.team.group_graphs.front();
+  double sum = 0.0;
+  std::size_t over = 0;
+  std::size_t n = 0;
+  for (const graph::PointEdge& e : g.graph.point_edges()) {
+    const auto a = truth.find(g.tag_order.at(static_cast<std::size_t>(e.from.value)));
+    const auto b = truth.find(g.tag_order.at(static_cast<std::size_t>(e.to.value)));
+    if (a == truth.end() || b == truth.end()) continue;
+    const Vec2 error = e.measurement - R_estimate_truth * (b->second - a->second);
+    const double nees = error.dot(e.information * error);
+    sum += nees;
+    over += nees > 5.991 ? 1 : 0;
+    ++n;
+  }
+  if (n == 0) return {std::nan(""), std::nan("")};
+  return {sum / double(n), double(over) / double(n)};
+}
+
+// One simulated run, tracked as the cell's "tracker" says (odometry: the four encoders, the
+// IMU and the slip detector, the paper's Fig. 3 setting of correcting odometry-based
+// trajectories; laser: the same plus scan matching, as the paper's robot had a laser), then
+// corrected with the linear and with the non-linear variant.
 std::map<std::string, double> fig3ab_run(const RunSpec& spec) {
   const std::string& map = spec.params.at("map");
   const KleinerScenario scenario{.noise = noise_level(spec.params.at("noise")),
                                  .run_seed = spec.seed};
   const Run run = simulate_kleiner_run(cached_world(map), scenario);
+  const std::vector<Run> runs{run};
   TagSlamPipelineConfig config;
-  config.tracker.use_scan_matching = false;  // Fig. 3 corrects odometry-based trajectories
+  const auto tracker = spec.params.find("tracker");
+  config.tracker.use_scan_matching = tracker != spec.params.end() && tracker->second == "laser";
   config.build_map = false;
   // The robot's own slip detector, trained on other drives at its noise level (Kleiner Sec. IV).
   const tracking::SlipModel& slip = kleiner_slip_models(scenario.noise).tree;
-  const TagSlamPipelineResult r = run_tag_slam_pipeline({run}, config, &slip);
+  TagSlamPipelineResult r = track_runs(runs, config, &slip);
+  correct_runs(runs, config, r);
   const RobotOutcome& robot = r.robots.front();
-  const auto mean = [](const std::optional<TrajectoryErrors>& e) {
-    return e ? e->position_m.mean : std::nan("");
-  };
-  const auto final_error = [](const std::optional<TrajectoryErrors>& e) {
-    return e ? e->final_position_m : std::nan("");
-  };
-  return {
-      {"odometry_mean_m", mean(robot.odometry_errors)},
-      {"odometry_final_m", final_error(robot.odometry_errors)},
-      {"tracked_mean_m", mean(robot.tracked_errors)},
-      {"corrected_mean_m", mean(robot.corrected_errors)},
-      {"corrected_final_m", final_error(robot.corrected_errors)},
-      {"tag_error_before_m",
-       r.tag_errors_before ? r.tag_errors_before->position_m.mean : std::nan("")},
-      {"tag_error_after_m",
-       r.tag_errors_after ? r.tag_errors_after->position_m.mean : std::nan("")},
+  const auto [nees, nees_over] = edge_consistency(r, run);
+  std::map<std::string, double> out{
+      {"odometry_mean_m", mean_error(robot.odometry_errors)},
+      {"odometry_final_m",
+       robot.odometry_errors ? robot.odometry_errors->final_position_m : std::nan("")},
+      {"tracked_mean_m", mean_error(robot.tracked_errors)},
+      {"corrected_mean_m", mean_error(robot.corrected_errors)},
+      {"corrected_final_m",
+       robot.corrected_errors ? robot.corrected_errors->final_position_m : std::nan("")},
+      {"tag_error_before_m", mean_error(r.tag_errors_before)},
+      {"tag_error_after_m", mean_error(r.tag_errors_after)},
+      {"edge_nees_mean", nees},
+      {"edge_nees_over_share", nees_over},
       {"tags", static_cast<double>(run.hf_drops.size())},
       {"passages", static_cast<double>(robot.track.tag_passages.size())},
       {"loop_closures", static_cast<double>(r.team.group_graphs.front().loop_closures)},
       {"tour_m", path_length(robot.truth)},
+      {"tracking_s", r.tracking_seconds},
       {"correction_s", r.slam_seconds}};
+  config.slam.variant = tags::Variant::kNonlinear;
+  correct_runs(runs, config, r);
+  out["corrected_nonlinear_mean_m"] = mean_error(r.robots.front().corrected_errors);
+  out["tag_error_nonlinear_m"] = mean_error(r.tag_errors_after);
+  out["correction_nonlinear_s"] = r.slam_seconds;
+  return out;
 }
 
 // One plot per map: mean error and std against the noise level for the three trajectories.
@@ -108,19 +162,32 @@ void fig3ab_report(const std::vector<RunResult>& results, const fs::path& out) {
   const std::vector<SummaryRow> rows = summarize_by_cell(results);
   write_summary_csv(out / "summary.csv", rows);
   write_runs_csv(out / "runs.csv", results);
-  std::map<std::string, std::vector<const SummaryRow*>> by_map;
-  for (const SummaryRow& row : rows) by_map[row.params.at("map")].push_back(&row);
-  for (const auto& [map, cells] : by_map) {
+  // Per map: odometry, then tracked / linear / non-linear for each tracker present.
+  std::map<std::string, std::map<std::string, std::vector<const SummaryRow*>>> by_map;
+  for (const SummaryRow& row : rows) {
+    const auto tracker = row.params.find("tracker");
+    by_map[row.params.at("map")][tracker == row.params.end() ? "odometry" : tracker->second]
+        .push_back(&row);
+  }
+  for (const auto& [map, trackers] : by_map) {
     viz::LinePlot plot{"Position error, map " + map,
                        "odometry noise level (0 = clean)",
                        "mean position error [m]",
                        {},
                        {},
                        {}};
-    for (const auto& [key, label] :
-         std::vector<std::pair<std::string, std::string>>{{"odometry_mean_m", "odometry"},
-                                                          {"tracked_mean_m", "EKF (odometry, IMU, slip detector)"},
-                                                          {"corrected_mean_m", "RFID corrected"}}) {
+    std::vector<std::tuple<std::string, std::string, std::vector<const SummaryRow*>>> lines;
+    const auto& odometry_cells =
+        trackers.contains("odometry") ? trackers.at("odometry") : trackers.begin()->second;
+    lines.emplace_back("odometry_mean_m", "odometry", odometry_cells);
+    for (const auto& [tracker, cells] : trackers) {
+      const std::string name = tracker == "laser" ? "EKF + scan matching" : "EKF";
+      lines.emplace_back("tracked_mean_m", name + " (odometry, IMU, slip detector)", cells);
+      lines.emplace_back("corrected_mean_m", name + ", RFID corrected, linear", cells);
+      lines.emplace_back("corrected_nonlinear_mean_m", name + ", RFID corrected, non-linear",
+                         cells);
+    }
+    for (const auto& [key, label, cells] : lines) {
       viz::Series s{label, {}, {}, {}, {}, true, true};
       for (const SummaryRow* row : cells) {
         const auto level =
@@ -152,8 +219,7 @@ double team_error_m(const TagSlamPipelineResult& r) {
 std::map<std::string, double> team_run(const RunSpec& spec) {
   const std::string& map = spec.params.at("map");
   const std::size_t robots = std::stoul(spec.params.at("robots"));
-  const KleinerScenario scenario{.noise = sim::OdometryNoiseLevel::kMedium,
-                                 .run_seed = spec.seed};
+  const KleinerScenario scenario{.noise = sim::OdometryNoiseLevel::kMedium, .run_seed = spec.seed};
   const std::vector<Run> runs = simulate_kleiner_team(cached_world(map), scenario, robots);
   TagSlamPipelineConfig config;
   config.tracker.use_scan_matching = false;
@@ -168,8 +234,7 @@ std::map<std::string, double> team_run(const RunSpec& spec) {
           {"merged", r.team.groups.size() == 1 ? 1.0 : 0.0},
           {"team_error_m", team_error_m(r)},
           {"robot_error_m", each_robot / static_cast<double>(robots)},
-          {"tag_error_m",
-           r.tag_errors_after ? r.tag_errors_after->position_m.mean : std::nan("")},
+          {"tag_error_m", r.tag_errors_after ? r.tag_errors_after->position_m.mean : std::nan("")},
           {"tags", static_cast<double>(r.team.group_tags.front().size())}};
 }
 
@@ -254,11 +319,13 @@ void timing_report(const std::vector<RunResult>& results, const fs::path& out) {
 
 Experiment kleiner_fig3ab_experiment() {
   return {"kleiner-fig3ab",
-          "Kleiner Fig. 3a/b: odometry vs RFID-corrected error, generated 263/589/1240 m^2, "
-          "5 noise levels",
+          "Kleiner Fig. 3a/b: odometry vs RFID-corrected error (linear and non-linear), generated "
+          "263/589/1240 m^2, 5 noise levels, tracker with odometry only or with the laser",
           100,
           [] {
-            return cartesian_cells({{"map", {"263", "589", "1240"}}, {"noise", kNoiseNames}});
+            return cartesian_cells({{"map", {"263", "589", "1240"}},
+                                    {"noise", kNoiseNames},
+                                    {"tracker", {"odometry", "laser"}}});
           },
           fig3ab_run,
           fig3ab_report};
@@ -271,7 +338,8 @@ Experiment kleiner_fig3ab_maps_experiment() {
           [] {
             std::vector<std::string> maps;
             for (const auto& [name, size] : kDatasetMaps) maps.push_back(name);
-            return cartesian_cells({{"map", maps}, {"noise", kNoiseNames}});
+            return cartesian_cells(
+                {{"map", maps}, {"noise", kNoiseNames}, {"tracker", {"odometry", "laser"}}});
           },
           fig3ab_run,
           fig3ab_report};
@@ -282,7 +350,9 @@ Experiment kleiner_team_experiment() {
           "Kleiner Sec. IV: 1-3 robots starting at unknown places and times, merged through "
           "shared tags: team vs single-robot error",
           20,
-          [] { return cartesian_cells({{"map", {"589", "1240"}}, {"robots", {"1", "2", "3"}}}); },
+          [] {
+            return cartesian_cells({{"map", {"589", "1240"}}, {"robots", {"1", "2", "3"}}});
+          },
           team_run,
           team_report};
 }

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 #include <unordered_map>
 
 #include "rfidslam/eval/alignment.hpp"
@@ -136,13 +137,12 @@ void TagSlamPipelineConfig::validate() const {
   if (build_map) map.validate();
 }
 
-TagSlamPipelineResult run_tag_slam_pipeline(const std::vector<Run>& runs,
-                                            const TagSlamPipelineConfig& config,
-                                            const tracking::SlipModel* slip_model) {
+TagSlamPipelineResult track_runs(const std::vector<Run>& runs,
+                                 const TagSlamPipelineConfig& config,
+                                 const tracking::SlipModel* slip_model) {
   config.validate();
   TagSlamPipelineResult result;
-  std::vector<tags::RobotLog> logs;
-  auto start = Clock::now();
+  const auto start = Clock::now();
   for (std::size_t r = 0; r < runs.size(); ++r) {
     RobotOutcome robot;
     robot.name = runs[r].info.robot_description.name + "_" + std::to_string(r);
@@ -150,23 +150,35 @@ TagSlamPipelineResult run_tag_slam_pipeline(const std::vector<Run>& runs,
     robot.tracked = tracked_trajectory(robot.track);
     robot.odometry = dead_reckoning(robot.track);
     robot.truth = to_trajectory(runs[r].truth);
-    logs.push_back({robot.name, robot.tracked, robot.track.tag_passages});
+    robot.odometry_errors = errors_against(robot.odometry, robot.truth);
+    robot.tracked_errors = errors_against(robot.tracked, robot.truth);
     result.robots.push_back(std::move(robot));
   }
   result.tracking_seconds = seconds_since(start);
+  return result;
+}
 
-  start = Clock::now();
+void correct_runs(const std::vector<Run>& runs,
+                  const TagSlamPipelineConfig& config,
+                  TagSlamPipelineResult& result) {
+  config.validate();
+  if (result.robots.size() != runs.size()) {
+    throw std::invalid_argument("correct_runs: one tracked robot per run expected");
+  }
+  std::vector<tags::RobotLog> logs;
+  for (const RobotOutcome& robot : result.robots) {
+    logs.push_back({robot.name, robot.tracked, robot.track.tag_passages});
+  }
+  auto start = Clock::now();
   result.team = tags::run_team_tag_slam(logs, slam_config_for(runs, config.slam));
   result.slam_seconds = seconds_since(start);
 
   for (std::size_t r = 0; r < runs.size(); ++r) {
     RobotOutcome& robot = result.robots[r];
     robot.corrected = result.team.corrected[r];
-    robot.odometry_errors = errors_against(robot.odometry, robot.truth);
-    robot.tracked_errors = errors_against(robot.tracked, robot.truth);
     robot.corrected_errors = errors_against(robot.corrected, robot.truth);
   }
-  if (runs.empty()) return result;
+  if (runs.empty()) return;
   result.tags_before = tags_at_first_passage(result.team, logs, config.slam.graph);
   result.tag_errors_before = tag_errors(result.tags_before, runs.front().tag_truth);
   result.tag_errors_after = tag_errors(result.team.group_tags.front(), runs.front().tag_truth);
@@ -175,11 +187,19 @@ TagSlamPipelineResult run_tag_slam_pipeline(const std::vector<Run>& runs,
   result.links = tags::tag_links(sequences);
   result.routes = victim_routes(runs.front(), result.robots.front(), result.team.group_tags.front(),
                                 result.links);
+  result.map.reset();
   if (config.build_map) {
     start = Clock::now();
     result.map = group_map(runs, result.robots, result.team.groups.front(), config.map);
     result.map_seconds = seconds_since(start);
   }
+}
+
+TagSlamPipelineResult run_tag_slam_pipeline(const std::vector<Run>& runs,
+                                            const TagSlamPipelineConfig& config,
+                                            const tracking::SlipModel* slip_model) {
+  TagSlamPipelineResult result = track_runs(runs, config, slip_model);
+  correct_runs(runs, config, result);
   return result;
 }
 

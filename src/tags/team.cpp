@@ -104,8 +104,10 @@ void solve_group(const std::vector<RobotLog>& robots,
   out.group_solve.push_back(summary);
   out.group_tags.push_back(read_tags(g, all, summary.solved && config.tag_covariances));
   if (!summary.solved) {
-    out.notes.push_back("robots " + names_of(robots, members) + ": nothing optimised (" +
-                        (summary.message.empty() ? "fewer than two tags" : summary.message) +
+    const std::string why = !summary.message.empty() ? summary.message
+                            : all.empty()            ? "no tag was passed"
+                                                     : "only one tag was passed";
+    out.notes.push_back("robots " + names_of(robots, members) + ": nothing optimised (" + why +
                         "); trajectories as tracked");
     out.group_graphs.push_back(std::move(g));
     return;

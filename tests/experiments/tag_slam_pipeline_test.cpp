@@ -2,27 +2,38 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <unordered_map>
+
 #include "rfidslam/experiments/kleiner.hpp"
 #include "rfidslam/experiments/tracking_experiments.hpp"
 
 namespace rfidslam::experiments {
 namespace {
 
+// A Kleiner search run at high noise in a 120 m^2 world, simulated once.
+const rfidslam::Run& simulated_search_run() {
+  static const rfidslam::Run simulated = [] {
+    const KleinerScenario scenario{.area_m2 = 120.0,
+                                   .noise = sim::OdometryNoiseLevel::kHigh,
+                                   .world_seed = 3,
+                                   .run_seed = 4,
+                                   .covered_share = 0.8,
+                                   .max_tour_m = 250.0};
+    return simulate_kleiner_run(kleiner_world(scenario), scenario);
+  }();
+  return simulated;
+}
+
 TEST(TagSlamPipeline, CorrectsASimulatedSearchRun) {
-  const KleinerScenario scenario{.area_m2 = 120.0,
-                                 .noise = sim::OdometryNoiseLevel::kHigh,
-                                 .world_seed = 3,
-                                 .run_seed = 4,
-                                 .covered_share = 0.8,
-                                 .max_tour_m = 250.0};
-  const rfidslam::Run run = simulate_kleiner_run(kleiner_world(scenario), scenario);
+  const rfidslam::Run& run = simulated_search_run();
   ASSERT_GE(run.hf_drops.size(), 3u) << "the robot must drop tags";
   TagSlamPipelineConfig config;
   config.tracker.use_scan_matching = false;  // Kleiner's Fig. 3: correction of odometry
   // With its slip detector, as the robot runs (without one, pushing obstacles a quarter of
   // the time adds phantom travel and the EKF is worse than raw odometry: tracking's tests).
-  const TagSlamPipelineResult r =
-      run_tag_slam_pipeline({run}, config, &kleiner_slip_models(scenario.noise).tree);
+  const TagSlamPipelineResult r = run_tag_slam_pipeline(
+      {run}, config, &kleiner_slip_models(sim::OdometryNoiseLevel::kHigh).tree);
   const RobotOutcome& robot = r.robots.at(0);
   ASSERT_TRUE(robot.corrected_errors && robot.odometry_errors);
   ASSERT_GE(robot.track.tag_passages.size(), 3u);
@@ -61,6 +72,71 @@ TEST(TagSlamPipeline, MergesATeamThatStartedApartThroughSharedTags) {
     ASSERT_TRUE(robot.corrected_errors.has_value());
     EXPECT_LT(robot.corrected_errors->position_m.mean, robot.odometry_errors->position_m.mean);
   }
+}
+
+// That run with its HF reads filtered by keep(read).
+template <typename Keep>
+rfidslam::Run search_run_with_reads(Keep keep) {
+  rfidslam::Run run = simulated_search_run();
+  std::erase_if(run.hf_reads, [&](const HfTagRead& read) { return !keep(read); });
+  return run;
+}
+
+double largest_position_gap(const Trajectory& a, const Trajectory& b) {
+  EXPECT_EQ(a.size(), b.size());
+  double gap = 0.0;
+  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) {
+    gap = std::max(gap, (a[i].pose.translation() - b[i].pose.translation()).norm());
+  }
+  return gap;
+}
+
+bool any_note_has(const TagSlamPipelineResult& r, const std::string& text) {
+  return std::any_of(r.team.notes.begin(), r.team.notes.end(),
+                     [&](const std::string& n) { return n.find(text) != std::string::npos; });
+}
+
+TEST(TagSlamPipeline, DegenerateRunsComeBackAsTrackedWithANote) {
+  TagSlamPipelineConfig config;
+  config.tracker.use_scan_matching = false;
+  config.build_map = false;
+  const auto check = [&](const rfidslam::Run& run, const std::string& note) {
+    const TagSlamPipelineResult r = run_tag_slam_pipeline({run}, config);
+    EXPECT_TRUE(any_note_has(r, note)) << "expected a note with '" << note << "'";
+    const RobotOutcome& robot = r.robots.at(0);
+    EXPECT_LT(largest_position_gap(robot.corrected, robot.tracked), 1e-6) << note;
+  };
+  check(search_run_with_reads([](const HfTagRead&) { return false; }), "no tag was passed");
+  std::optional<TagId> first;
+  check(search_run_with_reads([&](const HfTagRead& read) {
+          if (!first) first = read.tag;
+          return read.tag == *first;
+        }),
+        "only one tag");
+  // Only each tag's first passage (its reads within 2 s of the first): a chain, no loop.
+  std::unordered_map<TagId, double> first_read_s;
+  const rfidslam::Run chain = search_run_with_reads([&](const HfTagRead& read) {
+    const double t0 = first_read_s.emplace(read.tag, read.t_s).first->second;
+    return read.t_s < t0 + 2.0;
+  });
+  check(chain, "no loop");
+}
+
+TEST(TagSlamPipeline, OneTrackingCorrectedWithBothVariantsEqualsTwoPipelines) {
+  const rfidslam::Run run = search_run_with_reads([](const HfTagRead&) { return true; });
+  TagSlamPipelineConfig config;
+  config.tracker.use_scan_matching = false;
+  config.build_map = false;
+  TagSlamPipelineResult reused = track_runs({run}, config);
+  correct_runs({run}, config, reused);  // linear first, then the non-linear on the same tracks
+  config.slam.variant = tags::Variant::kNonlinear;
+  correct_runs({run}, config, reused);
+  const TagSlamPipelineResult fresh = run_tag_slam_pipeline({run}, config);
+  ASSERT_TRUE(reused.robots.at(0).corrected_errors && fresh.robots.at(0).corrected_errors);
+  EXPECT_EQ(largest_position_gap(reused.robots[0].corrected, fresh.robots[0].corrected), 0.0);
+  EXPECT_EQ(reused.robots[0].corrected_errors->position_m.mean,
+            fresh.robots[0].corrected_errors->position_m.mean);
+  EXPECT_THROW(correct_runs({run, run}, config, reused), std::invalid_argument);
 }
 
 }  // namespace

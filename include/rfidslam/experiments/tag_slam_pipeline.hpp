@@ -77,9 +77,22 @@ struct TagSlamPipelineResult {
   double map_seconds = 0.0;
 };
 
-/// Runs the pipeline. slip_model may be null. Throws std::invalid_argument for runs the
-/// tracker cannot use and ConfigError for a bad config; degenerate runs (no tags, no loop,
-/// no shared tags) come back with notes in result.team.notes.
+/// The pipeline's first half: tracks every run (robots, their odometry and tracked
+/// trajectories and errors, tracking_seconds). slip_model may be null.
+TagSlamPipelineResult track_runs(const std::vector<Run>& runs,
+                                 const TagSlamPipelineConfig& config,
+                                 const tracking::SlipModel* slip_model = nullptr);
+
+/// The pipeline's second half on a track_runs result of the same runs: tag SLAM (config.slam,
+/// so one tracking can be corrected with both variants), corrected trajectories and their
+/// errors, tag errors, routes and the map. Replaces what an earlier call filled in.
+void correct_runs(const std::vector<Run>& runs,
+                  const TagSlamPipelineConfig& config,
+                  TagSlamPipelineResult& result);
+
+/// Runs the pipeline (track_runs, then correct_runs). slip_model may be null. Throws
+/// std::invalid_argument for runs the tracker cannot use and ConfigError for a bad config;
+/// degenerate runs (no tags, no loop, no shared tags) come back with notes in result.team.notes.
 TagSlamPipelineResult run_tag_slam_pipeline(const std::vector<Run>& runs,
                                             const TagSlamPipelineConfig& config,
                                             const tracking::SlipModel* slip_model = nullptr);
