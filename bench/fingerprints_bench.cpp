@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "rfidslam/eval/ate.hpp"
 #include "rfidslam/fingerprints/pipeline.hpp"
 #include "rfidslam/fingerprints/synthetic.hpp"
 
@@ -30,14 +31,28 @@ SyntheticConfig warehouse(std::size_t inquiries) {
   return c;
 }
 
-/// The configuration used at scale: inverted index, bounded training sample.
+/// The configuration used at scale: inverted index (summed-cosine top partners, one per
+/// earlier visit, gated), bounded training sample, keyframe graph.
 FingerprintConfig scalable() {
   FingerprintConfig c;
   c.search = CandidateSearch::kInvertedIndex;
   c.max_training_samples = 50000;
   c.index_candidates_per_query = 4;
-  c.index_max_posting = 32;
+  c.index_max_posting = 1024;
+  c.index_visit_window_m = 2.0;
+  c.index_stride = 2;
+  c.graph_keyframe_spacing_m = 5.0;
   return c;
+}
+
+/// Mean position error per inquiry after rigid alignment to the truth [m].
+double mean_error_m(const std::vector<Pose2>& poses, const Run& run) {
+  std::vector<eval::PosePair> pairs;
+  pairs.reserve(poses.size());
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    pairs.push_back({run.truth[k].t_s, poses[k], run.truth[k].pose});
+  }
+  return eval::absolute_trajectory_error(pairs).position_m.mean;
 }
 
 double peak_rss_gib() {
@@ -51,13 +66,31 @@ void BM_PipelineScale(benchmark::State& state) {
   const Run run = synthetic_uhf_run(warehouse(n));
   const FingerprintConfig config = scalable();
   FingerprintSlamResult r;
+  std::size_t pairs = 0;
+  std::size_t postings = 0;
   for (auto _ : state) {
-    r = run_fingerprint_slam(run, config);
+    const PreparedRun prepared = prepare_run(run, config);
+    pairs = prepared.pairs_classified;
+    for (const Fingerprint& f : prepared.combined) {
+      for (const SparseCounts& a : f.antennas) postings += a.size();
+    }
+    r = estimate(prepared, config);
     benchmark::DoNotOptimize(r.estimate.data());
   }
   state.counters["tags"] = double(run.tag_truth.size());
   state.counters["loops"] = double(r.loop_closures.size());
-  state.counters["pairs"] = double(r.candidates.size());
+  state.counters["false_loops"] = 0.0;
+  for (const LoopClosure& l : r.loop_closures) {
+    const double gap = (run.truth[l.candidate.i].pose.translation() -
+                        run.truth[l.candidate.j].pose.translation()).norm();
+    state.counters["false_loops"] += gap > 1.0 ? 1.0 : 0.0;  // the experiments' rule
+  }
+  state.counters["candidates"] = double(r.candidates.size());
+  state.counters["pairs_classified"] = double(pairs);
+  state.counters["entries_per_fp"] = double(postings) / double(r.estimate.size());
+  state.counters["graph_vertices"] = double(r.graph.poses().size());
+  state.counters["error_m"] = mean_error_m(r.estimate, run);
+  state.counters["odometry_error_m"] = mean_error_m(r.odometry, run);
   // CPU seconds of all threads per step (on a shared, loaded machine wall time mostly measures
   // the other processes); wall seconds of the whole pipeline in wall_s.
   state.counters["wall_s"] = r.times.total();
@@ -73,6 +106,34 @@ void BM_PipelineScale(benchmark::State& state) {
 BENCHMARK(BM_PipelineScale)
     ->RangeMultiplier(10)
     ->Range(1000, 1000000)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+
+/// The keyframe graph against the full one (a vertex per inquiry) on the same prepared run:
+/// mean error and optimisation CPU seconds of each (the same-run ratio).
+void BM_KeyframeVsFullGraph(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const Run run = synthetic_uhf_run(warehouse(n));
+  const FingerprintConfig keyed = scalable();
+  FingerprintConfig full = keyed;
+  full.graph_keyframe_spacing_m = 0.0;
+  for (auto _ : state) {
+    const PreparedRun prepared = prepare_run(run, keyed);
+    const FingerprintSlamResult k = estimate(prepared, keyed);
+    const FingerprintSlamResult f = estimate(prepared, full);
+    state.counters["loops"] = double(k.loop_closures.size());
+    state.counters["keyframe_vertices"] = double(k.graph.poses().size());
+    state.counters["keyframe_error_m"] = mean_error_m(k.estimate, run);
+    state.counters["full_error_m"] = mean_error_m(f.estimate, run);
+    state.counters["odometry_error_m"] = mean_error_m(f.odometry, run);
+    state.counters["keyframe_optimize_cpu_s"] = k.cpu_times.optimize_s - prepared.cpu_times.optimize_s;
+    state.counters["full_optimize_cpu_s"] = f.cpu_times.optimize_s - prepared.cpu_times.optimize_s;
+  }
+}
+BENCHMARK(BM_KeyframeVsFullGraph)
+    ->Arg(10000)
+    ->Arg(100000)
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();
@@ -96,7 +157,8 @@ double share_found(const std::vector<LoopClosure>& reference, const std::vector<
 }
 
 /// Recall of the inverted index against the paper's exhaustive search on one run, per index
-/// setting (partners per query / postings per (tag, antenna) / visit window in dm):
+/// setting (partners per query / postings per (tag, antenna) / visit window in dm / gate on
+/// the summed cosine x 10 / stride):
 /// - recall: share of the exhaustive candidates (p >= theta_p, before screening) also proposed;
 /// - loop_recall: share of the exhaustive screened loop closures with an index candidate near
 ///   both nodes (near_pair);
@@ -113,10 +175,14 @@ void BM_IndexRecallVsExhaustive(benchmark::State& state) {
     std::size_t partners;
     std::size_t cap;
     double window_m;
+    double gate;
+    std::size_t stride;
   };
-  const std::vector<Setting> settings = {{1, 256, 2.0}, {2, 256, 2.0}, {4, 256, 2.0},
-                                         {8, 256, 2.0}, {16, 256, 2.0}, {4, 32, 2.0},
-                                         {4, 256, 0.0}, {16, 256, 0.0}};
+  const std::vector<Setting> settings = {
+      {4, 1024, 2.0, 0.0, 2}, {4, 1024, 2.0, 0.0, 1}, {4, 1024, 2.0, 0.0, 4},
+      {2, 1024, 2.0, 0.0, 2}, {8, 1024, 2.0, 0.0, 2}, {4, 4096, 2.0, 0.0, 2},
+      {4, 256, 2.0, 0.0, 2},  {4, 1024, 0.0, 0.0, 2}, {4, 1024, 2.0, 1.5, 2},
+      {4, 32, 2.0, 0.0, 1},   {16, 256, 2.0, 0.0, 1}};
   for (auto _ : state) {
     const FingerprintSlamResult e = run_fingerprint_slam(run, exhaustive);
     state.counters["exhaustive_candidates"] = double(e.candidates.size());
@@ -127,14 +193,21 @@ void BM_IndexRecallVsExhaustive(benchmark::State& state) {
       indexed.index_candidates_per_query = s.partners;
       indexed.index_max_posting = s.cap;
       indexed.index_visit_window_m = s.window_m;
-      const FingerprintSlamResult x = run_fingerprint_slam(run, indexed);
+      indexed.index_min_score = s.gate;
+      indexed.index_stride = s.stride;
+      const PreparedRun prepared = prepare_run(run, indexed);
+      const FingerprintSlamResult x = estimate(prepared, indexed);
       const std::set<LoopCandidate> found(x.candidates.begin(), x.candidates.end());
       std::size_t hits = 0;
       for (const LoopCandidate& c : e.candidates) hits += found.count(c);
       std::vector<LoopCandidate> screened;
       for (const LoopClosure& l : x.loop_closures) screened.push_back(l.candidate);
       const std::string tag = "_" + std::to_string(s.partners) + "_" + std::to_string(s.cap) +
-                              "_" + std::to_string(int(std::lround(10 * s.window_m)));
+                              "_" + std::to_string(int(std::lround(10 * s.window_m))) +
+                              "_" + std::to_string(int(std::lround(10 * s.gate))) + "_" +
+                              std::to_string(s.stride);
+      state.counters["pairs_per_query" + tag] =
+          double(prepared.pairs_classified) / double(prepared.combined.size());
       state.counters["recall" + tag] =
           e.candidates.empty() ? 1.0 : double(hits) / double(e.candidates.size());
       state.counters["loop_recall" + tag] = share_found(e.loop_closures, x.candidates);

@@ -92,14 +92,19 @@ std::vector<std::size_t> TagIndex::query(const Fingerprint& f, std::size_t horiz
   for (;;) {
     std::partial_sort(touched.begin(), touched.begin() + std::ptrdiff_t(m), touched.end(), better);
     out.clear();
+    bool gated = false;
     for (std::size_t k = 0; k < m && out.size() < q.count; ++k) {
+      if (double(score[touched[k]]) < q.min_score) {
+        gated = true;  // sorted: every later one scores lower too
+        break;
+      }
       const double d = travel_[touched[k]];
       const bool apart = std::all_of(out.begin(), out.end(), [&](std::size_t o) {
         return std::abs(travel_[o] - d) >= q.visit_window_m;
       });
       if (apart) out.push_back(touched[k]);
     }
-    if (out.size() == q.count || m == touched.size()) break;
+    if (gated || out.size() == q.count || m == touched.size()) break;
     m = std::min(touched.size(), 2 * m);
   }
   for (const std::uint32_t j : touched) score[j] = 0.0f;
@@ -115,7 +120,12 @@ std::vector<std::size_t> TagIndex::query(const Fingerprint& f, std::size_t horiz
 IndexQuery index_query(const FingerprintConfig& config) {
   return {.count = config.index_candidates_per_query,
           .max_posting = config.index_max_posting,
-          .visit_window_m = config.index_visit_window_m};
+          .visit_window_m = config.index_visit_window_m,
+          .min_score = config.index_min_score};
+}
+
+bool is_indexed(std::size_t i, const FingerprintConfig& config) {
+  return config.search == CandidateSearch::kExhaustive || i % config.index_stride == 0;
 }
 
 std::vector<std::size_t> candidate_partners(const std::vector<Fingerprint>& combined,
@@ -123,6 +133,7 @@ std::vector<std::size_t> candidate_partners(const std::vector<Fingerprint>& comb
                                             const FingerprintConfig& config) {
   const std::size_t horizon = loop_horizon(combined, i, config.min_loop_travel_m);
   if (config.search == CandidateSearch::kInvertedIndex) {
+    if (!is_indexed(i, config)) return {};
     return index.query(combined[i], horizon, index_query(config));
   }
   std::vector<std::size_t> out(horizon);
@@ -145,13 +156,16 @@ std::vector<std::pair<std::size_t, std::size_t>> candidate_pairs(
   // Every query reads only postings below its horizon (< i), so one index over all
   // fingerprints answers each exactly as the growing index of the online mode does.
   TagIndex index;
-  for (std::size_t i = 0; i < combined.size(); ++i) index.add(i, combined[i]);
+  for (std::size_t i = 0; i < combined.size(); ++i) {
+    if (is_indexed(i, config)) index.add(i, combined[i]);
+  }
   const IndexQuery query = index_query(config);
   std::vector<std::vector<std::size_t>> partners(combined.size());
   tbb::enumerable_thread_specific<TagIndex::Scratch> scratches;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, combined.size(), 1024), [&](const auto& r) {
     TagIndex::Scratch& scratch = scratches.local();
     for (std::size_t i = r.begin(); i != r.end(); ++i) {
+      if (!is_indexed(i, config)) continue;
       partners[i] = index.query(combined[i], loop_horizon(combined, i, config.min_loop_travel_m),
                                 query, scratch);
     }

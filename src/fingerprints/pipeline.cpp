@@ -195,37 +195,17 @@ graph::PoseEdge loop_edge(const LoopClosure& loop) {  // Sect. IV-C.3: expected 
           .information = information_of(loop.covariance)};
 }
 
-PreparedRun prepare_run(const Run& run, const FingerprintConfig& config) {
-  config.validate();
-  Stopwatch watch;
-  const std::size_t antennas = antenna_count(run);
-  const std::vector<Fingerprint> raw =
-      make_fingerprints(run, antennas, odometry_at_inquiries(run));
-  double raw_s = 0.0;
-  double raw_cpu_s = 0.0;
-  watch.lap(raw_s, raw_cpu_s);
-  PreparedRun p = prepare_fingerprints(raw, antennas, config);
-  p.times.fingerprints_s += raw_s;
-  p.cpu_times.fingerprints_s += raw_cpu_s;
-  return p;
-}
+namespace {
 
-PreparedRun prepare_fingerprints(const std::vector<Fingerprint>& raw, std::size_t antennas,
-                                 const FingerprintConfig& config) {
-  config.validate();
-  PreparedRun p;
-  Stopwatch watch;
-  p.antennas = antennas;
-  p.empty_inquiries = count_empty(raw);
-  p.combined = combine_fingerprints(raw, config);
-  watch.lap(p.times.fingerprints_s, p.cpu_times.fingerprints_s);
-  if (p.empty_inquiries == raw.size()) {
+/// Steps 3-7 on p.combined (set, with antennas and empty_inquiries).
+PreparedRun prepare_combined(PreparedRun p, const FingerprintConfig& config, Stopwatch& watch) {
+  if (p.empty_inquiries == p.combined.size()) {
     p.notes.push_back("no inquiry detected any tag: no loop closures can be inferred");
     return p;
   }
   if (p.empty_inquiries > 0) {
-    p.notes.push_back(std::to_string(p.empty_inquiries) + " of " + std::to_string(raw.size()) +
-                      " inquiries detected no tag");
+    p.notes.push_back(std::to_string(p.empty_inquiries) + " of " +
+                      std::to_string(p.combined.size()) + " inquiries detected no tag");
   }
 
   TrainingSet training = make_training_set(p.combined, config);
@@ -247,6 +227,36 @@ PreparedRun prepare_fingerprints(const std::vector<Fingerprint>& raw, std::size_
                                  LoopModel{p.model.training.scaler, *p.model.classifier}, lowest);
   watch.lap(p.times.classify_s, p.cpu_times.classify_s);
   return p;
+}
+
+}  // namespace
+
+PreparedRun prepare_run(const Run& run, const FingerprintConfig& config) {
+  config.validate();
+  Stopwatch watch;
+  PreparedRun p;
+  p.antennas = antenna_count(run);
+  {
+    // The raw fingerprints are freed once combined (at scale they are a third of the memory).
+    const std::vector<Fingerprint> raw =
+        make_fingerprints(run, p.antennas, odometry_at_inquiries(run));
+    p.empty_inquiries = count_empty(raw);
+    p.combined = combine_fingerprints(raw, config);
+  }
+  watch.lap(p.times.fingerprints_s, p.cpu_times.fingerprints_s);
+  return prepare_combined(std::move(p), config, watch);
+}
+
+PreparedRun prepare_fingerprints(const std::vector<Fingerprint>& raw, std::size_t antennas,
+                                 const FingerprintConfig& config) {
+  config.validate();
+  PreparedRun p;
+  Stopwatch watch;
+  p.antennas = antennas;
+  p.empty_inquiries = count_empty(raw);
+  p.combined = combine_fingerprints(raw, config);
+  watch.lap(p.times.fingerprints_s, p.cpu_times.fingerprints_s);
+  return prepare_combined(std::move(p), config, watch);
 }
 
 FingerprintSlamResult estimate(const PreparedRun& prepared, const FingerprintConfig& config) {

@@ -58,6 +58,10 @@ TEST(TagIndex, RanksEarlierFingerprintsBySummedCosineByHand) {
   // One partner per visit: f1 lies 1 m of travel from f0 (taken first), f2 2 m.
   EXPECT_EQ(index.query(f[4], 4, q(10, 100, 1.5)), (std::vector<std::size_t>{0, 2}));
   EXPECT_EQ(index.query(f[4], 4, q(10, 100, 2.5)), (std::vector<std::size_t>{0}));
+  // The gate: s >= 0.7 keeps f0 (1) and f1 (0.816), not f2 (0.577).
+  IndexQuery gated = q(10, 100, 0.0);
+  gated.min_score = 0.7;
+  EXPECT_EQ(index.query(f[4], 4, gated), (std::vector<std::size_t>{0, 1}));
   // Only the latest posting per tag below the horizon: tag 1 -> f0, tag 2 -> f1, tag 3 -> f2,
   // so the scores are 1/3, 1/sqrt(6) = 0.408 and 1/sqrt(3) = 0.577.
   EXPECT_EQ(index.query(f[4], 4, q(2, 1, 0.0)), (std::vector<std::size_t>{1, 2}));
@@ -133,17 +137,26 @@ TEST(CandidatePairs, IndexBuiltOnceAnswersAsTheGrowingIndex) {
     for (auto id : ids) c.push_back({TagId{id}, 1.0});
     f.push_back(fingerprint(0.25 * i, 0.0, {c}));
   }
-  const FingerprintConfig config{.search = CandidateSearch::kInvertedIndex,
-                                 .index_candidates_per_query = 4,
-                                 .index_max_posting = 3};
-  std::vector<std::pair<std::size_t, std::size_t>> growing;
-  TagIndex index;
-  for (std::size_t i = 0; i < f.size(); ++i) {
-    for (const std::size_t j : candidate_partners(f, i, index, config)) growing.emplace_back(i, j);
-    index.add(i, f[i]);
+  for (const std::size_t stride : {1, 3}) {
+    const FingerprintConfig config{.search = CandidateSearch::kInvertedIndex,
+                                   .index_candidates_per_query = 4,
+                                   .index_max_posting = 3,
+                                   .index_stride = stride};
+    std::vector<std::pair<std::size_t, std::size_t>> growing;
+    TagIndex index;
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      for (const std::size_t j : candidate_partners(f, i, index, config)) {
+        growing.emplace_back(i, j);
+      }
+      if (is_indexed(i, config)) index.add(i, f[i]);
+    }
+    EXPECT_GT(growing.size(), 4000u / stride);
+    for (const auto& [i, j] : growing) {
+      EXPECT_EQ(i % stride, 0u);
+      EXPECT_EQ(j % stride, 0u);
+    }
+    EXPECT_EQ(candidate_pairs(f, config), growing) << "stride " << stride;
   }
-  EXPECT_GT(growing.size(), 4000u);
-  EXPECT_EQ(candidate_pairs(f, config), growing);
 }
 
 TEST(ScreenCandidates, KeepsTheBestWithinTheWindowByHand) {

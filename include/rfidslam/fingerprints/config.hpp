@@ -46,6 +46,10 @@ struct FingerprintConfig {
   std::size_t index_candidates_per_query = 16;  ///< inverted index: pairs kept per fingerprint
   std::size_t index_max_posting = 256;  ///< inverted index: latest postings per (tag, antenna)
   double index_visit_window_m = 2.0;    ///< inverted index: partners this far apart in travel [m]
+  double index_min_score = 0.0;  ///< inverted index: partners need sum_a cos_a >= this [0, A]
+  /// inverted index: only every stride-th fingerprint is indexed and queried (successive
+  /// combined fingerprints overlap; screening keeps one loop per theta_w anyway)
+  std::size_t index_stride = 1;
 
   // Online mode: re-train when the training rows have grown by this factor.
   double online_refit_growth = 1.25;

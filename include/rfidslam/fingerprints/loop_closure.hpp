@@ -30,7 +30,8 @@ struct LoopModel {
 };
 
 /// Pairs (i, j), j < i, to classify: all with d_i - d_j >= min_loop_travel_m (exhaustive), or
-/// per i the index's index_candidates_per_query best partners (TagIndex::query).
+/// per i the index's index_candidates_per_query best partners (TagIndex::query), with i and j
+/// multiples of index_stride.
 std::vector<std::pair<std::size_t, std::size_t>> candidate_pairs(
     const std::vector<Fingerprint>& combined, const FingerprintConfig& config);
 
@@ -44,6 +45,7 @@ struct IndexQuery {
   std::size_t count = 16;          ///< partners returned
   std::size_t max_posting = 256;   ///< per (tag, antenna): only the latest postings below the horizon
   double visit_window_m = 2.0;     ///< partners lie at least this far apart in travel [m]
+  double min_score = 0.0;          ///< partners need s_ij >= this (a cheap gate before k-NN)
 };
 
 /// Inverted index (tag id, antenna) -> fingerprints that saw the tag on that antenna, with the
@@ -61,7 +63,7 @@ class TagIndex {
   };
   /// Up to q.count fingerprints j below `horizon`, greedily by descending s_ij (ties: the
   /// smaller j), skipping any j less than q.visit_window_m of travel from one already taken
-  /// (one partner per earlier visit of the place). Per (tag, antenna) only the latest
+  /// (one partner per earlier visit of the place), and none with s_ij < q.min_score. Per (tag, antenna) only the latest
   /// q.max_posting postings below the horizon are read, so an index holding later fingerprints
   /// too gives the same answer (candidate_pairs builds it once and queries in parallel).
   /// Result sorted by j.
@@ -84,11 +86,15 @@ class TagIndex {
 };
 
 /// The query settings of a config (index_candidates_per_query, index_max_posting,
-/// index_visit_window_m).
+/// index_visit_window_m, index_min_score).
 IndexQuery index_query(const FingerprintConfig& config);
 
+/// True if fingerprint i is indexed and queried under config (exhaustive: every one).
+bool is_indexed(std::size_t i, const FingerprintConfig& config);
+
 /// The partners j of query i under config.search (online use): all j below the horizon, or
-/// the index's top candidates (the index must hold fingerprints 0..i-1).
+/// the index's top candidates (the index must hold the indexed fingerprints of 0..i-1; none
+/// when i is not indexed).
 std::vector<std::size_t> candidate_partners(const std::vector<Fingerprint>& combined,
                                             std::size_t i, TagIndex& index,
                                             const FingerprintConfig& config);
