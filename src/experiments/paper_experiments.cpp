@@ -53,7 +53,7 @@ const world::World& fig3c_world_cached(const std::string& map) {
 
 // One run = the same start positions explored in every mode (paired: the modes' differences
 // are not buried under the spread of start positions). Values "<mode>.<name>", and per run
-// the ratios rfid/full and rfid/none of the score.
+// the ratios rfid/full and rfid/none of the score and the difference rfid - none.
 std::map<std::string, double> fig3c_run(const RunSpec& spec) {
   const world::World& w = fig3c_world_cached(spec.params.at("map"));
   const int robots = std::stoi(spec.params.at("robots"));
@@ -71,6 +71,9 @@ std::map<std::string, double> fig3c_run(const RunSpec& spec) {
   };
   ratio("rfid.score", "full.score", "rfid_over_full");
   ratio("rfid.score", "none.score", "rfid_over_none");
+  if (out.contains("rfid.score") && out.contains("none.score")) {
+    out["rfid_minus_none"] = out.at("rfid.score") - out.at("none.score");
+  }
   return out;
 }
 
@@ -92,7 +95,7 @@ void fig3c_report(const std::vector<RunResult>& results, const fs::path& out) {
   for (const SummaryRow& row : rows) by_map[row.params.at("map")].push_back(&row);
   std::string table =
       "| map | robots | none | rfid | full | radio | rfid / full (paired) | rfid / none (paired) "
-      "|\n|---|---|---|---|---|---|---|---|\n";
+      "| rfid - none (paired) |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const std::string& map : kFig3cMaps) {
     const auto it = by_map.find(map);
     if (it == by_map.end()) continue;
@@ -118,7 +121,8 @@ void fig3c_report(const std::vector<RunResult>& results, const fs::path& out) {
         table += " " + plus_minus(*row, mode + ".score") + " |";
       }
       table += " " + plus_minus(*row, "rfid_over_full") + " | " +
-               plus_minus(*row, "rfid_over_none") + " |\n";
+               plus_minus(*row, "rfid_over_none") + " | " + plus_minus(*row, "rfid_minus_none") +
+               " |\n";
     }
   }
   io::write_file_atomic(out / "table.md", table);
