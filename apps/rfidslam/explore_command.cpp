@@ -63,6 +63,9 @@ void add_explore_command(CLI::App& app) {
   cmd->add_option("--k-radius", args->config.utility.k_radius_m,
                   "k(f) = 1 when a frontier of others is this close [m]; 0: no k(f)")
       ->capture_default_str();
+  cmd->add_option("--inflated-cost", args->config.inflated_cost,
+                  "planner cost multiplier beside a wall; inf: hard inflation (session 2)")
+      ->capture_default_str();
   cmd->add_option("--out", args->out, "output folder")->required();
   cmd->callback([args] { run_explore(*args); });
 }

@@ -2,6 +2,7 @@
 #include "rfidslam/experiments/explore_outputs.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
@@ -80,7 +81,10 @@ nlohmann::ordered_json exploration_metrics(const ExploreRunInfo& info,
                  {"gamma", c.utility.gamma}, {"tau_s", c.utility.tau_s},
                  {"tag_resolution_m", c.memory.resolution_m}, {"epsilon_m", c.memory.epsilon_m},
                  {"map_resolution_m", c.map_resolution_m}, {"laser_beams", c.laser_beams},
-                 {"speed_m_s", c.speed_m_s}, {"radio_range_m", c.radio_range_m}};
+                 {"speed_m_s", c.speed_m_s}, {"radio_range_m", c.radio_range_m},
+                 {"inflated_cost", std::isfinite(c.inflated_cost)
+                                       ? nlohmann::ordered_json(c.inflated_cost)
+                                       : nlohmann::ordered_json("inf")}};
   return j;
 }
 
