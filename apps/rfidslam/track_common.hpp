@@ -60,6 +60,11 @@ inline tracking::TrackerConfig default_tracker_config(const Run& run) {
     // A log's odometry poses between sparse scans carry no calibrated noise model: search the
     // whole window instead of the prior's 3 sigma (Intel: 0.247 -> 0.182 m with it off).
     config.scan_matcher.window_sigmas = 0.0;
+    // For the same reason no odometry gate (with it 380 of Intel's 910 matches were rejected:
+    // 1.32 m), and session 2's fusion and keyframe policy (with this session's: 0.229 m).
+    config.match_gate_chi2 = 0.0;
+    config.fuse_match_with_odometry = false;
+    config.keyframe_on_odometry_travel = false;
   }
   return config;
 }

@@ -197,6 +197,7 @@ void ScanMatcherConfig::validate() const {
   positive(resolution_m, "resolution_m");
   positive(likelihood_sigma_m, "likelihood_sigma_m");
   positive(point_spacing_m, "point_spacing_m");
+  if (!(match_range_margin_m >= 0.0)) throw ConfigError("ScanMatcherConfig.match_range_margin_m must be >= 0");
   positive(covariance_scale, "covariance_scale");
   positive(max_point_range_m, "max_point_range_m");
   if (window_keyframes < 1) throw ConfigError("ScanMatcherConfig.window_keyframes must be >= 1");
@@ -233,6 +234,7 @@ ScanPoints scan_points(const LaserScan& scan, const Pose2& T_robot_laser,
                            ? config.max_range_m
                            : scan.range_max_m;
   ScanPoints out;
+  out.range_limit_m = limit;
   out.beams = scan.ranges_m.size();
   out.points.reserve(scan.ranges_m.size());
   const FastTransform T(T_robot_laser);
@@ -266,6 +268,17 @@ ScanPoints scan_points(const LaserScan& scan, const Pose2& T_robot_laser,
     if (!out.points.empty() && (p - out.points.back()).norm() < config.point_spacing_m) continue;
     out.points.push_back(p);
     out.max_point_range_m = std::max(out.max_point_range_m, r);
+  }
+  return out;
+}
+
+std::vector<Vec2> ScanPoints::points_within(double range_m, const Pose2& T_robot_laser) const {
+  if (!(range_m < max_point_range_m)) return points;
+  std::vector<Vec2> out;
+  out.reserve(points.size());
+  const double r2 = range_m * range_m;
+  for (const Vec2& p : points) {
+    if ((p - T_robot_laser.translation()).squaredNorm() < r2) out.push_back(p);
   }
   return out;
 }

@@ -258,8 +258,11 @@ class Tracker {
     R.topLeftCorner<2, 2>() = anchor.rotation();
     const PoseWithCovariance odometry = odometry_prior();
     const Cov3 window = R * odometry.cov * R.transpose();
-    const std::optional<ScanMatch> match =
-        matcher_.match(points.points, filter_.estimate().pose, &window);
+    const ScanMatcherConfig& mc = config_.scan_matcher;
+    const Pose2& T_robot_laser = run_.info.robot_description.T_robot_laser;
+    std::vector<Vec2> near = points.points_within(points.range_limit_m - mc.match_range_margin_m, T_robot_laser);
+    if (near.size() < mc.min_points) near = points.points;
+    const std::optional<ScanMatch> match = matcher_.match(near, filter_.estimate().pose, &window);
     if (!match) {
       entry.status = ScanStatus::kRejected;
       restart_map_if_lost(points, entry);
@@ -286,7 +289,11 @@ class Tracker {
     // Eq. 3-4 between the odometry since the keyframe and this scan's match. Each match is
     // fused with the odometry alone, not with the estimate that earlier matches against the
     // same map already corrected: their errors are those of one map, not independent.
-    filter_.set_delta(fuse(odometry, entry.match_relative));
+    if (config_.fuse_match_with_odometry) {
+      filter_.set_delta(fuse(odometry, entry.match_relative));
+    } else {
+      filter_.fuse_relative_to_anchor(match->pose);
+    }
     if (matcher_.wants_keyframe(filter_.estimate().pose) || odometry_travel_wants_keyframe()) {
       insert_keyframe(points, entry);
     }
@@ -295,6 +302,7 @@ class Tracker {
   // A keyframe also when the odometry alone has moved a keyframe distance: a match that lags
   // behind the robot (a map that ends where the robot drives on) cannot stop the map growing.
   bool odometry_travel_wants_keyframe() const {
+    if (!config_.keyframe_on_odometry_travel) return false;
     const ScanMatcherConfig& c = config_.scan_matcher;
     return odometry_.pose.translation().norm() >= c.keyframe_distance_m ||
            std::abs(odometry_.pose.yaw()) >= c.keyframe_angle_rad;

@@ -98,6 +98,60 @@ TEST(Tracker, ScanMatchingRemovesMostOdometryDrift) {
   EXPECT_LT(error, 0.1) << "dead reckoning error " << dr_error;
 }
 
+// The session-2 failure in the simulated buildings: matching a scan against a map that ends
+// where the robot drives on pulls the pose back (the points beyond the map's end fit better
+// one step behind). Fused with the already-corrected estimate, the lag added up and no
+// keyframe was made because the estimate never moved a keyframe distance; now each match is
+// fused with the odometry since the keyframe and checked against it.
+TEST(Tracker, ScanMatchingDoesNotLagBehindInACorridor) {
+  const std::vector<testing::Segment> corridor = testing::test_corridor();
+  const rfidslam::Run run = testing::drive({{0.4, 0.0, 20.0}}, Pose2(-20.0, 0.0, 0.0),
+                                           DriveOptions{.imu = true, .walls = &corridor});
+  TrackerConfig session2;
+  session2.match_gate_chi2 = 0.0;
+  session2.fuse_match_with_odometry = false;
+  session2.keyframe_on_odometry_travel = false;
+  const auto final_error = [&](const TrackerConfig& config) {
+    const TrackResult r = track(run, config);
+    EXPECT_GT(r.count(ScanStatus::kMatched), r.scans.size() / 2);
+    return (r.poses.back().estimate.pose.translation() - run.truth.back().pose.translation()).norm();
+  };
+  const double now = final_error(TrackerConfig{});
+  const double before = final_error(session2);
+  EXPECT_LT(now, 0.1);
+  EXPECT_LT(now, 0.5 * before) << "session 2's fusion: " << before << " m";
+}
+
+// A scan that does not belong where the odometry says (here: one taken 0.15 m further on)
+// matches well against the map, but far outside the odometry's covariance: it is rejected.
+TEST(Tracker, MatchesThatDisagreeWithOdometryAreGated) {
+  const std::vector<testing::Segment> room = testing::small_room();
+  rfidslam::Run run = testing::drive({{0.2, 0.0, 3.0}}, Pose2(-2.0, -1.0, 0.0),
+                                     DriveOptions{.imu = true, .walls = &room});
+  const std::size_t k = run.scans.size() / 2;
+  const Pose2 start(-2.0, -1.0, 0.0);
+  std::size_t j = 0;
+  while (run.truth[j].t_s < run.scans[k].t_s - 1e-3) ++j;
+  const Pose2 shifted = start * run.truth[j].pose * Pose2(0.15, 0.0, 0.0);
+  LaserScan wrong = testing::make_scan(room, shifted, run.info.robot_description.T_robot_laser);
+  wrong.t_s = run.scans[k].t_s;
+  run.scans[k] = wrong;
+  const TrackResult gated = track(run, TrackerConfig{});
+  EXPECT_TRUE(gated.scans[k].gated);
+  EXPECT_EQ(gated.scans[k].status, ScanStatus::kRejected);
+  EXPECT_GT(gated.scans[k].innovation_nis, 16.27);
+  EXPECT_NEAR(gated.scans[k].match_relative.pose.x() - gated.scans[k].odometry_relative.pose.x(),
+              0.15, 0.03);
+  const TrackResult open = track(run, TrackerConfig{.match_gate_chi2 = 0.0});
+  EXPECT_EQ(open.scans[k].status, ScanStatus::kMatched);
+  // The accepted outlier moves the estimate, the gated one does not.
+  const auto error_at = [&](const TrackResult& r) {
+    return (r.poses[k].estimate.pose.translation() - run.truth[j].pose.translation()).norm();
+  };
+  EXPECT_LT(error_at(gated), 0.02);
+  EXPECT_GT(error_at(open), 0.03);
+}
+
 TEST(Tracker, ScansWithManyFarReadingsAreSkipped) {
   const std::vector<testing::Segment> far_walls{{{3.9, -50}, {3.9, 50}}};  // one wall ahead
   const rfidslam::Run run = testing::drive({{0.2, 0.0, 1.0}}, Pose2(), DriveOptions{.walls = &far_walls});

@@ -45,6 +45,10 @@ struct ScanMatcherConfig {
   /// nearly empty scans only (docs/tracking.md, "Why scan matching did not help").
   double max_far_fraction = 0.6;
   double max_point_range_m = 30.0;        ///< returns beyond are not used (bounds the map size)
+  /// Points within this of the laser's range limit go into the map but are not matched: the
+  /// map, built from scans up to the limit a keyframe behind, does not reach as far ahead as
+  /// they do, and the matcher would pull the pose back to fit them (a lag in corridors).
+  double match_range_margin_m = 0.5;
   double point_spacing_m = 0.02;          ///< scan points are thinned to this spacing
   std::size_t min_points = 20;            ///< fewer usable points: no match
   std::size_t max_search_points = 150;    ///< the correlative search uses at most this many
@@ -65,6 +69,9 @@ struct ScanPoints {
   std::size_t beams = 0;
   std::size_t far_beams = 0;    ///< at or beyond the max range (no return)
   double max_point_range_m = 0.0;  ///< largest range among the points
+  double range_limit_m = 0.0;      ///< the range at or beyond which beams read far
+  /// The points whose range (from the laser) lies below `range_m`, for matching.
+  std::vector<Vec2> points_within(double range_m, const Pose2& T_robot_laser) const;
   double far_fraction() const { return beams == 0 ? 1.0 : double(far_beams) / double(beams); }
 };
 

@@ -53,6 +53,14 @@ struct TrackerConfig {
   /// 0 = no gate. Both are relative to the keyframe; the odometry side is the pure odometry
   /// since it (not the fused estimate), so that matches cannot drag it away step by step.
   double match_gate_chi2 = 16.27;
+  /// true: each match is fused with the pure odometry since the keyframe (matches against one
+  /// map are not independent, so they are not chained); false: with the estimate that earlier
+  /// matches since the keyframe already corrected (session 2; better on logs whose odometry
+  /// has no calibrated noise model, see default_tracker_config of the app).
+  bool fuse_match_with_odometry = true;
+  /// A new keyframe also when the pure odometry since the last one has moved a keyframe
+  /// distance or angle (a match lagging behind the robot cannot stop the map growing).
+  bool keyframe_on_odometry_travel = true;
   bool use_slip_detector = true;    ///< needs a SlipModel; without one nothing is detected
   double track_width_scale = 1.0;   ///< effective / geometric track width (skid steering)
   double tag_passage_gap_s = 1.0;   ///< reads of one tag closer in time are one passage
