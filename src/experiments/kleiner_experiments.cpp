@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <map>
@@ -149,6 +150,14 @@ std::map<std::string, double> fig3ab_run(const RunSpec& spec) {
       {"tour_m", path_length(robot.truth)},
       {"tracking_s", r.tracking_seconds},
       {"correction_s", r.slam_seconds}};
+  // The same linear graph with a Huber kernel at the chi^2 95 % bound (2 dof): the edge NEES
+  // is heavy-tailed at high noise.
+  config.slam.optimizer.robust = {.type = graph::RobustKernelType::kHuber,
+                                  .delta = std::sqrt(5.991)};
+  correct_runs(runs, config, r);
+  out["corrected_huber_mean_m"] = mean_error(r.robots.front().corrected_errors);
+  out["tag_error_huber_m"] = mean_error(r.tag_errors_after);
+  config.slam.optimizer.robust = {};
   config.slam.variant = tags::Variant::kNonlinear;
   correct_runs(runs, config, r);
   out["corrected_nonlinear_mean_m"] = mean_error(r.robots.front().corrected_errors);
@@ -226,6 +235,15 @@ std::map<std::string, double> team_run(const RunSpec& spec) {
   config.build_map = false;
   const TagSlamPipelineResult r =
       run_tag_slam_pipeline(runs, config, &kleiner_slip_models(scenario.noise).tree);
+  // Tags passed by more than one robot: what ties the robots' maps together.
+  std::unordered_map<TagId, std::size_t> readers;
+  for (const RobotOutcome& robot : r.robots) {
+    std::unordered_map<TagId, bool> own;
+    for (const tracking::TagPassage& p : robot.track.tag_passages) own[p.tag] = true;
+    for (const auto& entry : own) ++readers[entry.first];
+  }
+  const auto shared = std::count_if(readers.begin(), readers.end(),
+                                    [](const auto& entry) { return entry.second > 1; });
   double each_robot = 0.0;
   for (const RobotOutcome& robot : r.robots) {
     each_robot += robot.corrected_errors ? robot.corrected_errors->position_m.mean : std::nan("");
@@ -235,7 +253,8 @@ std::map<std::string, double> team_run(const RunSpec& spec) {
           {"team_error_m", team_error_m(r)},
           {"robot_error_m", each_robot / static_cast<double>(robots)},
           {"tag_error_m", r.tag_errors_after ? r.tag_errors_after->position_m.mean : std::nan("")},
-          {"tags", static_cast<double>(r.team.group_tags.front().size())}};
+          {"tags", static_cast<double>(r.team.group_tags.front().size())},
+          {"shared_tags", static_cast<double>(shared)}};
 }
 
 void team_report(const std::vector<RunResult>& results, const fs::path& out) {

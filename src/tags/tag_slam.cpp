@@ -12,6 +12,13 @@ SolveSummary solve_tag_graph(TagGraph& g, const TagSlamConfig& config) {
   if (config.variant == Variant::kLinear) {
     const graph::LinearSolveResult r = graph::solve_linear_positions(g.graph);
     s = {r.solved, 1, r.initial_chi2, r.final_chi2, r.seconds, r.message};
+    if (r.solved && config.optimizer.robust.type != graph::RobustKernelType::kNone) {
+      // Robust: iteratively reweighted from the least-squares solution (edges whose slip the
+      // tracker missed carry errors far beyond their covariance).
+      const graph::OptimizeResult o = graph::optimize(g.graph, config.optimizer);
+      s = {o.converged,  1 + o.iterations,      r.initial_chi2,
+           o.final_chi2, r.seconds + o.seconds, o.message};
+    }
   } else {
     const graph::OptimizeResult r = graph::optimize(g.graph, config.optimizer);
     s = {r.converged, r.iterations, r.initial_chi2, r.final_chi2, r.seconds, r.message};

@@ -81,6 +81,29 @@ TEST(TagSlam, LinearCorrectionReducesDriftOnALoop) {
   }
 }
 
+TEST(TagSlam, HuberKernelIsolatesAnUnmodelledSlip) {
+  // Three accurate laps; midway the robot slips 1.5 m without the tracker noticing: one edge
+  // is wrong far beyond its covariance, and least squares spreads that over the whole map.
+  Scenario s = drive_rectangle(12.0, 8.0, 3, 0.0, 0.01, 5);
+  const double t_slip = s.passages[s.passages.size() / 2].t_s - 0.5;
+  const Vec2 slip(1.5, 0.0);
+  for (TagPassage& p : s.passages) {
+    if (p.t_s > t_slip) p.pose.pose = Pose2(p.pose.pose.translation() + slip, p.pose.pose.yaw());
+  }
+  for (StampedPose& p : s.tracked) {
+    if (p.t_s > t_slip) p.pose = Pose2(p.pose.translation() + slip, p.pose.yaw());
+  }
+  const TagSlamResult plain = run_tag_slam(s.tracked, s.passages, {});
+  TagSlamConfig huber;
+  huber.optimizer.robust = {.type = graph::RobustKernelType::kHuber, .delta = 2.45};
+  const TagSlamResult robust = run_tag_slam(s.tracked, s.passages, huber);
+  ASSERT_TRUE(plain.optimized && robust.optimized) << robust.solve.message;
+  EXPECT_GT(robust.solve.iterations, 1) << "the kernel must reweight after the linear solve";
+  const double ls = mean_tag_error(plain.tags, s);
+  EXPECT_GT(ls, 0.1) << "the slip must hurt least squares";
+  EXPECT_LT(mean_tag_error(robust.tags, s), 0.5 * ls);
+}
+
 TEST(TagSlam, LinearAndNonlinearAgreeWhenTheImuIsExact) {
   const Scenario s = drive_rectangle(10.0, 6.0, 2, 0.1, 0.03, 5, 0.0, 1e-7);
   // With a point-like antenna both variants see the same displacement measurements.

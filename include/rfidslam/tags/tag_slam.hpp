@@ -18,7 +18,8 @@ enum class Variant { kLinear, kNonlinear };
 struct TagSlamConfig {
   Variant variant = Variant::kLinear;
   TagGraphConfig graph;
-  /// Options of the non-linear optimisation (the linear variant is one sparse solve).
+  /// Options of the non-linear optimisation (the linear variant is one sparse solve; with a
+  /// robust kernel set here it is then reweighted by optimize() from that solution).
   graph::OptimizerConfig optimizer;
   bool tag_covariances = true;  ///< compute the marginal covariance of every tag
   void validate() const;
