@@ -1,5 +1,5 @@
 // `rfidslam optimize IN --out OUT [--solver gn|lm|dogleg] [--backend native|ceres]
-// [--robust none|huber|cauchy|dcs] [--linear]`: reads a g2o / TORO / GTSAM graph, optimises
+// [--robust none|huber|cauchy|dcs|gm|gnc] [--linear]`: reads a g2o / TORO / GTSAM graph, optimises
 // it, writes g2o at full precision and prints one JSON object with the outcome.
 #include <chrono>
 #include <ctime>
@@ -71,6 +71,10 @@ nlohmann::json summary(const graph::PoseGraph& g, const graph::OptimizeResult& r
     j["final_cost"] = r.final_cost;
   }
   if (r.gauge.auto_fixed) j["gauge_vertex"] = r.gauge.auto_fixed->value;
+  if (r.gnc_stages > 0 || r.gnc_kept_dcs) {
+    j["gnc"] = {{"stages", r.gnc_stages}, {"cost", r.gnc_cost}, {"dcs_cost", r.gnc_dcs_cost},
+                {"kept", r.gnc_kept_dcs ? "dcs" : "gnc"}};
+  }
   j["phases_seconds"] = {{"setup", r.phases.setup}, {"linearize", r.phases.linearize},
                          {"factorize", r.phases.factorize}, {"solve", r.phases.solve}};
   if (!r.message.empty()) j["message"] = r.message;
@@ -121,9 +125,13 @@ void add_optimize_command(CLI::App& app) {
       ->check(CLI::IsMember({"gn", "lm", "dogleg"}));
   cmd->add_option("--backend", a->backend, "native or ceres")
       ->check(CLI::IsMember({"native", "ceres"}));
-  cmd->add_option("--robust", a->robust, "robust kernel: none, huber, cauchy or dcs")
-      ->check(CLI::IsMember({"none", "huber", "cauchy", "dcs"}));
-  cmd->add_option("--robust-delta", a->robust_delta, "kernel width (DCS: phi)");
+  cmd->add_option("--robust", a->robust,
+                  "robust kernel: none, huber, cauchy, dcs, gm (Geman-McClure) or gnc "
+                  "(graduated non-convexity with Geman-McClure)")
+      ->check(CLI::IsMember({"none", "huber", "cauchy", "dcs", "gm", "gnc"}));
+  cmd->add_option("--robust-delta", a->robust_delta,
+                  "kernel width (Huber/Cauchy: on sqrt(chi2); DCS phi, gm d, gnc inlier chi2 "
+                  "bound c2: on chi2)");
   cmd->add_flag("--robust-loops-only", a->robust_loops_only,
                 "no kernel on odometry edges (ids i -> i+1)");
   cmd->add_option("--linear-solver", a->linear_solver,

@@ -97,6 +97,21 @@ class DcsLoss final : public ceres::LossFunction {
   double phi_;
 };
 
+// Geman-McClure as a Ceres loss: rho(s) = d s / (d + s) (robust_kernel.hpp).
+class GemanMcClureLoss final : public ceres::LossFunction {
+ public:
+  explicit GemanMcClureLoss(double d) : d_(d) {}
+  void Evaluate(double s, double rho[3]) const override {
+    const double q = d_ + s;
+    rho[0] = d_ * s / q;
+    rho[1] = d_ * d_ / (q * q);
+    rho[2] = -2.0 * d_ * d_ / (q * q * q);
+  }
+
+ private:
+  double d_;
+};
+
 ceres::LossFunction* make_loss(const RobustKernel& kernel) {
   switch (kernel.type) {
     case RobustKernelType::kNone:
@@ -107,6 +122,9 @@ ceres::LossFunction* make_loss(const RobustKernel& kernel) {
       return new ceres::CauchyLoss(kernel.delta);
     case RobustKernelType::kDcs:
       return new DcsLoss(kernel.delta);
+    case RobustKernelType::kGemanMcClure:
+    case RobustKernelType::kGnc:  // optimize() runs GNC's stages as Geman-McClure problems
+      return new GemanMcClureLoss(kernel.delta);
   }
   return nullptr;
 }
@@ -138,7 +156,7 @@ void copy_out(const Parameters& p, PoseGraph& graph) {
 void add_residuals(const PoseGraph& graph, const RobustKernel& kernel, Parameters& p,
                    ceres::Problem& problem) {
   for (const PoseEdge& e : graph.pose_edges()) {
-    const bool exempt = kernel.odometry_exempt && e.to.value == e.from.value + 1;
+    const bool exempt = !kernel_applies(kernel, e.to.value == e.from.value + 1);
     auto* cost = new ceres::AutoDiffCostFunction<PoseEdgeCost, 3, 3, 3>(
         new PoseEdgeCost{e.measurement, sqrt_information(e.information)});
     problem.AddResidualBlock(cost, exempt ? nullptr : make_loss(kernel), p.pose(graph, e.from),

@@ -208,9 +208,8 @@ void NormalEquations::assign_blocks(const PoseGraph& graph, const Gauge& gauge) 
     s.robust = robust;
     return s;
   };
-  const bool exempt = kernel_.odometry_exempt;
   for (const PoseEdge& e : graph.pose_edges()) {
-    pose_edges_.push_back(make_slots(e.from, e.to, !(exempt && is_odometry(e.from, e.to))));
+    pose_edges_.push_back(make_slots(e.from, e.to, kernel_applies(kernel_, is_odometry(e.from, e.to))));
     measurement_rotation_t_.push_back(e.measurement.rotation().transpose());
   }
   for (const PosePointEdge& e : graph.pose_point_edges()) {

@@ -328,6 +328,152 @@ bool refuse_if_ill_posed(const PoseGraph& graph, OptimizeResult& result) {
   return true;
 }
 
+// One optimisation of the graph as configured (no GNC): native or Ceres.
+void solve_once(PoseGraph& graph, const OptimizerConfig& config, OptimizeResult& result,
+                Clock::time_point t0) {
+  if (config.backend == Backend::kCeres) {
+    detail::optimize_ceres(graph, config, result);
+    return;
+  }
+  Run run(graph, config, result, t0);
+  if (run.nothing_to_optimize()) {
+    result.status = OptimizeStatus::kNothingToOptimize;
+    result.message = "every vertex is fixed";
+  } else {
+    run.solve_with(config.solver);
+  }
+  run.finish();
+}
+
+// The largest chi2 of an edge the kernel applies to, at the current estimate.
+double max_robust_chi2(const PoseGraph& graph, const RobustKernel& kernel) {
+  double m = 0.0;
+  for (const PoseEdge& e : graph.pose_edges()) {
+    if (kernel_applies(kernel, e.to.value == e.from.value + 1)) m = std::max(m, edge_chi2(graph, e));
+  }
+  for (const PosePointEdge& e : graph.pose_point_edges()) m = std::max(m, edge_chi2(graph, e));
+  for (const PointEdge& e : graph.point_edges()) m = std::max(m, edge_chi2(graph, e));
+  return m;
+}
+
+// Graduated non-convexity with Geman-McClure (Yang et al., RA-L 2020, "GNC-GM"): least squares
+// first, then Geman-McClure with d = mu c2 from mu0 = 2 max chi2_e / c2 down to mu = 1, mu / 1.4
+// per stage, each stage a full (IRLS) optimisation started from the previous one. A large mu
+// makes the surrogate almost convex (every edge counts), so true loop closures pull the
+// estimate in before the kernel tightens; a fixed kernel (DCS, Cauchy) started far from the
+// solution instead discards them together with the false ones (docs/graph.md).
+constexpr double kGncMuFactor = 1.4;
+// Stages before the last need not converge tightly (their surrogate is replaced next): they
+// stop at this relative decrease, the last stage (and the least-squares start) at the
+// configured tolerance.
+constexpr double kGncStageTolerance = 1e-3;
+constexpr int kGncStageIterations = 25;
+// Least squares that has not converged after this many iterations is no start for the
+// continuation (then only the DCS estimate is a candidate, see solve_gnc).
+constexpr int kGncStartIterations = 50;
+// DCS's phi of its paper, for the second start (see solve_gnc).
+constexpr double kGncDcsPhi = 1.0;
+
+void gnc_continuation(PoseGraph& graph, const OptimizerConfig& config, OptimizeResult& result,
+                      Clock::time_point t0) {
+  OptimizerConfig stage = config;
+  stage.robust.type = RobustKernelType::kNone;
+  stage.max_iterations = std::min(config.max_iterations, kGncStartIterations);
+  OptimizeResult first;
+  first.gauge = result.gauge;
+  solve_once(graph, stage, first, t0);
+  result.initial_chi2 = result.initial_cost = first.initial_chi2;
+  const double c2 = config.robust.delta;
+  if (first.status != OptimizeStatus::kConverged) {  // no continuation from a failed start
+    result = first;
+    return;
+  }
+  double mu = std::max(1.0, 2.0 * max_robust_chi2(graph, config.robust) / c2);
+  int iterations = first.iterations;
+  std::vector<IterationLog> log = first.log;
+  PhaseTimes phases = first.phases;
+  int stages = 0;
+  while (true) {
+    stage.robust = {RobustKernelType::kGemanMcClure, mu * c2, config.robust.odometry_exempt};
+    stage.function_tolerance =
+        mu <= 1.0 ? config.function_tolerance : std::max(config.function_tolerance, kGncStageTolerance);
+    stage.max_iterations =
+        mu <= 1.0 ? config.max_iterations : std::min(config.max_iterations, kGncStageIterations);
+    OptimizeResult r;
+    r.gauge = result.gauge;
+    const double offset = seconds_since(t0);
+    solve_once(graph, stage, r, Clock::now());
+    ++stages;
+    for (IterationLog entry : r.log) {
+      entry.iteration += iterations;
+      entry.seconds += offset;
+      log.push_back(entry);
+    }
+    iterations += r.iterations;
+    phases.setup += r.phases.setup;
+    phases.linearize += r.phases.linearize;
+    phases.factorize += r.phases.factorize;
+    phases.solve += r.phases.solve;
+    if (mu <= 1.0 || r.status == OptimizeStatus::kSingular) {
+      const double initial = result.initial_chi2;
+      result = r;
+      result.initial_chi2 = result.initial_cost = initial;
+      break;
+    }
+    mu = std::max(1.0, mu / kGncMuFactor);
+  }
+  result.iterations = iterations;
+  result.log = std::move(log);
+  result.phases = phases;
+  result.gnc_stages = stages;
+}
+
+// sum rho(chi2_e) under a kernel at the current estimate.
+double robust_cost(const PoseGraph& graph, const RobustKernel& kernel) {
+  double sum = 0.0;
+  auto add = [&](double c, bool applies) { sum += applies ? evaluate_kernel(kernel, c).rho : c; };
+  for (const PoseEdge& e : graph.pose_edges()) {
+    add(edge_chi2(graph, e), kernel_applies(kernel, e.to.value == e.from.value + 1));
+  }
+  for (const PosePointEdge& e : graph.pose_point_edges()) add(edge_chi2(graph, e), true);
+  for (const PointEdge& e : graph.point_edges()) add(edge_chi2(graph, e), true);
+  return sum;
+}
+
+// GNC's premise is that least squares over every edge lands near the solution. With many
+// false loop closures on an odometry start (Carlone's M3500 + 10 %) least squares does not
+// even converge and the continuation ends far off, where DCS from the initial estimate
+// succeeds; DCS in turn fails from a poor start (the synthetic grid). So the "gnc" option runs
+// both and keeps the estimate with the lower final GNC objective (Geman-McClure, d = c2):
+// each is a local minimum of a robust surrogate, compared by one objective.
+void solve_gnc(PoseGraph& graph, const OptimizerConfig& config, OptimizeResult& result,
+               Clock::time_point t0) {
+  PoseGraph dcs_graph = graph;
+  OptimizerConfig dcs_config = config;
+  dcs_config.robust = {RobustKernelType::kDcs, kGncDcsPhi, config.robust.odometry_exempt};
+  OptimizeResult dcs;
+  dcs.gauge = result.gauge;
+  solve_once(dcs_graph, dcs_config, dcs, Clock::now());
+
+  gnc_continuation(graph, config, result, t0);
+  const RobustKernel objective{RobustKernelType::kGemanMcClure, config.robust.delta,
+                               config.robust.odometry_exempt};
+  const double dcs_cost = robust_cost(dcs_graph, objective);
+  result.gnc_cost = robust_cost(graph, objective);
+  result.gnc_dcs_cost = dcs_cost;
+  result.iterations += dcs.iterations;
+  if (dcs.status == OptimizeStatus::kConverged &&
+      (result.gnc_stages == 0 || dcs_cost < result.gnc_cost)) {
+    graph = dcs_graph;
+    result.gnc_kept_dcs = true;
+    result.status = dcs.status;
+    result.converged = true;
+    result.message.clear();
+    result.final_chi2 = chi2(graph);
+    result.final_cost = dcs_cost;
+  }
+}
+
 }  // namespace
 
 void OptimizerConfig::validate() const {
@@ -372,17 +518,10 @@ OptimizeResult optimize(PoseGraph& graph, const OptimizerConfig& config) {
     result.seconds = seconds_since(t0);
     return result;
   }
-  if (config.backend == Backend::kCeres) {
-    detail::optimize_ceres(graph, config, result);
+  if (config.robust.type == RobustKernelType::kGnc) {
+    solve_gnc(graph, config, result, t0);
   } else {
-    Run run(graph, config, result, t0);
-    if (run.nothing_to_optimize()) {
-      result.status = OptimizeStatus::kNothingToOptimize;
-      result.message = "every vertex is fixed";
-    } else {
-      run.solve_with(config.solver);
-    }
-    run.finish();
+    solve_once(graph, config, result, t0);
   }
   result.seconds = seconds_since(t0);
   return result;

@@ -24,8 +24,18 @@ KernelValue evaluate_kernel(const RobustKernel& kernel, double chi2) {
       const double scale = 2.0 * d / (d + chi2);
       return {d * (3.0 * chi2 - d) / (chi2 + d), scale * scale};
     }
+    case RobustKernelType::kGemanMcClure:
+    case RobustKernelType::kGnc: {
+      const double scale = d / (d + chi2);
+      return {d * chi2 / (d + chi2), scale * scale};
+    }
   }
   return {chi2, 1.0};
+}
+
+bool kernel_applies(const RobustKernel& kernel, bool sequential_pose_edge) {
+  return kernel.type != RobustKernelType::kNone &&
+         !(kernel.odometry_exempt && sequential_pose_edge);
 }
 
 RobustKernelType parse_robust_kernel(const std::string& name) {
@@ -33,8 +43,10 @@ RobustKernelType parse_robust_kernel(const std::string& name) {
   if (name == "huber") return RobustKernelType::kHuber;
   if (name == "cauchy") return RobustKernelType::kCauchy;
   if (name == "dcs") return RobustKernelType::kDcs;
+  if (name == "gm") return RobustKernelType::kGemanMcClure;
+  if (name == "gnc") return RobustKernelType::kGnc;
   throw std::invalid_argument("unknown robust kernel '" + name +
-                              "' (expected none, huber, cauchy or dcs)");
+                              "' (expected none, huber, cauchy, dcs, gm or gnc)");
 }
 
 const char* to_string(RobustKernelType type) {
@@ -47,6 +59,10 @@ const char* to_string(RobustKernelType type) {
       return "cauchy";
     case RobustKernelType::kDcs:
       return "dcs";
+    case RobustKernelType::kGemanMcClure:
+      return "gm";
+    case RobustKernelType::kGnc:
+      return "gnc";
   }
   return "none";
 }

@@ -113,6 +113,10 @@ G2O
       # Full precision: x of pose 1 is 1.1 to more than 6 significant digits.
       grep -Eq '^VERTEX_SE2 1 1\.(10000000|09999999)' "$tmp/out.g2o" || fail "pose 1: $(grep 'VERTEX_SE2 1 ' "$tmp/out.g2o")"
     done
+    "$rfidslam" optimize "$tmp/line.g2o" --out "$tmp/out.g2o" --robust gnc --robust-delta 11.34 \
+      > "$tmp/json" || fail "optimize --robust gnc exited $?"
+    grep -q '"gnc":{' "$tmp/json" && grep -q '"converged":true' "$tmp/json" \
+      || fail "GNC JSON: $(cat "$tmp/json")"
     ;;
   optimize_bad_graph)
     printf 'VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nVERTEX_SE2 2 5 0 0\nVERTEX_SE2 3 6 0 0\nEDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\nEDGE_SE2 2 3 1 0 0 1 0 0 1 0 1\n' \

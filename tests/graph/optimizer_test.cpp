@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <iostream>
+
 #include "graph_test_util.hpp"
 #include "rfidslam/core/errors.hpp"
 #include "rfidslam/graph/edge_errors.hpp"
@@ -213,6 +216,49 @@ TEST(Optimize, RobustKernelsResistAFalseLoopClosure) {
     EXPECT_LT(testing::rms_translation_difference(g, clean), bound * plain_error)
         << to_string(type);
   }
+}
+
+/// RMS translation error of a graph's poses against the ground truth.
+double rms_error_to_truth(const PoseGraph& g, const std::vector<Pose2>& truth) {
+  double sum = 0.0;
+  for (std::size_t k = 0; k < truth.size(); ++k) {
+    sum += (g.poses()[k].pose.translation() - truth[k].translation()).squaredNorm();
+  }
+  return std::sqrt(sum / static_cast<double>(truth.size()));
+}
+
+// The hard case of docs/graph.md: a 900-pose grid world started from dead reckoning 8.3 m off,
+// with 10 % random false loop closures. Every true loop closure starts with a chi2 of ~1e4,
+// so a fixed kernel (DCS, phi 1) switches them off together with the false ones; GNC starts
+// from least squares and tightens the kernel gradually.
+TEST(Optimize, GncRecoversFromAPoorInitialGuessWithFalseLoops) {
+  std::mt19937_64 rng(3);
+  const SyntheticGraph s = make_grid_world({.poses = 900, .sigma_yaw_rad = 0.02}, rng);
+  const double start_error = rms_error_to_truth(s.graph, s.truth);
+  PoseGraph clean = s.graph;
+  ASSERT_TRUE(optimize(clean).converged);
+  const double clean_error = rms_error_to_truth(clean, s.truth);
+  const PoseGraph corrupted = testing::with_false_loops(s.graph, 41);
+
+  PoseGraph dcs = corrupted;
+  optimize(dcs, {.robust = {RobustKernelType::kDcs, 1.0, /*odometry_exempt=*/true}});
+  const double dcs_error = rms_error_to_truth(dcs, s.truth);
+
+  for (const Backend backend : {Backend::kNative, Backend::kCeres}) {
+    PoseGraph gnc = corrupted;
+    const OptimizeResult r = optimize(
+        gnc, {.backend = backend, .robust = {RobustKernelType::kGnc, 11.34, /*odometry_exempt=*/true}});
+    EXPECT_TRUE(r.converged) << r.message;
+    EXPECT_GT(r.gnc_stages, 5);
+    EXPECT_FALSE(r.gnc_kept_dcs);  // the continuation's estimate, not the DCS one, wins here
+    const double gnc_error = rms_error_to_truth(gnc, s.truth);
+    EXPECT_LE(gnc_error, 1.05 * clean_error) << "backend " << static_cast<int>(backend);
+    std::cout << "start " << start_error << " m, clean " << clean_error << " m, DCS " << dcs_error
+              << " m, GNC " << gnc_error << " m (" << r.gnc_stages << " stages, " << r.iterations
+              << " iterations)\n";
+  }
+  EXPECT_GT(start_error, 5.0);            // the initial guess is poor,
+  EXPECT_GT(dcs_error, 2.0 * clean_error);  // and a fixed kernel fails from it
 }
 
 TEST(OptimizerConfig, ValidateNamesBadFields) {

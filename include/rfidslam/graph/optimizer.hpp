@@ -95,6 +95,13 @@ struct OptimizeResult {
   double seconds = 0.0;
   Gauge gauge;
   PhaseTimes phases;
+  // Robust kGnc only (robust_kernel.hpp, docs/graph.md): the continuation's Geman-McClure
+  // stages after its least-squares start, its final objective (Geman-McClure, d = c2), the same
+  // objective at the DCS estimate run beside it, and whether that estimate was kept (lower).
+  int gnc_stages = 0;
+  double gnc_cost = 0.0;
+  double gnc_dcs_cost = 0.0;
+  bool gnc_kept_dcs = false;
   std::vector<IterationLog> log;
   std::string message;  ///< Human-readable reason when not converged
 };
