@@ -3,8 +3,9 @@
 // writes the measured-vs-simulated UHF detection curves (CSV + SVG) for docs/simulation.md; with
 // --vorst-odometry=SETS it prints the vorst preset's odometry residual after alignment for every
 // tour of SETS sets of the 13 Vorst tours (--noise=scale,track,wheel,turn overrides the preset's
-// encoder noise, for calibration); with --vorst-tags the distinct UHF tags per inquiry over the
-// 13 Vorst tours at four power levels.
+// encoder noise, for calibration); with --vorst-tags[=field=value,...] the distinct UHF tags per
+// inquiry over the 13 Vorst tours at four power levels (optionally with UHF model overrides);
+// with --uhf-fit the default model's RMS against the measured table and a refit of its lobes.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -151,6 +152,22 @@ sim::DetectionTable read_table(const std::string& path) {
   return t;
 }
 
+// RMS of the default model against the measured table, and a refit of its lobes from the
+// defaults (sim::fit_uhf_model): prints the fitted lobe parameters.
+void uhf_fit() {
+  const sim::DetectionTable measured =
+      read_table(std::string(RFIDSLAM_SHARED_DIR) + "/datasets/rfid/laas_uhf_detection_polar.in");
+  const sim::UhfFit fit = sim::fit_uhf_model(measured, sim::UhfModelConfig{});
+  const sim::UhfModelConfig& m = fit.model;
+  std::printf("defaults: RMS %.4f; refit: RMS %.4f after %d evaluations\n", fit.rms_start, fit.rms,
+              fit.evaluations);
+  std::printf(
+      "main_range_m %.3f cardioid_a %.3f p_max %.3f tail_range_m %.3f tail_p %.3f "
+      "tail_cos_exponent %.3f back_range_m %.3f back_p %.3f edge_db %.3f\n",
+      m.main_range_m, m.cardioid_a, m.p_max, m.tail_range_m, m.tail_p, m.tail_cos_exponent,
+      m.back_range_m, m.back_p, m.edge_db);
+}
+
 void write_uhf_plot(const std::string& dir) {
   const sim::DetectionTable measured =
       read_table(std::string(RFIDSLAM_SHARED_DIR) + "/datasets/rfid/laas_uhf_detection_polar.in");
@@ -254,17 +271,46 @@ void vorst_odometry(int sets, const std::vector<double>& noise) {
 }
 
 // Distinct tags per inquiry (all antennas) of the vorst preset over the 13 Vorst tours (tour
-// seed 100, run seed = tour index), at full power and 4, 8, 12 dB less.
-void vorst_tags() {
+// seed 100, run seed = tour index), at full power and 4, 8, 12 dB less. `overrides` sets UHF
+// model fields ("field=value,..."; the numeric fields below), for calibration.
+void vorst_tags(const std::string& overrides) {
   const world::World w = world::generate_floor_plan(sim::vorst_floor_plan(2010));
   const std::vector<sim::Tour> tours = sim::vorst_tours(w, 100);
+  sim::RobotConfig base = sim::robot_preset("vorst");
+  const std::map<std::string, double sim::UhfModelConfig::*> fields = {
+      {"main_range_m", &sim::UhfModelConfig::main_range_m},
+      {"cardioid_a", &sim::UhfModelConfig::cardioid_a},
+      {"p_max", &sim::UhfModelConfig::p_max},
+      {"tail_range_m", &sim::UhfModelConfig::tail_range_m},
+      {"tail_p", &sim::UhfModelConfig::tail_p},
+      {"tail_cos_exponent", &sim::UhfModelConfig::tail_cos_exponent},
+      {"back_range_m", &sim::UhfModelConfig::back_range_m},
+      {"back_p", &sim::UhfModelConfig::back_p},
+      {"edge_db", &sim::UhfModelConfig::edge_db},
+      {"shadowing_sigma_db", &sim::UhfModelConfig::shadowing_sigma_db},
+      {"shadowing_correlation_m", &sim::UhfModelConfig::shadowing_correlation_m},
+      {"fading_sigma_db", &sim::UhfModelConfig::fading_sigma_db},
+      {"mounting_loss_db", &sim::UhfModelConfig::mounting_loss_db},
+      {"mounting_sigma_db", &sim::UhfModelConfig::mounting_sigma_db},
+      {"wall_loss_db", &sim::UhfModelConfig::wall_loss_db},
+      {"facing_loss_db", &sim::UhfModelConfig::facing_loss_db},
+      {"reflection_p", &sim::UhfModelConfig::reflection_p},
+      {"reflection_range_m", &sim::UhfModelConfig::reflection_range_m}};
+  std::stringstream list(overrides);
+  for (std::string item; std::getline(list, item, ',');) {
+    const std::size_t eq = item.find('=');
+    const auto it = fields.find(item.substr(0, eq));
+    if (eq == std::string::npos || it == fields.end()) {
+      std::fprintf(stderr, "unknown override '%s'\n", item.c_str());
+      std::exit(2);
+    }
+    base.uhf.model.*(it->second) = std::atof(item.c_str() + eq + 1);
+  }
+  base.laser.enabled = false;
   for (const double less_db : {0.0, 4.0, 8.0, 12.0}) {
-    sim::RobotConfig robot = sim::robot_preset("vorst");
-    robot.laser.enabled = false;
+    sim::RobotConfig robot = base;
     robot.uhf.power_dbm -= less_db;
-    double sum = 0.0;
-    std::size_t inquiries = 0;
-    std::size_t most = 0;
+    std::vector<std::size_t> counts;
     for (std::size_t i = 0; i < tours.size(); ++i) {
       sim::SimulationConfig config;
       config.seed = i;
@@ -275,14 +321,20 @@ void vorst_tags() {
           for (const UhfTagCount& t : a.tags) ids.push_back(t.tag.value);
         }
         std::sort(ids.begin(), ids.end());
-        const auto n = static_cast<std::size_t>(std::unique(ids.begin(), ids.end()) - ids.begin());
-        sum += static_cast<double>(n);
-        most = std::max(most, n);
-        ++inquiries;
+        counts.push_back(
+            static_cast<std::size_t>(std::unique(ids.begin(), ids.end()) - ids.begin()));
       }
     }
-    std::printf("%.0f dBm: %.2f tags per inquiry (max %zu) over %zu inquiries\n",
-                robot.uhf.power_dbm, sum / static_cast<double>(inquiries), most, inquiries);
+    std::sort(counts.begin(), counts.end());
+    double sum = 0.0;
+    for (const std::size_t n : counts) sum += static_cast<double>(n);
+    const auto quantile = [&](double q) {
+      return counts[static_cast<std::size_t>(q * static_cast<double>(counts.size() - 1))];
+    };
+    std::printf(
+        "%.0f dBm: %.2f tags per inquiry (median %zu, p99 %zu, max %zu) over %zu inquiries\n",
+        robot.uhf.power_dbm, sum / static_cast<double>(counts.size()), quantile(0.5),
+        quantile(0.99), counts.back(), counts.size());
   }
 }
 
@@ -298,8 +350,16 @@ int main(int argc, char** argv) {
     }
     if (std::strncmp(argv[i], "--noise=", 8) == 0) noise = parse_numbers(argv[i] + 8);
     if (std::strncmp(argv[i], "--vorst-odometry=", 17) == 0) sets = std::atoi(argv[i] + 17);
+    if (std::strcmp(argv[i], "--uhf-fit") == 0) {
+      uhf_fit();
+      return 0;
+    }
     if (std::strcmp(argv[i], "--vorst-tags") == 0) {
-      vorst_tags();
+      vorst_tags("");
+      return 0;
+    }
+    if (std::strncmp(argv[i], "--vorst-tags=", 13) == 0) {
+      vorst_tags(argv[i] + 13);
       return 0;
     }
   }

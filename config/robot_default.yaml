@@ -83,23 +83,25 @@ uhf:
   antennas: [[0.15, 0.15, 0.7853981633974483], [-0.15, 0.15, 2.356194490192345], [0.15, -0.15, -0.7853981633974483], [-0.15, -0.15, -2.356194490192345]]
   model:
     reference_power_dbm: 30
-    main_range_m: 3.99
-    cardioid_a: 0.337
-    p_max: 0.944
-    tail_range_m: 10
-    tail_p: 0.691
-    tail_cos_exponent: 2.51
-    back_range_m: 1.57
-    back_p: 0.422
+    main_range_m: 4.1
+    cardioid_a: 0.304
+    p_max: 1
+    tail_range_m: 9.69
+    tail_p: 0.929
+    tail_cos_exponent: 4.87
+    back_range_m: 1.25
+    back_p: 0.494
     max_range_m: 10
     path_loss_exponent: 2.8
-    edge_db: 0.24
+    edge_db: 0.1
     fading_sigma_db: 4
     fading_correlation_m: 0.15
-    wall_loss_db: 10
+    shadowing_sigma_db: 8
+    shadowing_correlation_m: 3
+    wall_loss_db: 14
     facing_loss_db: 20
-    mounting_loss_db: 18.5
-    mounting_sigma_db: 6
-    reflection_p: 0.001
-    reflection_range_m: 8
+    mounting_loss_db: 25
+    mounting_sigma_db: 12
+    reflection_p: 0.02
+    reflection_range_m: 5
     rounds: 5

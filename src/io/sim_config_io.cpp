@@ -119,6 +119,8 @@ void visit_robot(V& v, sim::RobotConfig& r) {
   v.field("edge_db", m.edge_db);
   v.field("fading_sigma_db", m.fading_sigma_db);
   v.field("fading_correlation_m", m.fading_correlation_m);
+  v.field("shadowing_sigma_db", m.shadowing_sigma_db);
+  v.field("shadowing_correlation_m", m.shadowing_correlation_m);
   v.field("wall_loss_db", m.wall_loss_db);
   v.field("facing_loss_db", m.facing_loss_db);
   v.field("mounting_loss_db", m.mounting_loss_db);

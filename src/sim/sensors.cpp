@@ -130,6 +130,7 @@ UhfReader::UhfReader(const UhfReaderConfig& config,
       tags_(world.uhf_tags),
       index_(world_box(world, 1.0).first, world_box(world, 1.0).second, 2.0),
       fading_(fading_seed, config.model.fading_correlation_m),
+      shadowing_(fading_seed ^ 0x736861646f77ULL, config.model.shadowing_correlation_m),
       query_radius_m_(config.model.max_read_range_m(config.power_dbm) + 0.5) {
   for (const world::UhfTag& tag : tags_) {
     index_.insert(tag.position);
@@ -144,6 +145,10 @@ UhfReader::UhfReader(const UhfReaderConfig& config,
 double UhfReader::fading_db(std::uint32_t tag, std::uint32_t antenna, const Vec2& p) const {
   const std::uint64_t key = mix64(tags_[tag].id.value * 64 + antenna);
   return config_.model.fading_sigma_db * fading_.value(key, p);
+}
+
+double UhfReader::shadowing_db(std::uint32_t antenna, const Vec2& p) const {
+  return config_.model.shadowing_sigma_db * shadowing_.value(mix64(antenna + 1), p);
 }
 
 UhfInquiry UhfReader::inquire(const world::World& world,
@@ -161,6 +166,7 @@ UhfInquiry UhfReader::inquire(const world::World& world,
     const Pose2 T_world_antenna = T_world_robot * config_.T_robot_antennas[a];
     UhfAntennaReads reads;
     reads.antenna = static_cast<std::uint32_t>(a);
+    const double shadowing = shadowing_db(reads.antenna, T_world_antenna.translation());
     for (const std::uint32_t i : nearby_) {
       const world::UhfTag& tag = tags_[i];
       const Vec2 to_tag = tag.position - T_world_antenna.translation();
@@ -169,7 +175,8 @@ UhfInquiry UhfReader::inquire(const world::World& world,
       g.bearing_rad = std::atan2(to_tag.y(), to_tag.x()) - T_world_antenna.yaw();
       g.incidence_rad = std::atan2(-to_tag.y(), -to_tag.x()) - tag.facing_rad;
       g.tag_loss_db = tag_loss_db_[i];
-      const double fading = fading_db(i, reads.antenna, T_world_antenna.translation());
+      const double fading =
+          fading_db(i, reads.antenna, T_world_antenna.translation()) + shadowing;
       // Walls are only traced where the tag could be read without them (they only lower p).
       double p = detection_probability(model, g, config_.power_dbm, fading);
       if (p > 1e-6) {
@@ -179,9 +186,9 @@ UhfInquiry UhfReader::inquire(const world::World& world,
         if (g.walls > 0) p = detection_probability(model, g, config_.power_dbm, fading);
       }
       std::uint32_t count = p > 1e-6 ? sample_read_count(p, model.rounds, rng) : 0;
-      if (count == 0 && g.distance_m < model.reflection_range_m &&
-          uniform(rng) < model.reflection_p) {
-        count = 1;  // a read through a reflection, far outside the lobe
+      if (count == 0 && model.reflection_p > 0.0 &&
+          uniform(rng) < reflection_probability(model, g, config_.power_dbm, shadowing)) {
+        count = 1;  // a read over a reflected path, possibly outside the lobe
       }
       if (count > 0) reads.tags.push_back({tag.id, count});
     }

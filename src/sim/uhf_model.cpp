@@ -79,6 +79,8 @@ void UhfModelConfig::validate() const {
   require(edge_db > 0.0, "edge_db", "must be positive");
   require(fading_sigma_db >= 0.0, "fading_sigma_db", "must be >= 0");
   require(fading_correlation_m > 0.0, "fading_correlation_m", "must be positive");
+  require(shadowing_sigma_db >= 0.0, "shadowing_sigma_db", "must be >= 0");
+  require(shadowing_correlation_m > 0.0, "shadowing_correlation_m", "must be positive");
   require(wall_loss_db >= 0.0, "wall_loss_db", "must be >= 0");
   require(facing_loss_db >= 0.0, "facing_loss_db", "must be >= 0");
   require(mounting_loss_db >= 0.0, "mounting_loss_db", "must be >= 0");
@@ -94,7 +96,12 @@ double UhfModelConfig::read_limit_m(double power_dbm) const {
 }
 
 double UhfModelConfig::max_read_range_m(double power_dbm) const {
-  return std::max(read_limit_m(power_dbm), reflection_range_m);
+  // Reflections obey the same hard limit as direct reads.
+  return read_limit_m(power_dbm);
+}
+
+double UhfModelConfig::total_fading_sigma_db() const {
+  return std::hypot(fading_sigma_db, shadowing_sigma_db);
 }
 
 double detection_probability(const UhfModelConfig& model,
@@ -123,14 +130,26 @@ double detection_probability(const UhfModelConfig& model,
   return 1.0 - (1.0 - p_main) * (1.0 - p_tail) * (1.0 - p_back);
 }
 
+double reflection_probability(const UhfModelConfig& model,
+                              const UhfGeometry& geometry,
+                              double power_dbm,
+                              double shadowing_db) {
+  if (geometry.distance_m > model.read_limit_m(power_dbm)) return 0.0;
+  const double offset_db =
+      (power_dbm - model.reference_power_dbm) + shadowing_db - geometry.tag_loss_db;
+  return lobe_probability(model, model.reflection_p, model.reflection_range_m, geometry.distance_m,
+                          offset_db);
+}
+
 double mean_detection_probability(const UhfModelConfig& model,
                                   const UhfGeometry& geometry,
                                   double power_dbm) {
   static const NormalQuadrature q;
-  if (model.fading_sigma_db == 0.0) return detection_probability(model, geometry, power_dbm, 0.0);
+  const double sigma = model.total_fading_sigma_db();
+  if (sigma == 0.0) return detection_probability(model, geometry, power_dbm, 0.0);
   double p = 0.0;
   for (std::size_t i = 0; i < q.x.size(); ++i) {
-    p += q.w[i] * detection_probability(model, geometry, power_dbm, model.fading_sigma_db * q.x[i]);
+    p += q.w[i] * detection_probability(model, geometry, power_dbm, sigma * q.x[i]);
   }
   return p;
 }

@@ -182,8 +182,9 @@ TEST(Imu, AbsoluteYawErrorStaysBoundedAtItsConfiguredSpread) {
 }
 
 TEST(UhfReader, CountsMatchConfiguredModelAtOnePlace) {
-  // One tag 2.5 m in front of antenna 0 (+45 deg): the share of inquiries with each count is
-  // Binomial(rounds, p_round) with p from the model at this place's fading (chi-square).
+  // One tag 0.5 m behind antenna 0, in its back lobe (p_back < 1, so the count is not always
+  // the maximum): the share of inquiries with each count is Binomial(rounds, p_round) with p
+  // from the model at this place's fading and shadowing (chi-square).
   world::World room = make_room(10.0, 10.0);
   UhfReaderConfig reader;
   reader.T_robot_antennas = {Pose2(0.0, 0.0, 0.0)};
@@ -191,13 +192,16 @@ TEST(UhfReader, CountsMatchConfiguredModelAtOnePlace) {
   reader.model.mounting_loss_db = 0.0;
   reader.model.mounting_sigma_db = 0.0;
   const Vec2 robot(3.0, 5.0);
-  room.uhf_tags.push_back({TagId{7}, robot + Vec2(3.2, 0.5), kPi});
+  const Vec2 offset(-0.5, 0.1);
+  room.uhf_tags.push_back({TagId{7}, robot + offset, 0.0});
   UhfReader uhf(reader, room, 42);
   UhfGeometry g;
-  g.distance_m = Vec2(3.2, 0.5).norm();
-  g.bearing_rad = std::atan2(0.5, 3.2);
-  g.incidence_rad = std::atan2(-0.5, -3.2) - kPi;
-  const double p = detection_probability(reader.model, g, 30.0, uhf.fading_db(0, 0, robot));
+  g.distance_m = offset.norm();
+  g.bearing_rad = std::atan2(offset.y(), offset.x());
+  g.incidence_rad = std::atan2(-offset.y(), -offset.x());
+  // The inquiry's fading: small-scale field plus the antenna's shadowing at this place.
+  const double p = detection_probability(reader.model, g, 30.0,
+                                         uhf.fading_db(0, 0, robot) + uhf.shadowing_db(0, robot));
   ASSERT_GT(p, 0.1);
   ASSERT_LT(p, 0.99);
   const int rounds = reader.model.rounds;
@@ -222,14 +226,21 @@ TEST(UhfReader, CountsMatchConfiguredModelAtOnePlace) {
   EXPECT_LT(chi2, 20.5);  // 5 dof, 99.9 %
 }
 
-TEST(UhfReader, WallBetweenLowersDetection) {
-  world::World room = make_room(10.0, 10.0);
+// One antenna at the robot's centre facing ahead; no fading, shadowing or mounting loss.
+UhfReaderConfig one_antenna_without_fading() {
   UhfReaderConfig reader;
   reader.T_robot_antennas = {Pose2(0.0, 0.0, 0.0)};
-  reader.model.reflection_p = 0.0;
   reader.model.fading_sigma_db = 0.0;
+  reader.model.shadowing_sigma_db = 0.0;
   reader.model.mounting_loss_db = 0.0;
   reader.model.mounting_sigma_db = 0.0;
+  return reader;
+}
+
+TEST(UhfReader, WallBetweenLowersDetection) {
+  world::World room = make_room(10.0, 10.0);
+  UhfReaderConfig reader = one_antenna_without_fading();
+  reader.model.reflection_p = 0.0;
   room.uhf_tags.push_back({TagId{1}, Vec2(6.0, 5.0), kPi});
   auto share = [&](const world::World& w) {
     UhfReader uhf(reader, w, 1);
@@ -244,6 +255,42 @@ TEST(UhfReader, WallBetweenLowersDetection) {
   paint(walled, Vec2(4.0, 0.0), Vec2(4.1, 10.1), world::Material::kWall);
   EXPECT_GT(share(room), 0.9);
   EXPECT_LT(share(walled), share(room) - 0.2);
+}
+
+constexpr int kReflectionInquiries = 20000;
+
+TEST(UhfReader, ReflectionReadsFollowTheLinkBudget) {
+  // A tag 2 m behind the antenna, beyond its back lobe and behind a wall: no direct read, so the
+  // share of inquiries that read it is the reflection probability (binomial, 4 sigma). At
+  // -12 dB the reflected path no longer closes either: reflections fade with power like direct
+  // reads (they used to keep reflection_p at every power).
+  world::World room = make_room(10.0, 10.0);
+  paint(room, Vec2(1.6, 0.0), Vec2(1.7, 10.1), world::Material::kWall);
+  UhfReaderConfig reader = one_antenna_without_fading();
+  reader.model.reflection_p = 0.05;
+  room.uhf_tags.push_back({TagId{1}, Vec2(0.8, 5.0), 0.0});
+  const Pose2 robot(2.8, 5.0, 0.0);
+  UhfGeometry g;
+  g.distance_m = 2.0;
+  g.bearing_rad = kPi;
+  EXPECT_LT(detection_probability(reader.model, g, reader.power_dbm, 0.0), 1e-6);
+  auto share = [&](double power_dbm) {
+    reader.power_dbm = power_dbm;
+    UhfReader uhf(reader, room, 1);
+    Rng rng(11);
+    int hits = 0;
+    for (int i = 0; i < kReflectionInquiries; ++i) {
+      hits += uhf.inquire(room, robot, 0.25 * i, rng).antennas[0].tags.empty() ? 0 : 1;
+    }
+    return static_cast<double>(hits) / kReflectionInquiries;
+  };
+  for (const double power : {30.0, 18.0}) {
+    const double p = reflection_probability(reader.model, g, power, 0.0);
+    const double sigma = std::sqrt(p * (1.0 - p) / kReflectionInquiries);
+    EXPECT_NEAR(share(power), p, 4.0 * sigma + 1e-4) << power;
+  }
+  EXPECT_NEAR(reflection_probability(reader.model, g, 30.0, 0.0), 0.05, 1e-6);
+  EXPECT_LT(reflection_probability(reader.model, g, 18.0, 0.0), 0.005);
 }
 
 }  // namespace

@@ -120,7 +120,7 @@ TEST(VorstScenario, OdometryResidualMatchesPaper) {
 
 TEST(VorstScenario, TagsPerInquiryFallWithPower) {
   // Paper: 11.5 tags per inquiry at full power (at most 37), 3.2 at -12 dB. Measured over all
-  // 13 tours: 11.3 (max 26) and 3.0 (docs/simulation.md); here the shortest tour.
+  // 13 tours: 11.2 (max 29) and 2.95 (docs/simulation.md); here the shortest tour.
   RobotConfig robot = robot_preset("vorst");
   robot.laser.enabled = false;
   const Tour& tour = vorst_tour_set().front();

@@ -43,9 +43,10 @@ TEST(UhfModel, FallsWithDistanceAndBearing) {
             mean_detection_probability(m, at(2.5, 70), 30));
   EXPECT_EQ(mean_detection_probability(m, at(10.5, 0), 30), 0.0);
   EXPECT_GT(mean_detection_probability(m, at(8.0, 0), 30), 0.3);
-  // Back lobe: close behind the antenna some reads, far behind none.
+  // Back lobe: close behind the antenna some reads, far behind almost none (what is left at
+  // 4 m is the tail of the fading and shadowing spread, 8.9 dB).
   EXPECT_GT(mean_detection_probability(m, at(0.5, 170), 30), 0.2);
-  EXPECT_LT(mean_detection_probability(m, at(4.0, 170), 30), 0.02);
+  EXPECT_LT(mean_detection_probability(m, at(4.0, 170), 30), 0.03);
 }
 
 TEST(UhfModel, PowerScalesRangeByPathLossExponent) {
@@ -57,6 +58,38 @@ TEST(UhfModel, PowerScalesRangeByPathLossExponent) {
     const double low = half_distance(m, 0.0, 18.0);
     EXPECT_NEAR(low / full, std::pow(10.0, -12.0 / (10.0 * n)), 1e-3) << n;
   }
+}
+
+TEST(UhfModel, ReflectionsObeyTheSameLinkBudget) {
+  // The reflected path's half-probability distance is R_refl 10^((dP - L_tag) / (10 n)): it
+  // shrinks with transmit power and mounting loss exactly like a direct lobe; bearing, facing
+  // and walls do not enter.
+  UhfModelConfig m;
+  auto half = [&](double power_dbm, double tag_loss_db) {
+    UhfGeometry g = at(0.05, 180);
+    g.tag_loss_db = tag_loss_db;
+    g.walls = 3;
+    g.incidence_rad = kPi;
+    double lo = 0.05;
+    double hi = 20.0;
+    for (int i = 0; i < 60; ++i) {
+      g.distance_m = 0.5 * (lo + hi);
+      (reflection_probability(m, g, power_dbm, 0.0) > 0.5 * m.reflection_p ? lo : hi) =
+          g.distance_m;
+    }
+    return lo;
+  };
+  const double n10 = 10.0 * m.path_loss_exponent;
+  EXPECT_NEAR(half(30.0, 0.0), m.reflection_range_m, 1e-3);
+  EXPECT_NEAR(half(18.0, 0.0), m.reflection_range_m * std::pow(10.0, -12.0 / n10), 1e-3);
+  EXPECT_NEAR(half(30.0, 6.0), m.reflection_range_m * std::pow(10.0, -6.0 / n10), 1e-3);
+  // Shadowing adds to the margin like power; beyond the hard read range nothing.
+  UhfGeometry g = at(m.reflection_range_m, 90);
+  EXPECT_NEAR(reflection_probability(m, g, 30.0, 0.0), 0.5 * m.reflection_p, 1e-9);
+  EXPECT_GT(reflection_probability(m, g, 30.0, 3.0), 0.99 * m.reflection_p);
+  m.reflection_range_m = 50.0;
+  g.distance_m = m.read_limit_m(30.0) + 0.01;
+  EXPECT_EQ(reflection_probability(m, g, 30.0, 0.0), 0.0);
 }
 
 TEST(UhfModel, WallsAndFacingLowerDetection) {

@@ -71,8 +71,11 @@ class UhfReader {
   UhfReader(const UhfReaderConfig& config, const world::World& world, std::uint64_t fading_seed);
   /// One inquiry from the robot at T_world_robot.
   UhfInquiry inquire(const world::World& world, const Pose2& T_world_robot, double t_s, Rng& rng);
-  /// The fading [dB] that antenna `antenna` sees of tag index `tag` at world point p.
+  /// The small-scale fading [dB] that antenna `antenna` sees of tag index `tag` at world point p.
   double fading_db(std::uint32_t tag, std::uint32_t antenna, const Vec2& p) const;
+  /// The large-scale shadowing [dB] of antenna `antenna` at world point p (the same for every
+  /// tag it reads from there; adds to fading_db).
+  double shadowing_db(std::uint32_t antenna, const Vec2& p) const;
   /// The mounting loss [dB] of tag index `tag` (fixed per tag).
   double tag_loss_db(std::uint32_t tag) const { return tag_loss_db_[tag]; }
 
@@ -82,6 +85,7 @@ class UhfReader {
   std::vector<double> tag_loss_db_;
   TagIndex index_;
   FadingField fading_;
+  FadingField shadowing_;
   double query_radius_m_;
   std::vector<std::uint32_t> nearby_;
 };

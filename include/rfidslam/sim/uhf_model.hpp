@@ -10,8 +10,11 @@
 //   tail  r = R_tail, p = p_tail cos(theta)^k for theta < 90 deg   (the noisy far field)
 //   back  r = R_back, p = p_back for theta > 90 deg              (back lobe)
 // combined as independent chances: p = 1 - prod (1 - p_lobe), and 0 beyond a hard read range
-// (10 m at full power, Vorst 2010) scaled with power like the lobes. Sources and the fit against
-// the measured LAAS table are in docs/simulation.md.
+// (10 m at full power, Vorst 2010) scaled with power like the lobes. The fading is the sum of a
+// small-scale field per tag and antenna and a large-scale shadowing field per antenna (shared by
+// every tag that antenna reads from a place). Reflections close the same link budget over an
+// indirect path: any bearing, no walls, range R_refl for a tag without mounting loss. Sources and
+// the fit against the measured LAAS table are in docs/simulation.md.
 #pragma once
 
 #include <cstdint>
@@ -24,25 +27,27 @@ namespace rfidslam::sim {
 /// Parameters of the detection model (defaults: fit to datasets/rfid, see docs/simulation.md).
 struct UhfModelConfig {
   double reference_power_dbm = 30.0;   ///< power at which the ranges below hold (1 W)
-  double main_range_m = 3.99;          ///< R0: main-lobe range on boresight [m]
-  double cardioid_a = 0.337;           ///< a in R0 (a + (1 - a) cos theta) [-]
-  double p_max = 0.944;                ///< detection probability well inside the main lobe [-]
-  double tail_range_m = 10.0;          ///< range of the far tail on boresight [m]
-  double tail_p = 0.691;               ///< detection probability in the far tail [-]
-  double tail_cos_exponent = 2.51;     ///< k: the tail narrows as cos(theta)^k [-]
-  double back_range_m = 1.57;          ///< range of the back lobe [m]
-  double back_p = 0.422;               ///< detection probability in the back lobe [-]
+  double main_range_m = 4.10;          ///< R0: main-lobe range on boresight [m]
+  double cardioid_a = 0.304;           ///< a in R0 (a + (1 - a) cos theta) [-]
+  double p_max = 1.0;                  ///< detection probability well inside the main lobe [-]
+  double tail_range_m = 9.69;          ///< range of the far tail on boresight [m]
+  double tail_p = 0.929;               ///< detection probability in the far tail [-]
+  double tail_cos_exponent = 4.87;     ///< k: the tail narrows as cos(theta)^k [-]
+  double back_range_m = 1.25;          ///< range of the back lobe [m]
+  double back_p = 0.494;               ///< detection probability in the back lobe [-]
   double max_range_m = 10.0;           ///< no reads beyond this at reference power [m]
   double path_loss_exponent = 2.8;     ///< n: range scales by 10^(dP / (10 n)) [-]
-  double edge_db = 0.24;               ///< softness of each lobe's edge, logistic scale [dB]
-  double fading_sigma_db = 4.0;        ///< log-normal shadowing per tag and place, std [dB]
+  double edge_db = 0.10;               ///< softness of each lobe's edge, logistic scale [dB]
+  double fading_sigma_db = 4.0;        ///< small-scale fading per tag, antenna, place, std [dB]
   double fading_correlation_m = 0.15;  ///< correlation length of the fading field [m]
-  double wall_loss_db = 10.0;          ///< attenuation per wall or shelf crossed [dB]
+  double shadowing_sigma_db = 8.0;     ///< large-scale shadowing per antenna and place, std [dB]
+  double shadowing_correlation_m = 3.0;  ///< correlation length of the shadowing field [m]
+  double wall_loss_db = 14.0;          ///< attenuation per wall or shelf crossed [dB]
   double facing_loss_db = 20.0;        ///< loss when the antenna is right behind the tag [dB]
-  double mounting_loss_db = 18.5;      ///< mean per-tag loss from mounting (detuning) [dB]
-  double mounting_sigma_db = 6.0;      ///< its spread between tags, std (loss clamped >= 0) [dB]
-  double reflection_p = 0.001;         ///< chance of a read through a reflection [-/inquiry]
-  double reflection_range_m = 8.0;     ///< reflections only within this range [m]
+  double mounting_loss_db = 25.0;      ///< mean per-tag loss from mounting (detuning) [dB]
+  double mounting_sigma_db = 12.0;     ///< its spread between tags, std (loss clamped >= 0) [dB]
+  double reflection_p = 0.02;          ///< chance of a reflection path per tag and inquiry [-]
+  double reflection_range_m = 5.0;     ///< its range for a loss-free tag at reference power [m]
   int rounds = 5;                      ///< Gen2 inventory rounds per antenna per inquiry
   /// Throws ConfigError naming the bad field.
   void validate() const;
@@ -50,6 +55,8 @@ struct UhfModelConfig {
   double read_limit_m(double power_dbm) const;
   /// No tag farther than this is ever read, reflections included (for the spatial index) [m].
   double max_read_range_m(double power_dbm) const;
+  /// Total fading spread: small-scale and shadowing combined, std [dB].
+  double total_fading_sigma_db() const;
 };
 
 /// Where a tag is as seen from one antenna.
@@ -68,7 +75,17 @@ double detection_probability(const UhfModelConfig& model,
                              double power_dbm,
                              double fading_db);
 
-/// detection_probability averaged over the fading distribution N(0, fading_sigma_db^2)
+/// Probability that the antenna reads the tag through a reflection in one inquiry (only tried
+/// when the direct path did not read it): reflection_p while the reflected path's margin
+///   10 n log10(R_refl / d) + (P - P_ref) + shadowing - L_tag
+/// is positive (logistic edge as the lobes), 0 beyond the hard read range. Bearing, facing and
+/// walls do not enter (the wave arrives from the reflector, around the walls).
+double reflection_probability(const UhfModelConfig& model,
+                              const UhfGeometry& geometry,
+                              double power_dbm,
+                              double shadowing_db);
+
+/// detection_probability averaged over the fading distribution N(0, total_fading_sigma_db^2)
 /// (Gauss-Hermite quadrature): what a table measured over many places shows.
 double mean_detection_probability(const UhfModelConfig& model,
                                   const UhfGeometry& geometry,
