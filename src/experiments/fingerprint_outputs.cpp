@@ -7,6 +7,7 @@
 #include "rfidslam/io/atomic_file.hpp"
 #include "rfidslam/io/graph_io.hpp"
 #include "rfidslam/io/tum_io.hpp"
+#include "rfidslam/tracking/tracker.hpp"
 #include "rfidslam/viz/map_render.hpp"
 #include "rfidslam/viz/map_scene.hpp"
 
@@ -115,10 +116,26 @@ void draw(const fingerprints::FingerprintSlamResult& r, const Run& run, const Fi
 
 }  // namespace
 
-FingerprintOutcome run_fingerprint_outcome(const Run& run,
+Run with_imu_heading(const Run& run) {
+  if (run.imu.empty() || (run.odometry.empty() && run.wheel_ticks.empty())) return run;
+  tracking::TrackerConfig tracker;
+  tracker.use_scan_matching = false;
+  tracker.use_slip_detector = false;
+  tracker.use_imu = true;
+  if (!run.odometry.empty()) tracker.start_pose = run.odometry.front().pose;
+  const tracking::TrackResult track = tracking::track(run, tracker);
+  Run out = run;
+  out.odometry.clear();
+  for (const tracking::TrackedPose& p : track.poses) out.odometry.push_back({p.t_s, p.estimate.pose});
+  return out;
+}
+
+FingerprintOutcome run_fingerprint_outcome(const Run& logged,
                                            const fingerprints::FingerprintConfig& config,
                                            bool online) {
   FingerprintOutcome o;
+  const Run run = with_imu_heading(logged);
+  o.imu_heading = !logged.imu.empty() && !run.odometry.empty();
   o.prepared = fingerprints::prepare_run(run, config);
   o.result = fingerprints::estimate(o.prepared, config);
   const auto odometry = fingerprints::odometry_at_inquiries(run);
@@ -133,6 +150,7 @@ FingerprintOutcome run_fingerprint_outcome(const Run& run,
 nlohmann::json fingerprint_metrics(const FingerprintOutcome& o) {
   nlohmann::json j = metrics_json(o.result, o.prepared, o.metrics ? &*o.metrics : nullptr);
   if (o.online) j["online"] = online_json(*o.online);
+  j["odometry_heading"] = o.imu_heading ? "imu" : "wheels";
   return j;
 }
 

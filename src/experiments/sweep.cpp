@@ -158,7 +158,8 @@ std::vector<RunSpec> make_plan(const std::vector<Params>& cells,
   for (const Params& cell : cells) {
     for (std::size_t rep = 0; rep < runs_per_cell; ++rep) {
       const std::size_t index = plan.size();
-      plan.push_back({index, cell, rep, derive_seed(master_seed, std::uint64_t{index})});
+      plan.push_back(
+          {index, cell, rep, derive_seed(master_seed, std::uint64_t{index}), master_seed});
     }
   }
   return plan;

@@ -6,6 +6,7 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "rfidslam/core/random.hpp"
 #include "rfidslam/experiments/datasets.hpp"
 #include "rfidslam/experiments/table.hpp"
 #include "rfidslam/experiments/vorst.hpp"
@@ -60,7 +61,10 @@ std::shared_ptr<const world::World> map_world(const std::string& name) {
 std::map<std::string, double> vorst_run(const RunSpec& spec) {
   VorstTourSpec tour;
   tour.tour = std::stoul(spec.params.at("tour"));
-  tour.seed = spec.seed;
+  // Paired: the simulation seed depends on the tour and repetition only, so every power level
+  // (and map) of a tour drives the same odometry noise and the rows differ only by the reader.
+  tour.seed = derive_seed(derive_seed(spec.master_seed, "vorst-tour"),
+                          std::uint64_t{tour.tour * 1000 + spec.repetition});
   tour.world_seed = kWorldSeed;
   const auto power = spec.params.find("power_db");
   if (power != spec.params.end()) tour.power_reduction_db = std::stod(power->second);

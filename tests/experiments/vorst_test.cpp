@@ -3,8 +3,62 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
+#include "rfidslam/core/angle.hpp"
+#include "rfidslam/experiments/fingerprint_outputs.hpp"
+#include "rfidslam/sim/robot_config.hpp"
+#include "rfidslam/sim/scenario.hpp"
+#include "rfidslam/world/generator.hpp"
+
 namespace rfidslam::experiments {
 namespace {
+
+// Largest |yaw error| of an odometry stream against the truth (both start at the true pose).
+double max_heading_error_deg(const std::vector<StampedPose>& odometry, const Run& run) {
+  double worst = 0.0;
+  std::size_t k = 0;
+  for (const TruthState& t : run.truth) {
+    while (k + 1 < odometry.size() && odometry[k + 1].t_s <= t.t_s) ++k;
+    worst = std::max(worst, std::abs(wrap_angle(odometry[k].pose.yaw() - t.pose.yaw())));
+  }
+  return rad_to_deg(worst);
+}
+
+TEST(FingerprintOutcome, DefaultRobotTurnsByItsImuThroughSlip) {
+  // Regression: `rfidslam simulate --generate 150 --seed 3` then `slam fingerprints` gave
+  // 1.02 m with heading errors up to 174 deg. All 23 loop closures were right (< 0.4 m); the
+  // wheel odometry turned ~90 deg on a slip patch (t = 56-61 s) while the body drove straight,
+  // and the graph's odometry edges held that turn. The pipeline now reads the default robot's
+  // IMU heading (with_imu_heading). Same world, robot and seed as the command.
+  world::FloorPlanConfig plan;
+  plan.free_area_m2 = 150.0;
+  plan.seed = 1;
+  const world::World world = world::generate_floor_plan(plan);
+  const sim::RobotConfig robot = sim::robot_preset("default");
+  sim::ScenarioConfig scenario;
+  scenario.seed = 3;
+  const std::vector<rfidslam::Run> runs = sim::simulate_scenario(world, robot, scenario);
+  ASSERT_EQ(runs.size(), 1U);
+  const rfidslam::Run& run = runs.front();
+  ASSERT_FALSE(run.odometry.empty());
+  EXPECT_GT(max_heading_error_deg(run.odometry, run), 60.0);  // the scenario still slips
+  const rfidslam::Run fused = with_imu_heading(run);
+  EXPECT_LT(max_heading_error_deg(fused.odometry, run), 10.0);
+  EXPECT_EQ(fused.uhf_inquiries.size(), run.uhf_inquiries.size());
+  // End to end as `slam fingerprints` runs it (was 1.02 m mean, 174 deg).
+  const FingerprintOutcome o = run_fingerprint_outcome(run, fingerprints::FingerprintConfig{});
+  ASSERT_TRUE(o.metrics.has_value());
+  EXPECT_TRUE(o.imu_heading);
+  EXPECT_LT(o.metrics->estimate_heading_deg.max, 20.0);
+  EXPECT_LT(o.metrics->estimate_m.mean, 0.5);
+  EXPECT_EQ(o.metrics->false_loops, 0U);
+  // A run without an IMU (the Vorst robot, the paper's) is read as logged.
+  rfidslam::Run no_imu = run;
+  no_imu.imu.clear();
+  EXPECT_EQ(with_imu_heading(no_imu).odometry.size(), run.odometry.size());
+}
 
 TEST(VorstTables, TableOneAggregatesTourMeansByHand) {
   const std::vector<std::map<std::string, double>> tours = {

@@ -24,9 +24,17 @@ struct FingerprintOutcome {
   std::vector<fingerprints::TagEstimate> tags;
   std::optional<FingerprintMetrics> metrics;       ///< when the run has ground truth
   std::optional<fingerprints::OnlineReport> online;  ///< when asked for
+  bool imu_heading = false;  ///< the odometry's heading came from the run's IMU
 };
 
-/// Runs the pipeline, the tag mapping pass and (with truth) the evaluation on `run`.
+/// The run as the pipeline reads it: a robot with an IMU turns by the IMU (the tracker's wheel
+/// distance and IMU heading, no scan matching, no slip detector, from the first odometry pose),
+/// since wheel odometry invents turns where wheels slip; a run without one (the Vorst robot,
+/// like the paper's) is returned as it is.
+Run with_imu_heading(const Run& run);
+
+/// Runs the pipeline, the tag mapping pass and (with truth) the evaluation on `run`, with the
+/// odometry of with_imu_heading.
 FingerprintOutcome run_fingerprint_outcome(const Run& run,
                                            const fingerprints::FingerprintConfig& config,
                                            bool online = false);

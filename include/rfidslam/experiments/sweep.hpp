@@ -25,7 +25,8 @@ struct RunSpec {
   std::size_t index = 0;
   Params params;
   std::size_t repetition = 0;
-  std::uint64_t seed = 0;
+  std::uint64_t seed = 0;         ///< derive_seed(master_seed, index): one per run
+  std::uint64_t master_seed = 0;  ///< the sweep's, for runs that pair seeds across cells
 };
 
 /// What one run measured: named numbers (errors, times, counts).
