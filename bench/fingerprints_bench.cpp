@@ -40,7 +40,7 @@ FingerprintConfig scalable() {
   c.index_candidates_per_query = 4;
   c.index_max_posting = 1024;
   c.index_visit_window_m = 2.0;
-  c.index_stride = 2;
+  c.index_stride = 1;  // stride 2 halves search cost but loop recall falls to 0.42 (docs)
   c.graph_keyframe_spacing_m = 5.0;
   return c;
 }
