@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets (clang) and runs each for the given seconds (default 60),
-# printing one line per fuzzer: runs, coverage, and whether it stayed crash-free.
+# Builds the libFuzzer targets (clang) and runs each for the given seconds (default 60), as many
+# at once as there are cores, printing one line per fuzzer: runs, coverage, and whether it
+# stayed crash-free.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-60}"
@@ -11,9 +12,10 @@ cmake --preset fuzz
 targets=$(for f in fuzz/fuzz_*.cpp; do basename "$f" .cpp; done)
 # shellcheck disable=SC2086
 cmake --build --preset fuzz -j "$(nproc)" --target $targets
-status=0
-for fuzzer in build/fuzz/fuzz/fuzz_*; do
-  [[ -x "$fuzzer" ]] || continue
+
+# Runs one fuzzer; its verdict goes to build/fuzz/<name>.verdict, its log to <name>.log.
+run_fuzzer() {
+  local fuzzer=$1 name corpus seeds log
   name=$(basename "$fuzzer")
   corpus="build/fuzz/corpus/$name"
   mkdir -p "$corpus"
@@ -23,10 +25,29 @@ for fuzzer in build/fuzz/fuzz/fuzz_*; do
   if "$fuzzer" -seed=1 -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 \
       -artifact_prefix="build/fuzz/$name-" "$corpus" \
       $( [[ -d "$seeds" ]] && echo "$seeds" ) > "$log" 2>&1; then
-    echo "$name: crash-free for ${seconds} s; $(grep -E '^#[0-9]+.*DONE' "$log" | tail -1)"
+    echo "$name: crash-free for ${seconds} s; $(grep -E '^#[0-9]+.*DONE' "$log" | tail -1)" \
+      > "build/fuzz/$name.verdict"
   else
-    echo "$name: FAILED (the input that broke it: build/fuzz/$name-crash-*)"; tail -40 "$log"
-    status=1
+    echo "$name: FAILED (the input that broke it: build/fuzz/$name-crash-*)" \
+      > "build/fuzz/$name.verdict"
   fi
+}
+
+fuzzers=()
+for fuzzer in build/fuzz/fuzz/fuzz_*; do [[ -x "$fuzzer" ]] && fuzzers+=("$fuzzer"); done
+rm -f build/fuzz/*.verdict
+running=0
+for fuzzer in "${fuzzers[@]}"; do
+  if (( running >= $(nproc) )); then wait -n; running=$((running - 1)); fi
+  run_fuzzer "$fuzzer" &
+  running=$((running + 1))
+done
+wait
+
+status=0
+for fuzzer in "${fuzzers[@]}"; do
+  name=$(basename "$fuzzer")
+  cat "build/fuzz/$name.verdict"
+  if grep -q FAILED "build/fuzz/$name.verdict"; then tail -40 "build/fuzz/$name.log"; status=1; fi
 done
 exit $status
