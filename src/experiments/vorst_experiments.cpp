@@ -10,6 +10,7 @@
 #include "rfidslam/experiments/datasets.hpp"
 #include "rfidslam/experiments/table.hpp"
 #include "rfidslam/experiments/vorst.hpp"
+#include "rfidslam/graph/robust_kernel.hpp"
 #include "rfidslam/io/atomic_file.hpp"
 #include "rfidslam/io/map_io.hpp"
 #include "rfidslam/world/from_map.hpp"
@@ -70,6 +71,11 @@ std::map<std::string, double> vorst_run(const RunSpec& spec) {
   if (power != spec.params.end()) tour.power_reduction_db = std::stod(power->second);
   const auto map = spec.params.find("map");
   if (map != spec.params.end()) tour.world = map_world(map->second);
+  // Optional robust kernel on the loop edges (vorst-maps: "none", the paper's, and "dcs").
+  const auto robust = spec.params.find("robust");
+  if (robust != spec.params.end()) {
+    tour.pipeline.optimizer.robust = {graph::parse_robust_kernel(robust->second), 1.0, true};
+  }
   tour.thresholds = kThresholds;
   std::map<std::string, double> v = run_vorst_tour(tour);
   if (tour.world) v["world_tags"] = double(tour.world->uhf_tags.size());
@@ -119,8 +125,13 @@ void table3_report(const std::vector<RunResult>& results, const fs::path& out) {
 
 void maps_report(const std::vector<RunResult>& results, const fs::path& out) {
   write_runs(results, out);
+  // One set of tables per map and kernel: "aws_small_house" (no kernel) and "..._dcs".
   std::map<std::string, std::vector<RunResult>> per_map;
-  for (const RunResult& r : results) per_map[r.spec.params.at("map")].push_back(r);
+  for (const RunResult& r : results) {
+    const auto robust = r.spec.params.find("robust");
+    const bool plain = robust == r.spec.params.end() || robust->second == "none";
+    per_map[r.spec.params.at("map") + (plain ? "" : "_" + robust->second)].push_back(r);
+  }
   for (const auto& [map, runs] : per_map) {
     const TourValues full = full_power(runs);
     io::write_file_atomic(out / ("table1_" + map + ".md"), vorst_table1(full, kThresholds));
@@ -129,15 +140,20 @@ void maps_report(const std::vector<RunResult>& results, const fs::path& out) {
   }
 }
 
-/// 13 tours at full power and the first seven at each reduced power, per map (if any).
-std::vector<Params> power_cells(const std::vector<std::string>& maps) {
+/// 13 tours at full power and the first seven at each reduced power, per map (if any) and
+/// robust kernel (if any given).
+std::vector<Params> power_cells(const std::vector<std::string>& maps,
+                                const std::vector<std::string>& kernels = {""}) {
   std::vector<Params> cells;
   for (const std::string& map : maps) {
-    for (const std::string& power : kPowers) {
-      for (std::size_t t = 0; t < (power == "0" ? kTours : kPowerTours); ++t) {
-        Params p{{"power_db", power}, {"tour", std::to_string(t)}};
-        if (!map.empty()) p["map"] = map;
-        cells.push_back(p);
+    for (const std::string& kernel : kernels) {
+      for (const std::string& power : kPowers) {
+        for (std::size_t t = 0; t < (power == "0" ? kTours : kPowerTours); ++t) {
+          Params p{{"power_db", power}, {"tour", std::to_string(t)}};
+          if (!map.empty()) p["map"] = map;
+          if (!kernel.empty()) p["robust"] = kernel;
+          cells.push_back(p);
+        }
       }
     }
   }
@@ -178,12 +194,12 @@ Experiment vorst_table3_experiment() {
 
 Experiment vorst_maps_experiment() {
   return {"vorst-maps",
-          "Vorst Tables I-III on a dataset map (aws_small_house, 156 m^2)",
+          "Vorst Tables I-III on a dataset map (aws_small_house, 156 m^2), no kernel and DCS",
           1,
           [] {
             std::vector<std::string> maps;
             for (const auto& [name, region] : kMaps) maps.push_back(name);
-            return power_cells(maps);
+            return power_cells(maps, {"none", "dcs"});
           },
           vorst_run,
           maps_report};
