@@ -43,8 +43,10 @@ struct FingerprintConfig {
   double posterior_threshold = 0.8;  ///< theta_p
   double screening_window_m = 1.0;   ///< theta_w [m]
   CandidateSearch search = CandidateSearch::kExhaustive;
-  std::size_t index_candidates_per_query = 16;  ///< inverted index: pairs kept per fingerprint
-  std::size_t index_max_posting = 256;  ///< inverted index: latest postings per (tag, antenna)
+  // Inverted-index defaults: measured loop recall 0.98 of the exhaustive search's closures
+  // (docs/benchmarks.md, fingerprints, session 3).
+  std::size_t index_candidates_per_query = 4;  ///< inverted index: pairs kept per fingerprint
+  std::size_t index_max_posting = 1024;  ///< inverted index: latest postings per (tag, antenna)
   double index_visit_window_m = 2.0;    ///< inverted index: partners this far apart in travel [m]
   double index_min_score = 0.0;  ///< inverted index: partners need sum_a cos_a >= this [0, A]
   /// inverted index: only every stride-th fingerprint is indexed and queried (successive

@@ -42,8 +42,8 @@ std::size_t loop_horizon(const std::vector<Fingerprint>& combined, std::size_t i
 
 /// What a TagIndex query returns: how many partners, from how many postings, how spread out.
 struct IndexQuery {
-  std::size_t count = 16;          ///< partners returned
-  std::size_t max_posting = 256;   ///< per (tag, antenna): only the latest postings below the horizon
+  std::size_t count = 4;           ///< partners returned
+  std::size_t max_posting = 1024;  ///< per (tag, antenna): only the latest postings below the horizon
   double visit_window_m = 2.0;     ///< partners lie at least this far apart in travel [m]
   double min_score = 0.0;          ///< partners need s_ij >= this (a cheap gate before k-NN)
 };
