@@ -345,14 +345,22 @@ void solve_once(PoseGraph& graph, const OptimizerConfig& config, OptimizeResult&
   run.finish();
 }
 
+// Calls f(chi2_e, whether the kernel applies to e) for every edge at the current estimate.
+template <class F>
+void for_each_edge_chi2(const PoseGraph& graph, const RobustKernel& kernel, F&& f) {
+  for (const PoseEdge& e : graph.pose_edges()) {
+    f(edge_chi2(graph, e), kernel_applies(kernel, e.to.value == e.from.value + 1));
+  }
+  for (const PosePointEdge& e : graph.pose_point_edges()) f(edge_chi2(graph, e), true);
+  for (const PointEdge& e : graph.point_edges()) f(edge_chi2(graph, e), true);
+}
+
 // The largest chi2 of an edge the kernel applies to, at the current estimate.
 double max_robust_chi2(const PoseGraph& graph, const RobustKernel& kernel) {
   double m = 0.0;
-  for (const PoseEdge& e : graph.pose_edges()) {
-    if (kernel_applies(kernel, e.to.value == e.from.value + 1)) m = std::max(m, edge_chi2(graph, e));
-  }
-  for (const PosePointEdge& e : graph.pose_point_edges()) m = std::max(m, edge_chi2(graph, e));
-  for (const PointEdge& e : graph.point_edges()) m = std::max(m, edge_chi2(graph, e));
+  for_each_edge_chi2(graph, kernel, [&](double c, bool applies) {
+    if (applies) m = std::max(m, c);
+  });
   return m;
 }
 
@@ -431,12 +439,9 @@ void gnc_continuation(PoseGraph& graph, const OptimizerConfig& config, OptimizeR
 // sum rho(chi2_e) under a kernel at the current estimate.
 double robust_cost(const PoseGraph& graph, const RobustKernel& kernel) {
   double sum = 0.0;
-  auto add = [&](double c, bool applies) { sum += applies ? evaluate_kernel(kernel, c).rho : c; };
-  for (const PoseEdge& e : graph.pose_edges()) {
-    add(edge_chi2(graph, e), kernel_applies(kernel, e.to.value == e.from.value + 1));
-  }
-  for (const PosePointEdge& e : graph.pose_point_edges()) add(edge_chi2(graph, e), true);
-  for (const PointEdge& e : graph.point_edges()) add(edge_chi2(graph, e), true);
+  for_each_edge_chi2(graph, kernel, [&](double c, bool applies) {
+    sum += applies ? evaluate_kernel(kernel, c).rho : c;
+  });
   return sum;
 }
 
