@@ -156,7 +156,7 @@ void copy_out(const Parameters& p, PoseGraph& graph) {
 void add_residuals(const PoseGraph& graph, const RobustKernel& kernel, Parameters& p,
                    ceres::Problem& problem) {
   for (const PoseEdge& e : graph.pose_edges()) {
-    const bool exempt = !kernel_applies(kernel, e.to.value == e.from.value + 1);
+    const bool exempt = !kernel_applies(kernel, is_sequential(e));
     auto* cost = new ceres::AutoDiffCostFunction<PoseEdgeCost, 3, 3, 3>(
         new PoseEdgeCost{e.measurement, sqrt_information(e.information)});
     problem.AddResidualBlock(cost, exempt ? nullptr : make_loss(kernel), p.pose(graph, e.from),

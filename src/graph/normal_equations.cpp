@@ -98,8 +98,6 @@ void add_upper(double* values, const std::array<int, 3>& columns, const Eigen::M
 int to_int(std::size_t v) { return static_cast<int>(v); }
 std::size_t to_size(int v) { return static_cast<std::size_t>(v); }
 
-bool is_odometry(VertexId from, VertexId to) { return to.value == from.value + 1; }
-
 // Fill-reducing order of the block graph (symmetric pattern, both triangles stored), new ->
 // old: CHOLMOD's AMD, or its nested dissection (NESDIS, METIS-based) when that needs fewer
 // factorisation flops. NESDIS costs ~3.6 us per block (36 ms on city10000, AMD 5 ms) and saves
@@ -209,7 +207,7 @@ void NormalEquations::assign_blocks(const PoseGraph& graph, const Gauge& gauge) 
     return s;
   };
   for (const PoseEdge& e : graph.pose_edges()) {
-    pose_edges_.push_back(make_slots(e.from, e.to, kernel_applies(kernel_, is_odometry(e.from, e.to))));
+    pose_edges_.push_back(make_slots(e.from, e.to, kernel_applies(kernel_, is_sequential(e))));
     measurement_rotation_t_.push_back(e.measurement.rotation().transpose());
   }
   for (const PosePointEdge& e : graph.pose_point_edges()) {

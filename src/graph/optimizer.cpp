@@ -349,7 +349,7 @@ void solve_once(PoseGraph& graph, const OptimizerConfig& config, OptimizeResult&
 template <class F>
 void for_each_edge_chi2(const PoseGraph& graph, const RobustKernel& kernel, F&& f) {
   for (const PoseEdge& e : graph.pose_edges()) {
-    f(edge_chi2(graph, e), kernel_applies(kernel, e.to.value == e.from.value + 1));
+    f(edge_chi2(graph, e), kernel_applies(kernel, is_sequential(e)));
   }
   for (const PosePointEdge& e : graph.pose_point_edges()) f(edge_chi2(graph, e), true);
   for (const PointEdge& e : graph.point_edges()) f(edge_chi2(graph, e), true);

@@ -35,6 +35,9 @@ struct PoseEdge {
   Info3 information = Info3::Identity();
 };
 
+/// True for an odometry edge: a sequential pose edge i -> i + 1 (what odometry_exempt spares).
+inline bool is_sequential(const PoseEdge& e) { return e.to.value == e.from.value + 1; }
+
 /// Position of a point in the frame of a pose (g2o EDGE_SE2_XY): e = X^-1 p - z.
 struct PosePointEdge {
   VertexId pose;
