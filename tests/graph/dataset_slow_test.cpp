@@ -6,6 +6,7 @@
 #include <iostream>
 #include <string>
 
+#include "dataset_reference.hpp"
 #include "graph_test_util.hpp"
 #include "rfidslam/graph/edge_errors.hpp"
 #include "rfidslam/graph/optimizer.hpp"
@@ -15,24 +16,12 @@
 namespace rfidslam::graph {
 namespace {
 
-struct Reference {
-  const char* path;
-  double g2o_chi2;
-};
+using testing::Reference;
 
 class LargeG2oReference : public ::testing::TestWithParam<Reference> {};
 
 TEST_P(LargeG2oReference, EverySolverReachesG2oChi2) {
-  RFIDSLAM_REQUIRE_DATASET(path, GetParam().path);
-  const PoseGraph original = io::read_graph(path);
-  for (SolverType solver :
-       {SolverType::kGaussNewton, SolverType::kLevenbergMarquardt, SolverType::kDogLeg}) {
-    PoseGraph g = original;
-    const OptimizeResult r = optimize(g, {.solver = solver});
-    EXPECT_TRUE(r.converged) << r.message;
-    EXPECT_LE(r.final_chi2, GetParam().g2o_chi2 * (1.0 + 1e-4))
-        << "solver " << static_cast<int>(solver) << " after " << r.iterations << " iterations";
-  }
+  testing::expect_every_solver_reaches_g2o_chi2(GetParam());
 }
 
 INSTANTIATE_TEST_SUITE_P(Posegraph, LargeG2oReference,

@@ -4,6 +4,7 @@
 
 #include <random>
 
+#include "dataset_reference.hpp"
 #include "graph_test_util.hpp"
 #include "rfidslam/graph/edge_errors.hpp"
 #include "rfidslam/graph/optimizer.hpp"
@@ -13,10 +14,7 @@
 namespace rfidslam::graph {
 namespace {
 
-struct Reference {
-  const char* path;
-  double g2o_chi2;  ///< g2o Gauss-Newton's converged chi2 (dataset README)
-};
+using testing::Reference;
 
 // The small and medium files; city10000 and ais2klinik are in graph_slow_tests.
 const Reference kReferences[] = {
@@ -31,17 +29,7 @@ const Reference kReferences[] = {
 class G2oReference : public ::testing::TestWithParam<Reference> {};
 
 TEST_P(G2oReference, EverySolverReachesG2oChi2) {
-  RFIDSLAM_REQUIRE_DATASET(path, GetParam().path);
-  const PoseGraph original = io::read_graph(path);
-  for (SolverType solver :
-       {SolverType::kGaussNewton, SolverType::kLevenbergMarquardt, SolverType::kDogLeg}) {
-    PoseGraph g = original;
-    const OptimizeResult r = optimize(g, {.solver = solver});
-    EXPECT_TRUE(r.converged) << r.message;
-    EXPECT_LE(r.final_chi2, GetParam().g2o_chi2 * (1.0 + 1e-4))
-        << "solver " << static_cast<int>(solver) << " after " << r.iterations << " iterations";
-    EXPECT_NEAR(r.final_chi2, chi2(g), 1e-9 * r.final_chi2);
-  }
+  testing::expect_every_solver_reaches_g2o_chi2(GetParam());
 }
 
 INSTANTIATE_TEST_SUITE_P(Posegraph, G2oReference, ::testing::ValuesIn(kReferences),
