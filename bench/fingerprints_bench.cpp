@@ -42,6 +42,7 @@ FingerprintConfig scalable() {
   c.index_visit_window_m = 2.0;
   c.index_stride = 1;  // stride 2 halves search cost but loop recall falls to 0.42 (docs)
   c.graph_keyframe_spacing_m = 5.0;
+  c.graph_orientation_first = true;  // the synthetic odometry drifts ~100 rad per 25 km
   return c;
 }
 
@@ -89,6 +90,7 @@ void BM_PipelineScale(benchmark::State& state) {
   state.counters["pairs_classified"] = double(pairs);
   state.counters["entries_per_fp"] = double(postings) / double(r.estimate.size());
   state.counters["graph_vertices"] = double(r.graph.poses().size());
+  state.counters["iterations"] = double(r.optimization.iterations);
   state.counters["error_m"] = mean_error_m(r.estimate, run);
   state.counters["odometry_error_m"] = mean_error_m(r.odometry, run);
   // CPU seconds of all threads per step (on a shared, loaded machine wall time mostly measures

@@ -8,7 +8,16 @@
 #include <stdexcept>
 #include <string>
 
+#include <functional>
+#include <limits>
+#include <queue>
+#include <utility>
+
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
+#include <Eigen/SparseCholesky>
+
+#include "rfidslam/graph/linear_solve.hpp"
 
 namespace rfidslam::fingerprints {
 namespace {
@@ -105,7 +114,6 @@ graph::PoseGraph build_pose_graph(const std::vector<Fingerprint>& combined,
 }
 
 std::vector<std::size_t> keyframes(const std::vector<Fingerprint>& combined,
-                                   const std::vector<LoopClosure>& loops,
                                    const FingerprintConfig& config) {
   std::vector<std::size_t> keys;
   if (combined.empty()) return keys;
@@ -117,14 +125,52 @@ std::vector<std::size_t> keyframes(const std::vector<Fingerprint>& combined,
       last = combined[k].odometry.travel_m;
     }
   }
-  keys.push_back(combined.size() - 1);
-  for (const LoopClosure& loop : loops) {
-    keys.push_back(loop.candidate.i);
-    keys.push_back(loop.candidate.j);
-  }
-  std::sort(keys.begin(), keys.end());
-  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  if (keys.back() != combined.size() - 1) keys.push_back(combined.size() - 1);
   return keys;
+}
+
+std::size_t nearest_keyframe(const std::vector<Fingerprint>& combined,
+                             const std::vector<std::size_t>& keys, std::size_t k) {
+  const auto after = std::lower_bound(keys.begin(), keys.end(), k);
+  if (after == keys.begin()) return keys.front();
+  if (after == keys.end()) return keys.back();
+  const std::size_t b = *after;
+  const std::size_t a = *(after - 1);
+  const double d = combined[k].odometry.travel_m;
+  return d - combined[a].odometry.travel_m <= combined[b].odometry.travel_m - d ? a : b;
+}
+
+namespace {
+
+/// Sum of the per-step motion-model covariances between fingerprints a and b (either order).
+Cov3 composed_odometry_covariance(const std::vector<Fingerprint>& combined, std::size_t a,
+                                  std::size_t b, const FingerprintConfig& config) {
+  Cov3 cov = Cov3::Zero();
+  for (std::size_t k = std::min(a, b); k < std::max(a, b); ++k) {
+    cov += odometry_covariance(combined[k].odometry.pose.between(combined[k + 1].odometry.pose),
+                               config);
+  }
+  return cov;
+}
+
+}  // namespace
+
+graph::PoseEdge keyframe_loop_edge(const std::vector<Fingerprint>& combined,
+                                   const std::vector<std::size_t>& keys, const LoopClosure& loop,
+                                   const FingerprintConfig& config) {
+  const std::size_t i = loop.candidate.i;
+  const std::size_t j = loop.candidate.j;
+  const std::size_t a = nearest_keyframe(combined, keys, i);
+  const std::size_t b = nearest_keyframe(combined, keys, j);
+  // T_j^-1 T_i = I with T_i = T_a o_i and T_j = T_b o_j (odometric offsets): T_b^-1 T_a = o_j o_i^-1.
+  const Pose2 o_i = combined[a].odometry.pose.between(combined[i].odometry.pose);
+  const Pose2 o_j = combined[b].odometry.pose.between(combined[j].odometry.pose);
+  const Cov3 cov = loop.covariance + composed_odometry_covariance(combined, a, i, config) +
+                   composed_odometry_covariance(combined, b, j, config);
+  return {.from = VertexId{std::int64_t(b)},
+          .to = VertexId{std::int64_t(a)},
+          .measurement = o_j * o_i.inverse(),
+          .information = information_of(cov)};
 }
 
 graph::PoseGraph build_keyframe_graph(const std::vector<Fingerprint>& combined,
@@ -138,19 +184,110 @@ graph::PoseGraph build_keyframe_graph(const std::vector<Fingerprint>& combined,
                 .fixed = n == 0});
   }
   for (std::size_t n = 0; n + 1 < keys.size(); ++n) {
-    Cov3 cov = Cov3::Zero();
-    for (std::size_t k = keys[n]; k < keys[n + 1]; ++k) {
-      cov += odometry_covariance(
-          combined[k].odometry.pose.between(combined[k + 1].odometry.pose), config);
-    }
     g.add_edge({.from = VertexId{std::int64_t(keys[n])},
                 .to = VertexId{std::int64_t(keys[n + 1])},
                 .measurement = combined[keys[n]].odometry.pose.between(
                     combined[keys[n + 1]].odometry.pose),
-                .information = information_of(cov)});
+                .information = information_of(
+                    composed_odometry_covariance(combined, keys[n], keys[n + 1], config))});
   }
-  for (const LoopClosure& loop : loops) g.add_edge(loop_edge(loop));
+  for (const LoopClosure& loop : loops) g.add_edge(keyframe_loop_edge(combined, keys, loop, config));
   return g;
+}
+
+void initialize_orientation_first(graph::PoseGraph& g) {
+  std::vector<graph::PoseVertex>& v = g.poses();
+  const std::vector<graph::PoseEdge>& edges = g.pose_edges();
+  const std::size_t n = v.size();
+  if (n == 0) return;
+  const auto at = [&](VertexId id) { return g.find(id)->index; };
+  // 1. Minimum-uncertainty spanning tree (Dijkstra on the edges' translational variance) from
+  //    the fixed vertices: the poses composed along it, yaw unwrapped.
+  std::vector<std::vector<std::pair<std::size_t, std::size_t>>> adjacent(n);  // (edge, other)
+  std::vector<double> cost(edges.size());
+  for (std::size_t e = 0; e < edges.size(); ++e) {
+    const std::size_t f = at(edges[e].from);
+    const std::size_t t = at(edges[e].to);
+    adjacent[f].emplace_back(e, t);
+    adjacent[t].emplace_back(e, f);
+    const Mat3 cov = edges[e].information.inverse();
+    cost[e] = std::max(cov(0, 0) + cov(1, 1), 1e-12);
+  }
+  std::vector<double> dist(n, std::numeric_limits<double>::infinity());
+  std::vector<double> yaw(n, 0.0);
+  std::vector<Pose2> pose(n);
+  using Item = std::pair<double, std::size_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+  const bool none_fixed =
+      std::none_of(v.begin(), v.end(), [](const graph::PoseVertex& x) { return x.fixed; });
+  for (std::size_t k = 0; k < n; ++k) {
+    if (v[k].fixed || (k == 0 && none_fixed)) {  // the optimiser's gauge
+      dist[k] = 0.0;
+      pose[k] = v[k].pose;
+      yaw[k] = v[k].pose.yaw();
+      queue.emplace(0.0, k);
+    }
+  }
+  while (!queue.empty()) {
+    const auto [d, k] = queue.top();
+    queue.pop();
+    if (d > dist[k]) continue;
+    for (const auto& [e, o] : adjacent[k]) {
+      if (d + cost[e] >= dist[o]) continue;
+      dist[o] = d + cost[e];
+      const bool forward = at(edges[e].from) == k;  // X_to = X_from Z
+      pose[o] = forward ? pose[k] * edges[e].measurement : pose[k] * edges[e].measurement.inverse();
+      yaw[o] = yaw[k] + (forward ? 1.0 : -1.0) * edges[e].measurement.yaw();
+      queue.emplace(dist[o], o);
+    }
+  }
+  // 2. Orientations alone, linear once each edge's 2 pi multiple is taken from the tree:
+  //    min sum w_e (yaw_to - yaw_from - z_e - 2 pi k_e)^2, w_e the edge's yaw information.
+  std::vector<int> column(n, -1);
+  int free = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!v[k].fixed && std::isfinite(dist[k]) && dist[k] > 0.0) column[k] = free++;
+  }
+  if (free > 0) {
+    std::vector<Eigen::Triplet<double>> triplets;
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(free);
+    for (std::size_t e = 0; e < edges.size(); ++e) {
+      const std::size_t f = at(edges[e].from);
+      const std::size_t t = at(edges[e].to);
+      const double z = edges[e].measurement.yaw();
+      const double r = z + 2.0 * kPi * std::round((yaw[t] - yaw[f] - z) / (2.0 * kPi));
+      const double w = edges[e].information(2, 2);
+      // residual yaw_t - yaw_f - r
+      if (column[t] >= 0) {
+        triplets.emplace_back(column[t], column[t], w);
+        rhs[column[t]] += w * r;
+      }
+      if (column[f] >= 0) {
+        triplets.emplace_back(column[f], column[f], w);
+        rhs[column[f]] -= w * r;
+      }
+      if (column[t] >= 0 && column[f] >= 0) {
+        triplets.emplace_back(column[t], column[f], -w);
+        triplets.emplace_back(column[f], column[t], -w);
+      }
+      if (column[t] >= 0 && column[f] < 0) rhs[column[t]] += w * yaw[f];
+      if (column[f] >= 0 && column[t] < 0) rhs[column[f]] += w * yaw[t];
+    }
+    Eigen::SparseMatrix<double> h(free, free);
+    h.setFromTriplets(triplets.begin(), triplets.end());
+    const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(h);
+    if (ldlt.info() == Eigen::Success) {
+      const Eigen::VectorXd theta = ldlt.solve(rhs);
+      for (std::size_t k = 0; k < n; ++k) {
+        if (column[k] >= 0) yaw[k] = theta[column[k]];
+      }
+    }
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!v[k].fixed && std::isfinite(dist[k])) v[k].pose = Pose2(pose[k].translation(), yaw[k]);
+  }
+  // 3. Positions with those orientations held: one linear solve (Lu & Milios).
+  graph::solve_linear_positions(g);
 }
 
 std::vector<Pose2> interpolate_keyframes(const std::vector<Fingerprint>& combined,
@@ -274,13 +411,19 @@ FingerprintSlamResult estimate(const PreparedRun& prepared, const FingerprintCon
   watch.lap(r.times.screen_s, r.cpu_times.screen_s);
 
   if (config.graph_keyframe_spacing_m > 0.0) {
-    const std::vector<std::size_t> keys = keyframes(prepared.combined, r.loop_closures, config);
+    const std::vector<std::size_t> keys = keyframes(prepared.combined, config);
     r.graph = build_keyframe_graph(prepared.combined, r.loop_closures, keys, config);
-    if (!r.loop_closures.empty()) r.optimization = graph::optimize(r.graph, config.optimizer);
+    if (!r.loop_closures.empty()) {
+      if (config.graph_orientation_first) initialize_orientation_first(r.graph);
+      r.optimization = graph::optimize(r.graph, config.optimizer);
+    }
     r.estimate = interpolate_keyframes(prepared.combined, r.graph, keys);
   } else {
     r.graph = build_pose_graph(prepared.combined, r.loop_closures, config);
-    if (!r.loop_closures.empty()) r.optimization = graph::optimize(r.graph, config.optimizer);
+    if (!r.loop_closures.empty()) {
+      if (config.graph_orientation_first) initialize_orientation_first(r.graph);
+      r.optimization = graph::optimize(r.graph, config.optimizer);
+    }
     for (const graph::PoseVertex& v : r.graph.poses()) r.estimate.push_back(v.pose);
   }
   watch.lap(r.times.optimize_s, r.cpu_times.optimize_s);

@@ -104,14 +104,85 @@ TEST(FingerprintSlam, SingleAntennaRunWorks) {
   EXPECT_NO_THROW(estimate(p, kIndexed));
 }
 
-TEST(KeyframeGraph, KeyframesAreSpacedByTravelPlusLoopNodesByHand) {
+TEST(KeyframeGraph, KeyframesAreSpacedByTravelAndLoopsMoveToTheNearestByHand) {
   std::vector<Fingerprint> f(11);
-  for (std::size_t k = 0; k < f.size(); ++k) f[k].odometry.travel_m = double(k);
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    f[k].odometry.travel_m = double(k);
+    f[k].odometry.pose = Pose2(double(k), 0.0, 0.0);
+  }
   FingerprintConfig c;
   c.graph_keyframe_spacing_m = 3.0;
-  EXPECT_EQ(keyframes(f, {}, c), (std::vector<std::size_t>{0, 3, 6, 9, 10}));
-  const std::vector<LoopClosure> loops = {{.candidate = {.i = 8, .j = 1, .posterior = 1.0}}};
-  EXPECT_EQ(keyframes(f, loops, c), (std::vector<std::size_t>{0, 1, 3, 6, 8, 9, 10}));
+  const std::vector<std::size_t> keys = keyframes(f, c);
+  EXPECT_EQ(keys, (std::vector<std::size_t>{0, 3, 6, 9, 10}));
+  EXPECT_EQ(nearest_keyframe(f, keys, 1), 0u);
+  EXPECT_EQ(nearest_keyframe(f, keys, 2), 3u);
+  EXPECT_EQ(nearest_keyframe(f, keys, 8), 9u);
+  // Loop 8 -> 1 (T_1^-1 T_8 = I) becomes 0 -> 9: T_0^-1 T_9 = o_1 o_8^-1 = (+1 m)(+1 m).
+  const LoopClosure loop{.candidate = {.i = 8, .j = 1, .posterior = 1.0},
+                         .covariance = Vec3(0.01, 0.01, 0.001).asDiagonal()};
+  const graph::PoseEdge e = keyframe_loop_edge(f, keys, loop, c);
+  EXPECT_EQ(e.from, VertexId{0});
+  EXPECT_EQ(e.to, VertexId{9});
+  EXPECT_TRUE(is_near(e.measurement, Pose2(2.0, 0.0, 0.0), 1e-12));
+  // Variance: the table's 0.01 plus one 1 m odometry step at each end, 2 * 0.05^2.
+  EXPECT_NEAR(e.information(0, 0), 1.0 / (0.01 + 2.0 * 0.05 * 0.05), 1e-9);
+  const graph::PoseGraph g = build_keyframe_graph(f, {loop}, keys, c);
+  EXPECT_EQ(g.poses().size(), keys.size());
+  EXPECT_EQ(g.pose_edges().size(), keys.size());  // 4 odometry edges and the loop
+}
+
+/// A robot circling a 40-pose ring five times; its odometry turns 0.05 rad too far per step
+/// (10 rad over the run); a loop edge ties each pose to the one a lap earlier (same place).
+graph::PoseGraph drifted_ring(std::vector<Pose2>& truth) {
+  constexpr int kRing = 40;
+  constexpr int kLaps = 5;
+  constexpr double kRadius = 5.0;
+  const double step = 2.0 * kPi / kRing;
+  truth.clear();
+  for (int k = 0; k < kRing * kLaps; ++k) {
+    const double a = step * k;
+    truth.emplace_back(kRadius * std::cos(a), kRadius * std::sin(a), a + kPi / 2);
+  }
+  graph::PoseGraph g;
+  std::vector<Pose2> biased;
+  Pose2 odo = truth[0];
+  for (std::size_t k = 0; k < truth.size(); ++k) {
+    g.add_pose({.id = VertexId{std::int64_t(k)}, .pose = odo, .fixed = k == 0});
+    if (k + 1 == truth.size()) break;
+    const Pose2 delta = truth[k].between(truth[k + 1]);
+    biased.emplace_back(delta.translation(), delta.yaw() + 0.05);
+    odo = odo * biased.back();
+  }
+  for (std::size_t k = 0; k < biased.size(); ++k) {
+    g.add_edge({.from = VertexId{std::int64_t(k)}, .to = VertexId{std::int64_t(k + 1)},
+                .measurement = biased[k], .information = Vec3(100.0, 100.0, 400.0).asDiagonal()});
+  }
+  for (std::size_t k = kRing; k < truth.size(); ++k) {
+    g.add_edge({.from = VertexId{std::int64_t(k - kRing)}, .to = VertexId{std::int64_t(k)},
+                .measurement = Pose2::identity(),
+                .information = Vec3(1e4, 1e4, 1e4).asDiagonal()});
+  }
+  return g;
+}
+
+double max_position_error(const graph::PoseGraph& g, const std::vector<Pose2>& truth) {
+  double worst = 0.0;
+  for (std::size_t k = 0; k < truth.size(); ++k) {
+    worst = std::max(worst, (g.poses()[k].pose.translation() - truth[k].translation()).norm());
+  }
+  return worst;
+}
+
+TEST(OrientationFirst, RecoversARingWhoseOdometryDriftedByTenRadians) {
+  std::vector<Pose2> truth;
+  graph::PoseGraph from_odometry = drifted_ring(truth);
+  graph::PoseGraph initialised = from_odometry;
+  ASSERT_GT(max_position_error(from_odometry, truth), 5.0);
+  initialize_orientation_first(initialised);
+  EXPECT_LT(max_position_error(initialised, truth), 0.5);  // before any iteration
+  graph::optimize(initialised);
+  EXPECT_LT(max_position_error(initialised, truth), 0.5);
+  EXPECT_NEAR(initialised.poses()[120].pose.yaw(), truth[120].yaw(), 0.1);
 }
 
 TEST(KeyframeGraph, ComposesOdometryAndInterpolatesTheCorrection) {
@@ -148,6 +219,9 @@ TEST(KeyframeGraph, GivesAboutTheFullGraphsErrorOnAFixedSeedRun) {
   FingerprintConfig keyed = kIndexed;
   keyed.graph_keyframe_spacing_m = 5.0;
   const FingerprintSlamResult r = estimate(p, keyed);
+  keyed.graph_orientation_first = true;
+  const FingerprintSlamResult o = estimate(p, keyed);
+  EXPECT_LT(std::abs(mean_ate(o.estimate, run) - mean_ate(full.estimate, run)), 0.05);
   ASSERT_EQ(r.loop_closures.size(), full.loop_closures.size());
   EXPECT_LT(r.graph.poses().size(), full.graph.poses().size() / 4);
   const double e_full = mean_ate(full.estimate, run);

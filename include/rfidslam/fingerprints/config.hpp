@@ -71,6 +71,10 @@ struct FingerprintConfig {
   /// the last, every loop-closure node and the first inquiry past each further spacing of
   /// travel [m]; odometry composed between them; the other inquiries' poses interpolated.
   double graph_keyframe_spacing_m = 0.0;
+  /// Initial estimate of the optimiser. false: the odometry (paper). true (scale): spanning
+  /// tree, then orientations, then positions linearly (initialize_orientation_first), which
+  /// survives a heading drift of many turns over a long run.
+  bool graph_orientation_first = false;
   /// The graph back end's options. Paper: no kernel; a kernel set here acts on loop edges only
   /// (odometry edges join consecutive ids, which odometry_exempt leaves plain).
   graph::OptimizerConfig optimizer{

@@ -97,22 +97,44 @@ graph::PoseGraph build_pose_graph(const std::vector<Fingerprint>& combined,
                                   const std::vector<LoopClosure>& loops,
                                   const FingerprintConfig& config);
 
-/// Vertices of the keyframe graph (config.graph_keyframe_spacing_m > 0), ascending: 0, the last
-/// fingerprint, both nodes of every loop closure, and the first fingerprint at or beyond each
-/// further graph_keyframe_spacing_m of travel since the previous regular keyframe.
+/// Vertices of the keyframe graph (config.graph_keyframe_spacing_m > 0), ascending: 0, the
+/// first fingerprint at or beyond each further graph_keyframe_spacing_m of travel since the
+/// previous keyframe, and the last fingerprint. Loop-closure nodes are not added (each would be
+/// a vertex: at 10^6 inquiries they outnumber the spaced ones); their edges are moved to the
+/// nearest keyframes (keyframe_loop_edge).
 std::vector<std::size_t> keyframes(const std::vector<Fingerprint>& combined,
-                                   const std::vector<LoopClosure>& loops,
+                                   const FingerprintConfig& config);
+
+/// The keyframe (of ascending `keys`) nearest to fingerprint k in travel (ties: the earlier).
+std::size_t nearest_keyframe(const std::vector<Fingerprint>& combined,
+                             const std::vector<std::size_t>& keys, std::size_t k);
+
+/// A loop closure (i, j) as an edge between keyframes b = nearest(j) and a = nearest(i):
+/// T_j^-1 T_i = I with T_i = T_a o_i, T_j = T_b o_j (o the odometric offsets from the
+/// keyframes) gives the measurement o_j o_i^-1; covariance the table's plus both offsets'
+/// motion-model covariances.
+graph::PoseEdge keyframe_loop_edge(const std::vector<Fingerprint>& combined,
+                                   const std::vector<std::size_t>& keys, const LoopClosure& loop,
                                    const FingerprintConfig& config);
 
 /// Keyframe pose graph: vertex k (the inquiry's index) for each keyframe at its odometric pose
 /// (the first fixed), one odometry edge between successive keyframes (the composed increment;
 /// covariance the sum of the per-step motion-model covariances, which are isotropic in x, y,
 /// so frame-independent; the lever arm of heading noise on later translation is neglected),
-/// and the loop edges.
+/// and a keyframe_loop_edge per loop closure.
 graph::PoseGraph build_keyframe_graph(const std::vector<Fingerprint>& combined,
                                       const std::vector<LoopClosure>& loops,
                                       const std::vector<std::size_t>& keys,
                                       const FingerprintConfig& config);
+
+/// Initial estimate that survives odometry drifting by many turns (config
+/// graph_orientation_first; cf. LAGO, Carlone et al. 2014): (1) poses composed along the
+/// minimum-uncertainty spanning tree (Dijkstra on each edge's translational variance, from the
+/// fixed vertices), so a place revisited after kilometres is reached through its loop edges,
+/// not through the kilometres; (2) orientations alone by linear least squares, each edge's
+/// 2 pi multiple taken from the tree; (3) positions with those orientations held, linearly
+/// (graph::solve_linear_positions). Vertices not reached keep their pose.
+void initialize_orientation_first(graph::PoseGraph& graph);
 
 /// Pose of every fingerprint from an optimised keyframe graph: keyframes as optimised; between
 /// keyframes a and b, the odometric pose moved by the world-frame correction
