@@ -38,9 +38,10 @@ FingerprintConfig scalable() {
   c.search = CandidateSearch::kInvertedIndex;
   c.max_training_samples = 50000;
   c.index_candidates_per_query = 4;
-  c.index_max_posting = 1024;
+  c.index_max_posting = 512;  // at coarse stride 2: the same ~50 earlier visits as 1024 at 1
   c.index_visit_window_m = 2.0;
   c.index_stride = 1;  // stride 2 halves search cost but loop recall falls to 0.42 (docs)
+  c.index_coarse_stride = 2;  // coarse-to-fine: loop recall 0.978 as at 1 (docs)
   c.graph_keyframe_spacing_m = 5.0;
   c.graph_orientation_first = true;  // the synthetic odometry drifts ~100 rad per 25 km
   return c;
@@ -160,7 +161,7 @@ double share_found(const std::vector<LoopClosure>& reference, const std::vector<
 
 /// Recall of the inverted index against the paper's exhaustive search on one run, per index
 /// setting (partners per query / postings per (tag, antenna) / visit window in dm / gate on
-/// the summed cosine x 10 / stride):
+/// the summed cosine x 10 / stride / coarse stride):
 /// - recall: share of the exhaustive candidates (p >= theta_p, before screening) also proposed;
 /// - loop_recall: share of the exhaustive screened loop closures with an index candidate near
 ///   both nodes (near_pair);
@@ -179,12 +180,12 @@ void BM_IndexRecallVsExhaustive(benchmark::State& state) {
     double window_m;
     double gate;
     std::size_t stride;
+    std::size_t coarse;
   };
+  // Session 3's rows (docs/benchmarks.md) and the coarse-to-fine ones of session 4.
   const std::vector<Setting> settings = {
-      {4, 1024, 2.0, 0.0, 2}, {4, 1024, 2.0, 0.0, 1}, {4, 1024, 2.0, 0.0, 4},
-      {2, 1024, 2.0, 0.0, 2}, {8, 1024, 2.0, 0.0, 2}, {4, 4096, 2.0, 0.0, 2},
-      {4, 256, 2.0, 0.0, 2},  {4, 1024, 0.0, 0.0, 2}, {4, 1024, 2.0, 1.5, 2},
-      {4, 32, 2.0, 0.0, 1},   {16, 256, 2.0, 0.0, 1}};
+      {4, 1024, 2.0, 0.0, 1, 1}, {4, 1024, 2.0, 0.0, 1, 2}, {4, 512, 2.0, 0.0, 1, 2},
+      {4, 1024, 2.0, 0.0, 1, 4}, {4, 256, 2.0, 0.0, 1, 4},  {4, 1024, 2.0, 0.0, 2, 1}};
   for (auto _ : state) {
     const FingerprintSlamResult e = run_fingerprint_slam(run, exhaustive);
     state.counters["exhaustive_candidates"] = double(e.candidates.size());
@@ -197,6 +198,7 @@ void BM_IndexRecallVsExhaustive(benchmark::State& state) {
       indexed.index_visit_window_m = s.window_m;
       indexed.index_min_score = s.gate;
       indexed.index_stride = s.stride;
+      indexed.index_coarse_stride = s.coarse;
       const PreparedRun prepared = prepare_run(run, indexed);
       const FingerprintSlamResult x = estimate(prepared, indexed);
       const std::set<LoopCandidate> found(x.candidates.begin(), x.candidates.end());
@@ -207,7 +209,7 @@ void BM_IndexRecallVsExhaustive(benchmark::State& state) {
       const std::string tag = "_" + std::to_string(s.partners) + "_" + std::to_string(s.cap) +
                               "_" + std::to_string(int(std::lround(10 * s.window_m))) +
                               "_" + std::to_string(int(std::lround(10 * s.gate))) + "_" +
-                              std::to_string(s.stride);
+                              std::to_string(s.stride) + "_" + std::to_string(s.coarse);
       state.counters["pairs_per_query" + tag] =
           double(prepared.pairs_classified) / double(prepared.combined.size());
       state.counters["recall" + tag] =

@@ -29,6 +29,7 @@ void FingerprintConfig::validate() const {
   require(covariance_min_samples > 0, "covariance_min_samples", "must be > 0", bad);
   require(positive(covariance_min_sigma_m), "covariance_min_sigma_m", "must be > 0", bad);
   require(positive(covariance_min_sigma_rad), "covariance_min_sigma_rad", "must be > 0", bad);
+  require(non_negative(loop_max_chi2), "loop_max_chi2", "must be >= 0", bad);
   require(non_negative(min_loop_travel_m), "min_loop_travel_m", "must be >= 0", bad);
   require(std::isfinite(posterior_threshold) && posterior_threshold >= 0.5 &&
               posterior_threshold <= 1.0,
@@ -39,6 +40,7 @@ void FingerprintConfig::validate() const {
   require(non_negative(index_visit_window_m), "index_visit_window_m", "must be >= 0", bad);
   require(non_negative(index_min_score), "index_min_score", "must be >= 0", bad);
   require(index_stride > 0, "index_stride", "must be > 0", bad);
+  require(index_coarse_stride > 0, "index_coarse_stride", "must be > 0", bad);
   require(non_negative(odometry_sigma_xy_per_sqrt_m), "odometry_sigma_xy_per_sqrt_m",
           "must be >= 0", bad);
   require(non_negative(odometry_sigma_yaw_per_sqrt_m), "odometry_sigma_yaw_per_sqrt_m",

@@ -128,13 +128,51 @@ bool is_indexed(std::size_t i, const FingerprintConfig& config) {
   return config.search == CandidateSearch::kExhaustive || i % config.index_stride == 0;
 }
 
+bool is_posted(std::size_t j, const FingerprintConfig& config) {
+  return is_indexed(j, config) && j % config.index_coarse_stride == 0;
+}
+
+double summed_cosine(const Fingerprint& a, const Fingerprint& b) {
+  double s = 0.0;
+  for (std::size_t k = 0; k < std::min(a.antennas.size(), b.antennas.size()); ++k) {
+    s += cosine_similarity(a.antennas[k], b.antennas[k]);
+  }
+  return s;
+}
+
+std::vector<std::size_t> refine_partners(const std::vector<Fingerprint>& combined, std::size_t i,
+                                         std::vector<std::size_t> coarse, std::size_t horizon,
+                                         const FingerprintConfig& config) {
+  const std::size_t s = config.index_coarse_stride;
+  if (s <= 1) return coarse;
+  for (std::size_t& c : coarse) {
+    double best = summed_cosine(combined[i], combined[c]);
+    const std::size_t first = c >= s - 1 ? c - (s - 1) : 0;
+    const std::size_t last = std::min(c + (s - 1), horizon - 1);  // c < horizon
+    std::size_t pick = c;
+    for (std::size_t j = first; j <= last; ++j) {
+      if (j == c || !is_indexed(j, config)) continue;
+      const double score = summed_cosine(combined[i], combined[j]);
+      if (score > best || (score == best && j < pick)) {
+        best = score;
+        pick = j;
+      }
+    }
+    c = pick;
+  }
+  std::sort(coarse.begin(), coarse.end());
+  coarse.erase(std::unique(coarse.begin(), coarse.end()), coarse.end());
+  return coarse;
+}
+
 std::vector<std::size_t> candidate_partners(const std::vector<Fingerprint>& combined,
                                             std::size_t i, TagIndex& index,
                                             const FingerprintConfig& config) {
   const std::size_t horizon = loop_horizon(combined, i, config.min_loop_travel_m);
   if (config.search == CandidateSearch::kInvertedIndex) {
-    if (!is_indexed(i, config)) return {};
-    return index.query(combined[i], horizon, index_query(config));
+    if (!is_indexed(i, config) || horizon == 0) return {};
+    return refine_partners(combined, i, index.query(combined[i], horizon, index_query(config)),
+                           horizon, config);
   }
   std::vector<std::size_t> out(horizon);
   for (std::size_t j = 0; j < horizon; ++j) out[j] = j;
@@ -157,7 +195,7 @@ std::vector<std::pair<std::size_t, std::size_t>> candidate_pairs(
   // fingerprints answers each exactly as the growing index of the online mode does.
   TagIndex index;
   for (std::size_t i = 0; i < combined.size(); ++i) {
-    if (is_indexed(i, config)) index.add(i, combined[i]);
+    if (is_posted(i, config)) index.add(i, combined[i]);
   }
   const IndexQuery query = index_query(config);
   std::vector<std::vector<std::size_t>> partners(combined.size());
@@ -166,8 +204,10 @@ std::vector<std::pair<std::size_t, std::size_t>> candidate_pairs(
     TagIndex::Scratch& scratch = scratches.local();
     for (std::size_t i = r.begin(); i != r.end(); ++i) {
       if (!is_indexed(i, config)) continue;
-      partners[i] = index.query(combined[i], loop_horizon(combined, i, config.min_loop_travel_m),
-                                query, scratch);
+      const std::size_t horizon = loop_horizon(combined, i, config.min_loop_travel_m);
+      if (horizon == 0) continue;
+      partners[i] = refine_partners(combined, i, index.query(combined[i], horizon, query, scratch),
+                                    horizon, config);
     }
   });
   for (std::size_t i = 0; i < combined.size(); ++i) {

@@ -53,7 +53,7 @@ OnlineStep OnlineFingerprintSlam::add(const UhfInquiry& inquiry, const OdometryS
   maybe_refit();
   step.refitted = rows_at_fit_ != fitted;
   find_candidates(t, step);
-  if (config_.search == CandidateSearch::kInvertedIndex && is_indexed(t, config_)) {
+  if (config_.search == CandidateSearch::kInvertedIndex && is_posted(t, config_)) {
     index_.add(t, combined_[t]);
   }
   extend_graph(t);

@@ -137,26 +137,46 @@ TEST(CandidatePairs, IndexBuiltOnceAnswersAsTheGrowingIndex) {
     for (auto id : ids) c.push_back({TagId{id}, 1.0});
     f.push_back(fingerprint(0.25 * i, 0.0, {c}));
   }
-  for (const std::size_t stride : {1, 3}) {
+  for (const auto& [stride, coarse] : {std::pair<std::size_t, std::size_t>{1, 1}, {3, 1}, {1, 3}}) {
     const FingerprintConfig config{.search = CandidateSearch::kInvertedIndex,
                                    .index_candidates_per_query = 4,
                                    .index_max_posting = 3,
-                                   .index_stride = stride};
+                                   .index_stride = stride,
+                                   .index_coarse_stride = coarse};
     std::vector<std::pair<std::size_t, std::size_t>> growing;
     TagIndex index;
     for (std::size_t i = 0; i < f.size(); ++i) {
       for (const std::size_t j : candidate_partners(f, i, index, config)) {
         growing.emplace_back(i, j);
       }
-      if (is_indexed(i, config)) index.add(i, f[i]);
+      if (is_posted(i, config)) index.add(i, f[i]);
     }
     EXPECT_GT(growing.size(), 4000u / stride);
     for (const auto& [i, j] : growing) {
       EXPECT_EQ(i % stride, 0u);
       EXPECT_EQ(j % stride, 0u);
     }
-    EXPECT_EQ(candidate_pairs(f, config), growing) << "stride " << stride;
+    EXPECT_EQ(candidate_pairs(f, config), growing) << "stride " << stride << " coarse " << coarse;
   }
+}
+
+TEST(CandidatePairs, CoarseToFineRefinesEachPartnerToItsBestNeighbour) {
+  // Tags 1-3 at 0-2 m, 10 at 20-23 m ... the query at 40 m sees {1, 2}: posted every 4th
+  // fingerprint (0, 4, ...) is fingerprint 0 ({1}); its neighbours within 3 are 1 ({1, 2}, the
+  // exact match) and 2, 3: the refined partner is 1.
+  const auto f = tagged({{0.0, {1}}, {0.5, {1, 2}}, {1.0, {2, 3}}, {1.5, {3}}, {2.0, {9}},
+                         {20, {10}}, {21, {10}}, {22, {10}}, {23, {10}}, {40, {1, 2}}});
+  FingerprintConfig config{.search = CandidateSearch::kInvertedIndex, .index_coarse_stride = 4};
+  EXPECT_TRUE(is_posted(0, config));
+  EXPECT_FALSE(is_posted(1, config));
+  EXPECT_NEAR(summed_cosine(f[9], f[1]), 1.0, 1e-12);
+  EXPECT_EQ(refine_partners(f, 9, {0}, 5, config), (std::vector<std::size_t>{1}));
+  EXPECT_EQ(refine_partners(f, 9, {0}, 1, config), (std::vector<std::size_t>{0}));  // horizon
+  const auto pairs = candidate_pairs(f, config);
+  EXPECT_NE(std::find(pairs.begin(), pairs.end(), std::pair<std::size_t, std::size_t>{9, 1}),
+            pairs.end());
+  config.index_coarse_stride = 1;
+  EXPECT_EQ(refine_partners(f, 9, {0}, 5, config), (std::vector<std::size_t>{0}));
 }
 
 TEST(ScreenCandidates, KeepsTheBestWithinTheWindowByHand) {

@@ -35,14 +35,30 @@ struct FingerprintConfig {
 
   // Covariance table, Sect. IV-B.3.
   std::size_t covariance_min_samples = 10;  ///< a posterior bin with fewer borrows neighbours'
-  double covariance_min_sigma_m = 0.05;     ///< floor of each translational std [m]
-  double covariance_min_sigma_rad = deg_to_rad(2.0);  ///< floor of the rotational std [rad]
+  /// Floor of each translational std [m]: the per-axis spread of a position uniform in the
+  /// LC+ label's 0.5 m disc (0.5 / 2 m). The table's lateral std is ~0 (same-pass neighbours);
+  /// true loop closures are off sideways by up to the label's radius.
+  double covariance_min_sigma_m = 0.25;
+  /// Floor of the rotational std [rad]: the spread of a turn uniform within the LC+ label's
+  /// +-30 deg (30 / sqrt 3 deg). The LC+ training pairs are all neighbours on one pass (same
+  /// heading: table std ~5 deg), while true loop closures meet at up to the label's 30 deg
+  /// (measured rms 12-14 deg), so the table alone makes the loop edges' yaw far too tight.
+  double covariance_min_sigma_rad = deg_to_rad(30.0) / 1.7320508075688772;
+  /// Second moment about zero (the loop edge's measurement) rather than about the bin's mean:
+  /// the LC+ pairs' mean offset (~0.2-0.4 m ahead, the later fingerprint of a pair) is error
+  /// the zero measurement makes, so it belongs in the edge's covariance.
+  bool covariance_about_zero = true;
 
   // Loop-closure candidates and screening, Sect. IV-C.
   double min_loop_travel_m = 20.0;   ///< |d_i - d_j| >= this [m]
   double posterior_threshold = 0.8;  ///< theta_p
   double screening_window_m = 1.0;   ///< theta_w [m]
   CandidateSearch search = CandidateSearch::kExhaustive;
+  /// Beyond the paper: after optimising, the loop edge with the largest chi2 (e^T Omega e) is
+  /// dropped while that chi2 exceeds this, and the graph re-optimised from odometry; 0: off
+  /// (the paper). 16.27 is chi2(3 dof) at 0.999: a loop the odometry and the other loops
+  /// cannot agree with at 3.3 sigma.
+  double loop_max_chi2 = 16.27;
   // Inverted-index defaults: measured loop recall 0.98 of the exhaustive search's closures
   // (docs/benchmarks.md, fingerprints, session 3).
   std::size_t index_candidates_per_query = 4;  ///< inverted index: pairs kept per fingerprint
@@ -52,6 +68,11 @@ struct FingerprintConfig {
   /// inverted index: only every stride-th fingerprint is indexed and queried (successive
   /// combined fingerprints overlap; screening keeps one loop per theta_w anyway)
   std::size_t index_stride = 1;
+  /// inverted index, coarse-to-fine (cf. Cartographer matching nodes against submaps): only
+  /// every such fingerprint is posted; each partner the query finds is then replaced by the
+  /// best of its neighbours within the stride by the exact summed cosine (refine_partners).
+  /// Unlike index_stride, every fingerprint is still queried and every one can be a partner.
+  std::size_t index_coarse_stride = 1;
 
   // Online mode: re-train when the training rows have grown by this factor.
   double online_refit_growth = 1.25;

@@ -92,8 +92,23 @@ IndexQuery index_query(const FingerprintConfig& config);
 /// True if fingerprint i is indexed and queried under config (exhaustive: every one).
 bool is_indexed(std::size_t i, const FingerprintConfig& config);
 
+/// True if fingerprint j is added to the index: indexed and a multiple of
+/// index_coarse_stride (coarse-to-fine: queries read 1/stride of the postings and
+/// refine_partners searches each coarse partner's neighbours).
+bool is_posted(std::size_t j, const FingerprintConfig& config);
+
+/// s_ij = sum_a cos(f_ia, f_ja), the index's score (double; the index sums floats).
+double summed_cosine(const Fingerprint& a, const Fingerprint& b);
+
+/// Coarse-to-fine: each coarse partner c (a posted fingerprint) is replaced by the indexed j
+/// within index_coarse_stride - 1 of c (and below `horizon`) with the highest summed_cosine
+/// with fingerprint i (ties: the smaller j); duplicates merged; sorted. Identity at stride 1.
+std::vector<std::size_t> refine_partners(const std::vector<Fingerprint>& combined, std::size_t i,
+                                         std::vector<std::size_t> coarse, std::size_t horizon,
+                                         const FingerprintConfig& config);
+
 /// The partners j of query i under config.search (online use): all j below the horizon, or
-/// the index's top candidates (the index must hold the indexed fingerprints of 0..i-1; none
+/// the index's top candidates, refined (the index must hold the posted fingerprints of 0..i-1; none
 /// when i is not indexed).
 std::vector<std::size_t> candidate_partners(const std::vector<Fingerprint>& combined,
                                             std::size_t i, TagIndex& index,
