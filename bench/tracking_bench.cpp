@@ -3,6 +3,7 @@
 // scans at 10 Hz, scan matching on). Worlds are a few walls with analytic ray casting.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -29,10 +30,13 @@ LaserScan scan_at(const std::vector<Wall>& walls, const Pose2& pose, std::mt1993
   return scan;
 }
 
-// Truth along a loop around the block: a pose at time t for a 0.3 m/s drive.
+// Truth along an elliptic loop around the block, 0.16-0.22 m/s: a pose at time t. The heading
+// is the ellipse's tangent, as a skid-steered robot without side slip drives (until session 4
+// it was a + pi/2, the tangent of a circle: the robot slid sideways by up to 9 deg, 3 cm per
+// 0.25 m, which encoders cannot see, so the odometry gate rightly rejected 44 % of the matches).
 Pose2 loop_pose(double t) {
   const double a = 0.12 * t;
-  return {-0.5 + 1.8 * std::cos(a), 0.0 + 1.3 * std::sin(a), a + kPi / 2};
+  return {-0.5 + 1.8 * std::cos(a), 0.0 + 1.3 * std::sin(a), std::atan2(1.3 * std::cos(a), -1.8 * std::sin(a))};
 }
 
 void BM_ScanMatch682(benchmark::State& state) {
@@ -105,10 +109,12 @@ void BM_TrackTwentyMinuteRun(benchmark::State& state) {
   TrackerConfig config;
   config.start_pose = run.truth.front().pose;
   std::size_t matched = 0;
+  std::size_t gated = 0;
   double error_sum = 0.0;
   for (auto _ : state) {
     const TrackResult r = track(run, config);
     matched = r.count(ScanStatus::kMatched);
+    gated = static_cast<std::size_t>(std::count_if(r.scans.begin(), r.scans.end(), [](const ScanLogEntry& e) { return e.gated; }));
     benchmark::DoNotOptimize(r);
     state.PauseTiming();
     // Mean position error against truth (scans are every 5th tick record).
@@ -121,6 +127,7 @@ void BM_TrackTwentyMinuteRun(benchmark::State& state) {
   }
   state.counters["scans"] = static_cast<double>(run.scans.size());
   state.counters["matched"] = static_cast<double>(matched);
+  state.counters["gated"] = static_cast<double>(gated);
   state.counters["mean_error_m"] = error_sum;
 }
 BENCHMARK(BM_TrackTwentyMinuteRun)->Unit(benchmark::kMillisecond)->Iterations(3);

@@ -81,6 +81,19 @@ void add_detection(const tracking::SlipModel& model, const tracking::Dataset& da
   values[prefix + "_fn"] = static_cast<double>(s.false_negative);
 }
 
+// The robot of the drive (the kleiner preset at the cell's encoder noise), as simulated.
+sim::RobotConfig kleiner_robot_config(const KleinerScenario& scenario) {
+  sim::RobotConfig robot = sim::robot_preset("kleiner");
+  robot.encoders.noise = sim::odometry_noise(scenario.noise);
+  return robot;
+}
+
+template <typename Predicate>
+double share(const tracking::TrackResult& r, Predicate predicate) {
+  const auto n = std::count_if(r.scans.begin(), r.scans.end(), predicate);
+  return static_cast<double>(n) / static_cast<double>(std::max<std::size_t>(1, r.scans.size()));
+}
+
 std::map<std::string, double> drift_run(const RunSpec& spec) {
   const KleinerScenario scenario = scenario_of(spec);
   const Run run = simulate_kleiner_run(kleiner_world(scenario), scenario);
@@ -94,14 +107,19 @@ std::map<std::string, double> drift_run(const RunSpec& spec) {
   add_errors(run, ekf, false, "ekf", values);
   add_errors(run, track(run, config, &models.threshold), false, "thr", values);
   add_errors(run, track(run, config, &models.tree), false, "slip", values);
-  // The same with session 1's IMU heading noise (0.003 rad/sqrt(s), 4x the simulated gyro's
-  // drift of ~1 deg in 10 min): the NEES it gives, beside the default's.
-  tracking::TrackerConfig imu3 = config;
-  imu3.motion.sigma_imu_rad_per_sqrt_s = 0.003;
-  add_errors(run, track(run, imu3, &models.tree), false, "imu3", values);
-  config.use_scan_matching = true;
-  const tracking::TrackResult scan = track(run, config, &models.tree);
+  // Scan matching with the motion noise of the robot the run was simulated with (session 4),
+  // and with the generic default (5 cm/sqrt(m) at every level; sessions 2-3) beside it.
+  tracking::TrackerConfig calibrated = config;
+  calibrated.motion = motion_noise_of(kleiner_robot_config(scenario), config.scan_matcher.keyframe_distance_m);
+  add_errors(run, track(run, calibrated, &models.tree), false, "slipcal", values);
+  calibrated.use_scan_matching = true;
+  const tracking::TrackResult scan = track(run, calibrated, &models.tree);
   add_errors(run, scan, false, "scan", values);
+  values["scan_gated_share"] = share(scan, [](const tracking::ScanLogEntry& e) { return e.gated; });
+  config.use_scan_matching = true;
+  add_errors(run, track(run, config, &models.tree), false, "scan0", values);
+  values["scan_minus_slip_mean_m"] = values.at("scan_mean_m") - values.at("slip_mean_m");
+  values["scan0_minus_slip_mean_m"] = values.at("scan0_mean_m") - values.at("slip_mean_m");
   values["scan_matched_share"] = static_cast<double>(scan.count(tracking::ScanStatus::kMatched)) /
                                  static_cast<double>(std::max<std::size_t>(1, scan.scans.size()));
   const tracking::Dataset labelled = tracking::slip_dataset(run, kWindowS);
@@ -142,15 +160,18 @@ std::string fixed(double v, int digits) {
 
 const std::vector<std::pair<std::string, std::string>> kVariants{
     {"raw", "raw odometry"}, {"ekf", "EKF (encoders + IMU)"}, {"thr", "EKF + threshold"},
-    {"slip", "EKF + slip tree"}, {"scan", "+ scan matching"}};
+    {"slip", "EKF + slip tree"}, {"scan0", "+ scan matching, default noise"},
+    {"scan", "+ scan matching, robot's noise"}};
 
 void write_markdown(const std::vector<SummaryRow>& rows, const std::vector<RunResult>& results,
                     const fs::path& out) {
   std::ostringstream md;
   md << "| level | slip zones | n |";
   for (const auto& [key, label] : kVariants) md << ' ' << label << " final / mean [m], heading [deg] |";
-  md << " EKF NEES | +slip NEES | +slip NEES, IMU 0.003 | +scan NEES | +slip in 95 % |\n|---|---|---|";
-  for (std::size_t i = 0; i < kVariants.size() + 5; ++i) md << "---|";
+  md << " scan - slip mean [m] (95 % CI) | default-noise scan - slip | scans matched | gated | "
+        "EKF NEES | +slip NEES | +slip NEES, robot's noise | +scan NEES, default | "
+        "+scan NEES, robot's noise (in 95 %) |\n|---|---|---|";
+  for (std::size_t i = 0; i < kVariants.size() + 9; ++i) md << "---|";
   md << '\n';
   for (const SummaryRow& row : rows) {
     md << "| " << row.params.at("noise") << " | " << row.params.at("slip") << " | "
@@ -160,10 +181,16 @@ void write_markdown(const std::vector<SummaryRow>& rows, const std::vector<RunRe
          << fixed(row.stats.at(key + "_mean_m").mean, 2) << ", "
          << fixed(row.stats.at(key + "_heading_deg").mean, 1) << " |";
     }
-    for (const char* key : {"ekf_nees", "slip_nees", "imu3_nees", "scan_nees", "slip_nees_in95"}) {
+    const auto value = [&](const char* key, int digits) {
       const auto it = row.stats.find(key);
-      md << ' ' << (it == row.stats.end() ? "-" : fixed(it->second.mean, 2)) << " |";
-    }
+      return it == row.stats.end() ? std::string("-") : fixed(it->second.mean, digits);
+    };
+    const CellStat& d = row.stats.at("scan_minus_slip_mean_m");
+    md << ' ' << fixed(d.mean, 2) << " (" << fixed(d.mean - d.ci95, 2) << " .. " << fixed(d.mean + d.ci95, 2)
+       << ") | " << value("scan0_minus_slip_mean_m", 2) << " | " << value("scan_matched_share", 2) << " | "
+       << value("scan_gated_share", 3) << " |";
+    for (const char* key : {"ekf_nees", "slip_nees", "slipcal_nees", "scan0_nees"}) md << ' ' << value(key, 2) << " |";
+    md << ' ' << value("scan_nees", 2) << " (" << value("scan_nees_in95", 2) << ") |";
     md << '\n';
   }
   // Detection quality on these (held-out) runs, pooled per slip setting.
@@ -238,6 +265,28 @@ const KleinerSlipModels& kleiner_slip_models(sim::OdometryNoiseLevel level) {
                           tracking::train_slip_threshold(training, kWindowS)});
   }
   return *slot;
+}
+
+tracking::MotionNoise motion_noise_of(const sim::RobotConfig& robot, double keyframe_distance_m,
+                                      tracking::MotionNoise base) {
+  const sim::OdometryNoise& e = robot.encoders.noise;
+  const double random = 0.5 * e.wheel_sigma_m;
+  const double systematic = 0.5 * e.scale_sigma;
+  base.sigma_d_m_per_sqrt_m =
+      std::sqrt(random * random + systematic * systematic * std::max(0.0, keyframe_distance_m));
+  // The encoders' turn (used without an IMU): the two sides' random errors differ by
+  // wheel_sigma_m per sqrt(m) over the track; the track error (systematic, taken over 1 rad)
+  // and the skid (a random walk per sqrt(rad)) grow with the turn.
+  if (robot.drive.track_width_m > 0.0) base.sigma_alpha_rad_per_sqrt_m = e.wheel_sigma_m / robot.drive.track_width_m;
+  base.sigma_alpha_rad_per_sqrt_rad = std::hypot(e.turn_sigma_rad, e.track_sigma);
+  if (robot.imu.enabled) {
+    const sim::ImuConfig& imu = robot.imu;
+    base.sigma_imu_rad_per_sqrt_s =
+        imu.offset_tau_s > 0.0 ? imu.offset_sigma_rad * std::sqrt(2.0 / imu.offset_tau_s) : 0.0;
+    base.sigma_imu_rad_per_sqrt_s = std::hypot(base.sigma_imu_rad_per_sqrt_s, imu.bias_walk_rad_s_sqrt_s);
+    base.imu_yaw_white_rad = imu.yaw_noise_rad;
+  }
+  return base;
 }
 
 Experiment tracking_drift_experiment() {

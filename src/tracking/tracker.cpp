@@ -89,13 +89,22 @@ class ImuYaw {
   std::size_t hint_ = 0;
 };
 
+bool uses_imu(const Run& run, const TrackerConfig& config) { return config.use_imu && run.imu.size() >= 2; }
+
+// Where tracking starts: start_pose, with the first IMU yaw as heading when the IMU's heading
+// is absolute (TrackerConfig::heading_from_imu).
+Pose2 start_pose(const Run& run, const TrackerConfig& config) {
+  if (!config.heading_from_imu || !uses_imu(run, config)) return config.start_pose;
+  return {config.start_pose.translation(), run.imu.front().yaw_rad};
+}
+
 class Tracker {
  public:
   Tracker(const Run& run, const TrackerConfig& config)
       : run_(run), config_(config), matcher_(config.scan_matcher),
-        filter_(PoseWithCovariance{config.start_pose, config.initial_cov}), imu_(run.imu),
-        dead_reckoning_(config.start_pose) {
-    use_imu_ = config.use_imu && run.imu.size() >= 2;
+        start_(start_pose(run, config)), filter_(PoseWithCovariance{start_, config.initial_cov}),
+        imu_(run.imu), use_imu_(uses_imu(run, config)), dead_reckoning_(start_) {
+    result_.start_pose = start_;
   }
 
   // Applies the part [from, to] of an increment.
@@ -138,7 +147,7 @@ class Tracker {
 
   TrackResult finish(std::string odometry_source) {
     result_.odometry_source = std::move(odometry_source);
-    result_.orientation_source = use_imu_ ? "imu"
+    result_.orientation_source = use_imu_ ? (config_.heading_from_imu ? "imu_absolute" : "imu")
                                  : result_.odometry_source == "wheel_ticks" ? "encoders"
                                                                             : "odometry_poses";
     return std::move(result_);
@@ -210,8 +219,9 @@ class Tracker {
 
   void insert_keyframe(const ScanPoints& points, ScanLogEntry& entry) {
     if (use_imu_ && config_.imu_absolute_sigma_rad > 0.0) {
-      // IMU yaw in the world frame: aligned with the start pose at the first reading.
-      const double yaw = imu_.at(entry.t_s) + config_.start_pose.yaw() - run_.imu.front().yaw_rad;
+      // IMU yaw in the world frame: aligned with the start pose at the first reading (the
+      // same as it is when the heading is the IMU's, heading_from_imu).
+      const double yaw = imu_.at(entry.t_s) + start_.yaw() - run_.imu.front().yaw_rad;
       filter_.fuse_yaw_relative_to_anchor(
           yaw, config_.imu_absolute_sigma_rad * config_.imu_absolute_sigma_rad);
     }
@@ -235,67 +245,108 @@ class Tracker {
     return prior;
   }
 
+  // One scan against the local map: skipped, starts the map, rejected, gated or matched and
+  // fused (Eq. 3-4), and then perhaps a keyframe.
   void match_scan(const LaserScan& scan, ScanLogEntry& entry) {
     const ScanPoints points = scan_points(scan, run_.info.robot_description.T_robot_laser,
                                           config_.scan_matcher);
     entry.far_fraction = points.far_fraction();
-    if (points.far_fraction() > config_.scan_matcher.max_far_fraction ||
-        points.points.size() < config_.scan_matcher.min_points) {
-      entry.status = points.far_fraction() > config_.scan_matcher.max_far_fraction
-                         ? ScanStatus::kSkippedFar
-                         : ScanStatus::kRejected;
-      return;
-    }
+    if (!usable(points, entry)) return;
     if (matcher_.empty()) {
       entry.status = ScanStatus::kMapStarted;
       insert_keyframe(points, entry);
       return;
     }
-    // The odometry since the keyframe is the guess's uncertainty against the map: it sizes the
-    // correlative window (rotated into the world frame, where the window is axis-aligned).
-    const Pose2& anchor = filter_.anchor().pose;
-    Mat3 R = Mat3::Identity();
-    R.topLeftCorner<2, 2>() = anchor.rotation();
     const PoseWithCovariance odometry = odometry_prior();
-    const Cov3 window = R * odometry.cov * R.transpose();
-    const ScanMatcherConfig& mc = config_.scan_matcher;
-    const Pose2& T_robot_laser = run_.info.robot_description.T_robot_laser;
-    std::vector<Vec2> near = points.points_within(points.range_limit_m - mc.match_range_margin_m, T_robot_laser);
-    if (near.size() < mc.min_points) near = points.points;
-    const std::optional<ScanMatch> match = matcher_.match(near, filter_.estimate().pose, &window);
+    const std::optional<ScanMatch> match = match_against_map(points, odometry);
     if (!match) {
       entry.status = ScanStatus::kRejected;
       restart_map_if_lost(points, entry);
       return;
     }
-    // Both relative to the keyframe: the match (anchor taken as exact, the map is built
-    // around it) and the pure odometry since it.
-    entry.keyframe_t_s = anchor_t_;
-    entry.match_relative = {anchor.between(match->pose.pose), R.transpose() * match->pose.cov * R};
-    symmetrize(entry.match_relative.cov);
-    entry.odometry_relative = odometry;
-    Vec3 innovation = (entry.match_relative.pose.vector() - odometry.pose.vector());
-    innovation.z() = wrap_angle(innovation.z());
-    const Eigen::LDLT<Mat3> S(entry.match_relative.cov + odometry.cov);
-    entry.innovation_nis = innovation.dot(S.solve(innovation));
-    entry.score = match->score;
-    if (config_.match_gate_chi2 > 0.0 && !(entry.innovation_nis <= config_.match_gate_chi2)) {
+    describe_match(*match, odometry, entry);
+    const std::optional<PoseWithCovariance> prior = gate(entry);
+    if (!prior) {
       entry.status = ScanStatus::kRejected;
       entry.gated = true;
       restart_map_if_lost(points, entry);
       return;
     }
     entry.status = ScanStatus::kMatched;
-    // Eq. 3-4 between the odometry since the keyframe and this scan's match. Each match is
-    // fused with the odometry alone, not with the estimate that earlier matches against the
-    // same map already corrected: their errors are those of one map, not independent.
+    fuse_match(*match, *prior, entry);
+    if (matcher_.wants_keyframe(filter_.estimate().pose) || odometry_travel_wants_keyframe()) {
+      insert_keyframe(points, entry);
+    }
+  }
+
+  // Kleiner's rule (too many max-range readings) and too few points: odometry only.
+  bool usable(const ScanPoints& points, ScanLogEntry& entry) const {
+    const ScanMatcherConfig& mc = config_.scan_matcher;
+    if (points.far_fraction() > mc.max_far_fraction) {
+      entry.status = ScanStatus::kSkippedFar;
+      return false;
+    }
+    if (points.points.size() < mc.min_points) {
+      entry.status = ScanStatus::kRejected;
+      return false;
+    }
+    return true;
+  }
+
+  // The anchor's rotation as a 3x3 (x, y, yaw) frame change: anchor frame -> world.
+  Mat3 anchor_rotation() const {
+    Mat3 R = Mat3::Identity();
+    R.topLeftCorner<2, 2>() = filter_.anchor().pose.rotation();
+    return R;
+  }
+
+  // The match of the points that are not near the range limit (all of them if too few are),
+  // searched in a window sized by the odometry since the keyframe (rotated into the world
+  // frame, where the correlative window is axis-aligned).
+  std::optional<ScanMatch> match_against_map(const ScanPoints& points, const PoseWithCovariance& odometry) {
+    const Mat3 R = anchor_rotation();
+    const Cov3 window = R * odometry.cov * R.transpose();
+    const ScanMatcherConfig& mc = config_.scan_matcher;
+    std::vector<Vec2> near = points.points_within(points.range_limit_m - mc.match_range_margin_m,
+                                                  run_.info.robot_description.T_robot_laser);
+    if (near.size() < mc.min_points) near = points.points;
+    return matcher_.match(near, filter_.estimate().pose, &window);
+  }
+
+  // Both relative to the keyframe: the match (anchor taken as exact, the map is built around
+  // it) and the pure odometry since it, and the squared Mahalanobis distance between them.
+  void describe_match(const ScanMatch& match, const PoseWithCovariance& odometry, ScanLogEntry& entry) const {
+    const Mat3 R = anchor_rotation();
+    entry.keyframe_t_s = anchor_t_;
+    entry.match_relative = {filter_.anchor().pose.between(match.pose.pose), R.transpose() * match.pose.cov * R};
+    symmetrize(entry.match_relative.cov);
+    entry.odometry_relative = odometry;
+    entry.innovation_nis = nis(entry.match_relative, odometry);
+    entry.score = match.score;
+  }
+
+  // The odometry the match is fused with when the gate accepts it (nullopt: gated).
+  std::optional<PoseWithCovariance> gate(const ScanLogEntry& entry) const {
+    const double g = config_.match_gate_chi2;
+    if (g > 0.0 && !(entry.innovation_nis <= g)) return std::nullopt;
+    return entry.odometry_relative;
+  }
+
+  static double nis(const PoseWithCovariance& a, const PoseWithCovariance& b) {
+    Vec3 innovation = a.pose.vector() - b.pose.vector();
+    innovation.z() = wrap_angle(innovation.z());
+    const Eigen::LDLT<Mat3> S(a.cov + b.cov);
+    return innovation.dot(S.solve(innovation));
+  }
+
+  // Eq. 3-4 between the odometry since the keyframe and this scan's match. Each match is fused
+  // with the odometry alone, not with the estimate that earlier matches against the same map
+  // already corrected: their errors are those of one map, not independent.
+  void fuse_match(const ScanMatch& match, const PoseWithCovariance& odometry, const ScanLogEntry& entry) {
     if (config_.fuse_match_with_odometry) {
       filter_.set_delta(fuse(odometry, entry.match_relative));
     } else {
-      filter_.fuse_relative_to_anchor(match->pose);
-    }
-    if (matcher_.wants_keyframe(filter_.estimate().pose) || odometry_travel_wants_keyframe()) {
-      insert_keyframe(points, entry);
+      filter_.fuse_relative_to_anchor(match.pose);
     }
   }
 
@@ -322,6 +373,7 @@ class Tracker {
   const Run& run_;
   const TrackerConfig& config_;
   ScanMatcher matcher_;
+  Pose2 start_;
   PoseFilter filter_;
   ImuYaw imu_;
   bool use_imu_ = false;

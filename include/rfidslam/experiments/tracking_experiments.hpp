@@ -5,7 +5,9 @@
 
 #include "rfidslam/experiments/registry.hpp"
 #include "rfidslam/sim/odometry_noise.hpp"
+#include "rfidslam/sim/robot_config.hpp"
 #include "rfidslam/tracking/slip_detector.hpp"
+#include "rfidslam/tracking/tracker.hpp"
 
 namespace rfidslam::experiments {
 
@@ -21,5 +23,17 @@ struct KleinerSlipModels {
   tracking::SlipModel threshold;
 };
 const KleinerSlipModels& kleiner_slip_models(sim::OdometryNoiseLevel level);
+
+/// The tracker's motion noise for a robot simulated with `robot`: what its encoders and IMU
+/// really do, not a generic default. The travelled distance d is the mean of the four wheels,
+/// so its random walk is wheel_sigma_m / 2 per sqrt(m), and the per-wheel scale errors add a
+/// systematic (scale_sigma / 2) x distance, taken as a random walk that equals it over one
+/// keyframe distance (`keyframe_distance_m`; what the scan matcher's fusion sees). The IMU's
+/// slowly wandering offset (stationary std s, correlation time tau) changes its yaw by a random
+/// walk of s sqrt(2 / tau) per sqrt(s); its white reading noise is imu_yaw_white_rad. Slip and
+/// stuck are not in this noise: the detector (d := 0, inflated) and, with scan matching, the
+/// gate's undetected-slip test handle them. Other fields keep `base`'s values.
+tracking::MotionNoise motion_noise_of(const sim::RobotConfig& robot, double keyframe_distance_m,
+                                      tracking::MotionNoise base = {});
 
 }  // namespace rfidslam::experiments

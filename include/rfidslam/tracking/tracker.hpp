@@ -43,6 +43,12 @@ struct TrackerConfig {
   ScanMatcherConfig scan_matcher;
   bool use_scan_matching = true;
   bool use_imu = true;              ///< turn from the IMU when the run has one
+  /// Absolute heading: the IMU's yaw is the robot's orientation in the world frame (Kleiner's
+  /// IMU is compass-referenced), so the track starts at start_pose's position with the first
+  /// IMU yaw, and robots that started anywhere share the orientation of their frames. Off: the
+  /// IMU's yaw is aligned with start_pose's yaw at its first reading. Without an IMU (or with
+  /// use_imu off) start_pose is used as it is.
+  bool heading_from_imu = false;
   /// With scan matching, the IMU's yaw is also fused as an absolute heading at each keyframe
   /// (Kleiner: the IMU is compass-referenced, its error does not accumulate), so that the
   /// incremental matches cannot walk the heading away. Its std [rad]; 0 = off.
@@ -141,7 +147,8 @@ struct TrackResult {
   std::vector<SlipInterval> slips;
   std::vector<TagPassage> tag_passages;
   std::string odometry_source;       ///< "wheel_ticks" or "odometry_poses"
-  std::string orientation_source;    ///< "imu", "encoders" or "odometry_poses"
+  std::string orientation_source;    ///< "imu", "imu_absolute", "encoders" or "odometry_poses"
+  Pose2 start_pose;                  ///< where the track started (see heading_from_imu)
   std::size_t count(ScanStatus status) const;
 };
 
