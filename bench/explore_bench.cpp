@@ -45,7 +45,7 @@ BENCHMARK(BM_TeamRun)
 // it evaluates the utility of many more frontiers) on two threads, wall time.
 void BM_Fig3cCell100Runs(benchmark::State& state) {
   const world::World w = fig3c_world(1240.0);
-  ExploreConfig config;
+  ExploreConfig config = fig3c_config();
   config.robots = 5;
   config.coordination = static_cast<Coordination>(state.range(0));
   constexpr int kRuns = 100;

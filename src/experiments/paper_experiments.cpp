@@ -2,11 +2,15 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <stdexcept>
+#include <tuple>
 
+#include "rfidslam/core/random.hpp"
 #include "rfidslam/experiments/datasets.hpp"
 #include "rfidslam/experiments/table.hpp"
 #include "rfidslam/explore/fig3c.hpp"
@@ -128,7 +132,129 @@ void fig3c_report(const std::vector<RunResult>& results, const fs::path& out) {
   io::write_file_atomic(out / "table.md", table);
 }
 
+// kleiner-fig3c-utility: the utility's form and the tag spacing, swept on the same starts.
+// A setting is "none", "full", or "rfid" with modifiers separated by '_': g<gamma>, r<visit
+// radius [m]>, s<tag spacing [m]>, sat (saturating penalty); "rfid" alone is the default.
+const std::vector<std::string> kUtilitySettings{
+    "none",        "full",          "rfid",       "rfid_g0.3", "rfid_g3", "rfid_r2.5",
+    "rfid_g3_r2.5", "rfid_s4",      "rfid_s1",    "rfid_sat",  "rfid_g3_sat"};
+// The cells where session 3 could not tell rfid from none, and two where it could.
+const std::vector<std::pair<std::string, std::string>> kUtilityCells{
+    {"263", "3"},  {"263", "5"},  {"houseexpo_15ded3a1", "5"}, {"houseexpo_1eb932a2", "3"},
+    {"589", "2"},  {"1240", "3"}, {"navtut_willow-full", "3"}};
+
+explore::ExploreConfig utility_setting(const std::string& setting) {
+  explore::ExploreConfig c = explore::fig3c_config();
+  std::size_t begin = 0;
+  bool first = true;
+  while (begin <= setting.size()) {
+    const std::size_t end = std::min(setting.find('_', begin), setting.size());
+    const std::string token = setting.substr(begin, end - begin);
+    begin = end + 1;
+    if (first) {
+      c.coordination = explore::parse_coordination(token);
+      first = false;
+    } else if (token == "sat") {
+      c.utility.saturate = true;
+    } else if (token.size() > 1 && token[0] == 'g') {
+      c.utility.gamma = std::stod(token.substr(1));
+    } else if (token.size() > 1 && token[0] == 'r') {
+      c.utility.visit_radius_m = std::stod(token.substr(1));
+    } else if (token.size() > 1 && token[0] == 's') {
+      c.drop_spacing_m = std::stod(token.substr(1));
+      c.drop_narrow_spacing_m = c.drop_spacing_m;
+    } else {
+      throw std::invalid_argument("kleiner-fig3c-utility: unknown setting " + setting);
+    }
+  }
+  return c;
+}
+
+// Every setting of a repetition explores the same starts (seed from the repetition only).
+std::map<std::string, double> utility_run(const RunSpec& spec) {
+  const world::World& w = fig3c_world_cached(spec.params.at("map"));
+  const std::uint64_t seed = derive_seed(spec.master_seed, "fig3c-utility." +
+                                                               std::to_string(spec.repetition));
+  std::map<std::string, double> values =
+      explore::run_fig3c(w, std::stoi(spec.params.at("robots")),
+                         utility_setting(spec.params.at("setting")).coordination, seed,
+                         utility_setting(spec.params.at("setting")));
+  if (values.at("distance_m") <= 0.0) values.erase("score");
+  return values;
+}
+
+// table.md: per cell and setting the mean score, overlap and distance, and the paired
+// differences to "rfid" (the default) and to "none" on the same starts (mean, 95 % CI).
+void utility_report(const std::vector<RunResult>& results, const fs::path& out) {
+  write_common(results, out);
+  using Key = std::tuple<std::string, std::string, std::size_t>;  // map, robots, repetition
+  std::map<std::string, std::map<Key, double>> score;               // by setting
+  for (const RunResult& r : results) {
+    const auto it = r.values.find("score");
+    if (it == r.values.end()) continue;
+    score[r.spec.params.at("setting")][{r.spec.params.at("map"), r.spec.params.at("robots"),
+                                        r.spec.repetition}] = it->second;
+  }
+  auto paired = [&](const std::string& a, const std::string& b, const std::string& map,
+                    const std::string& robots) {
+    std::vector<double> d;
+    for (const auto& [key, value] : score[a]) {
+      if (std::get<0>(key) != map || std::get<1>(key) != robots) continue;
+      const auto other = score[b].find(key);
+      if (other != score[b].end()) d.push_back(value - other->second);
+    }
+    if (d.size() < 2) return std::string("-");
+    double mean = 0.0;
+    for (const double x : d) mean += x;
+    mean /= static_cast<double>(d.size());
+    double var = 0.0;
+    for (const double x : d) var += (x - mean) * (x - mean);
+    var /= static_cast<double>(d.size() - 1);
+    char text[64];
+    std::snprintf(text, sizeof text, "%+.3f ± %.3f", mean,
+                  1.96 * std::sqrt(var / static_cast<double>(d.size())));
+    return std::string(text);
+  };
+  std::string table =
+      "| map | robots | setting | score | overlap | distance [m] | - rfid (paired) | - none "
+      "(paired) |\n|---|---|---|---|---|---|---|---|\n";
+  const std::vector<SummaryRow> rows = summarize_by_cell(results);
+  for (const auto& [map, robots] : kUtilityCells) {
+    for (const std::string& setting : kUtilitySettings) {
+      for (const SummaryRow& row : rows) {
+        if (row.params.at("map") != map || row.params.at("robots") != robots ||
+            row.params.at("setting") != setting) {
+          continue;
+        }
+        table += "| " + map + " | " + robots + " | " + setting + " | " +
+                 plus_minus(row, "score") + " | " + plus_minus(row, "overlap") + " | " +
+                 plus_minus(row, "distance_m") + " | " + paired(setting, "rfid", map, robots) +
+                 " | " + paired(setting, "none", map, robots) + " |\n";
+      }
+    }
+  }
+  io::write_file_atomic(out / "table.md", table);
+}
+
 }  // namespace
+
+Experiment kleiner_fig3c_utility_experiment() {
+  return {"kleiner-fig3c-utility",
+          "Kleiner Fig. 3c: the utility's form (gamma, visit radius, saturation) and the tag "
+          "spacing on the same starts, against none and full",
+          20,
+          [] {
+            std::vector<Params> cells;
+            for (const auto& [map, robots] : kUtilityCells) {
+              for (const std::string& setting : kUtilitySettings) {
+                cells.push_back({{"map", map}, {"robots", robots}, {"setting", setting}});
+              }
+            }
+            return cells;
+          },
+          utility_run,
+          utility_report};
+}
 
 Experiment kleiner_fig3c_experiment() {
   return {"kleiner-fig3c",

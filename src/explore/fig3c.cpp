@@ -16,6 +16,12 @@ world::World fig3c_world(double free_area_m2) {
   return world::generate_floor_plan(plan);
 }
 
+ExploreConfig fig3c_config() {
+  ExploreConfig config;
+  config.time_limit_s = 3600.0;
+  return config;
+}
+
 std::map<std::string, double> summary_metrics(const ExplorationResult& r) {
   std::map<std::string, double> m;
   m["score"] = r.score;

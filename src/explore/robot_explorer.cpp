@@ -83,6 +83,11 @@ void RobotExplorer::refresh_cost(const CellIndex& cell) {
       }
     }
   }
+  // A cell the robot drove through is drivable: it may cost more, but never blocks the way
+  // back out (bumped cells stay blocked: the robot learnt there is something).
+  if (!std::isfinite(cost) && (flags_.at(cell) & kDriven) && !(flags_.at(cell) & kBumped)) {
+    cost = static_cast<float>(std::isfinite(config_.inflated_cost) ? config_.inflated_cost : 5.0);
+  }
   cost_.at(cell) = cost;
 }
 
@@ -121,6 +126,33 @@ bool RobotExplorer::mark_blocked(const Vec2& p) {
   flags_.at(cell) |= kBumped;
   apply_changes({cell});
   return true;
+}
+
+void RobotExplorer::mark_driven(const Vec2& a, const Vec2& b) {
+  const MapLimits& limits = map_.limits();
+  const double step = 0.25 * limits.resolution_m();
+  const double length = (b - a).norm();
+  const int n = static_cast<int>(std::ceil(length / step));
+  CellIndex previous = limits.cell_of(a);
+  auto mark = [&](const CellIndex& c) {
+    if (!limits.contains(c) || (flags_.at(c) & kDriven)) return;
+    flags_.at(c) |= kDriven;
+    refresh_cost(c);
+  };
+  mark(previous);
+  for (int i = 1; i <= n; ++i) {
+    const CellIndex c = limits.cell_of(a + (b - a) * (static_cast<double>(i) / n));
+    if (c == previous) continue;
+    // A diagonal step passes within step of the corner between the two cells: mark the corner
+    // cells that are not occupied too, so that the planner's no-corner-cutting rule holds.
+    if (c.x != previous.x && c.y != previous.y) {
+      for (const CellIndex& corner : {CellIndex{c.x, previous.y}, CellIndex{previous.x, c.y}}) {
+        if (limits.contains(corner) && map_.state(corner) != CellState::kOccupied) mark(corner);
+      }
+    }
+    mark(c);
+    previous = c;
+  }
 }
 
 std::size_t RobotExplorer::merge_cells(const mapping::OccupancyGrid& other,

@@ -402,6 +402,7 @@ class TeamRun {
       const double want = std::min(len, budget);
       const double got = drivable_length(p, dir, want);
       segments.push_back({p, p + dir * got});
+      if (got > 0.0) robot.explorer.mark_driven(p, p + dir * got);
       p += dir * got;
       budget -= got;
       robot.track.distance_m += got;

@@ -14,6 +14,7 @@ void UtilityConfig::validate() const {
   if (!(gamma >= 0.0) || !std::isfinite(gamma)) bad += " gamma";
   if (!(tau_s > 0.0)) bad += " tau_s";
   if (!(k_radius_m >= 0.0) || !std::isfinite(k_radius_m)) bad += " k_radius_m";
+  if (!(visit_radius_m >= 0.0) || !std::isfinite(visit_radius_m)) bad += " visit_radius_m";
   if (!bad.empty()) throw ConfigError("UtilityConfig: invalid" + bad);
 }
 
@@ -27,10 +28,12 @@ double frontier_utility(const Vec2& f, double t_s, const RobotMemory& memory,
   const double k = memory.near_other_frontier(f, config.k_radius_m) ? 1.0 : 0.0;  // Eq. 8
   if (config.gamma == 0.0) return k;
   const double eps = memory.config().epsilon_m;
+  const double radius = config.visit_radius_m > 0.0 ? std::min(config.visit_radius_m, eps) : eps;
   double penalty = 0.0;
-  memory.for_each_other_visited(f, eps, [&](const VisitedLocation& l) {
-    penalty += visited_weight((l.position - f).norm(), t_s - l.t_s, eps, config.tau_s);
+  memory.for_each_other_visited(f, radius, [&](const VisitedLocation& l) {
+    penalty += visited_weight((l.position - f).norm(), t_s - l.t_s, radius, config.tau_s);
   });
+  if (config.saturate) penalty = 1.0 - std::exp(-penalty);
   return k - config.gamma * penalty;  // Eq. 7
 }
 

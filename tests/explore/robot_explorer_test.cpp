@@ -10,6 +10,7 @@
 #include <limits>
 #include <set>
 
+#include "rfidslam/core/errors.hpp"
 #include "rfidslam/explore/utility.hpp"
 #include "rfidslam/world/grid_planner.hpp"
 
@@ -184,6 +185,52 @@ TEST(RobotExplorer, SoftInflationPassesATwoCellDoorButNotAOneCellGap) {
     EXPECT_TRUE(std::isfinite(world::travel_cost_from(ex.cost_grid(), left).at(
         ex.map().limits().cell_of(Vec2(-2.0, 2.0)))));
   }
+}
+
+// A robot that drove through a gap keeps it open: the map may later show the gap narrower than
+// the footprint (here: one cell), but the cells its centre passed stay passable at the
+// inflated cost, so it can always get back out (the Willow Garage traps, docs). Bumped cells
+// stay blocked even when driven.
+TEST(RobotExplorer, CellsTheRobotDroveThroughAreNeverBlocked) {
+  ExploreConfig config;
+  RobotExplorer ex = walled(config, 1);
+  const MapLimits& l = ex.map().limits();
+  const CellIndex left = l.cell_of(Vec2(-2.0, 0.1));
+  const CellIndex right = l.cell_of(Vec2(2.0, 0.1));
+  ASSERT_FALSE(std::isfinite(world::travel_cost_from(ex.cost_grid(), left).at(right)));
+  // Drive at a slant through the gap cell (0.1, 0.1): the corner cells of each diagonal step
+  // that are not occupied are marked too, so the 8-connected planner can follow.
+  ex.mark_driven(Vec2(-1.0, -0.4), Vec2(1.0, 0.6));
+  EXPECT_FLOAT_EQ(ex.cost_grid().at(l.cell_of(Vec2(0.1, 0.1))), 5.0f);
+  const GridMap<float> travel = world::travel_cost_from(ex.cost_grid(), left);
+  EXPECT_TRUE(std::isfinite(travel.at(right)));
+  // Away from the driven cells the wall still blocks.
+  EXPECT_FALSE(std::isfinite(ex.cost_grid().at(l.cell_of(Vec2(0.1, -2.1)))));
+  // A cell the robot bumped into is not opened by driving next to or through it.
+  ex.mark_driven(Vec2(0.1, -2.9), Vec2(0.1, -2.5));
+  EXPECT_FALSE(std::isfinite(ex.cost_grid().at(l.cell_of(Vec2(0.1, -2.7)))));
+}
+
+// The utility variants of the sweep (kleiner-fig3c-utility): one visit of another robot 3 m
+// from f weighs 1 - 3/5 at eps = 5 m, nothing with a visit radius of 2.5 m, and 1 - exp(-P)
+// when saturated; the robot's own visits never count.
+TEST(Utility, VisitRadiusAndSaturationChangeOnlyThePenalty) {
+  TagMemoryConfig mc;
+  RobotMemory memory(RobotId{0}, MapLimits(0.5, Vec2(0.0, 0.0), 40, 40), mc);
+  const Vec2 f(5.25, 5.25);  // a bucket centre: visits are kept at bucket centres
+  memory.add_visited(f + Vec2(3.0, 0.0), 10.0, RobotId{1});
+  memory.add_visited(f + Vec2(0.0, 1.0), 10.0, RobotId{0});
+  UtilityConfig u;
+  u.k_radius_m = 0.0;
+  EXPECT_NEAR(frontier_utility(f, 10.0, memory, u), -0.4, 1e-9);
+  u.visit_radius_m = 2.5;
+  EXPECT_NEAR(frontier_utility(f, 10.0, memory, u), 0.0, 1e-9);
+  u.visit_radius_m = 0.0;
+  u.saturate = true;
+  u.gamma = 3.0;
+  EXPECT_NEAR(frontier_utility(f, 10.0, memory, u), -3.0 * (1.0 - std::exp(-0.4)), 1e-9);
+  u.visit_radius_m = -1.0;
+  EXPECT_THROW(u.validate(), ConfigError);
 }
 
 TEST(RobotExplorer, BumpedCellsAreNeverPlannedThroughAndBlacklistHidesTargets) {

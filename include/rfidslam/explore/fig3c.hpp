@@ -21,6 +21,12 @@ inline const std::vector<double> kFig3cAreasM2{263.0, 589.0, 1240.0};
 /// runs differ only in the robots' start positions, as in the paper.
 world::World fig3c_world(double free_area_m2);
 
+/// The settings of a Fig. 3c run: ExploreConfig{} with a time limit of 3600 s, so that runs
+/// end at the coverage target and the score compares whole explorations (with 1800 s, teams of
+/// two on Willow Garage stopped short in up to a quarter of the runs; one robot there needs
+/// ~2600 s).
+ExploreConfig fig3c_config();
+
 /// Named numbers of a run: score, explored_m2, coverage, distance_m, overlap, end_s,
 /// coverage_reached, victims_found, first_victim_s, tags, tag_transactions, partial_writes,
 /// rejected_tags, plans, timeouts, bumps, escapes, idle_s.
@@ -32,6 +38,6 @@ std::map<std::string, double> run_fig3c(const world::World& world,
                                         int robots,
                                         Coordination mode,
                                         std::uint64_t seed,
-                                        const ExploreConfig& base = {});
+                                        const ExploreConfig& base = fig3c_config());
 
 }  // namespace rfidslam::explore

@@ -46,6 +46,10 @@ class RobotExplorer {
   /// The robot bumped into something at p (glass, low debris): never plan through that cell.
   /// Returns false when the cell was marked already (or lies outside the map).
   bool mark_blocked(const Vec2& p);
+  /// The robot's centre drove from a to b: the cells it passed are drivable whatever the map
+  /// shows later (a wall seen more precisely can make a door it came through look like a gap
+  /// narrower than the footprint), so they are never blocked, only inflated (docs: traps).
+  void mark_driven(const Vec2& a, const Vec2& b);
   /// Copies the given cells of another robot's map where they are unknown here. Returns how
   /// many cells changed.
   std::size_t merge_cells(const mapping::OccupancyGrid& other, const std::vector<CellIndex>& cells);
@@ -96,6 +100,7 @@ class RobotExplorer {
   GridMap<std::uint16_t> inflation_;  ///< occupied or bumped cells within the robot radius
   static constexpr std::uint8_t kBumped = 1;   ///< the robot bumped into this cell
   static constexpr std::uint8_t kCounted = 2;  ///< this cell is counted in inflation_
+  static constexpr std::uint8_t kDriven = 4;   ///< the robot's centre passed this cell
   GridMap<std::uint8_t> flags_;
   GridMap<std::uint8_t> blacklisted_;
   /// 1 = clear, inflated_cost = a wall on one side within the radius, +inf = blocked or a gap

@@ -4,6 +4,9 @@
 // k(f) = 1 when an F_o cell (a frontier of another robot) lies within k_radius of f, else 0.
 // V_o: the locations of V_r visited or planned by other robots (own ones are already in the
 // robot's map). Planned locations (time stamp in the future) weigh fully. docs/exploration.md.
+// Variants for the utility sweep (kleiner-fig3c-utility): the fall-off radius r_v <= eps in
+// place of eps in the sum and in w, and a saturating penalty gamma * (1 - exp(-P)) in place of
+// gamma * P (P = the sum), which bounds the detour others' visits can cause to gamma / beta.
 #pragma once
 
 #include "rfidslam/core/types.hpp"
@@ -15,6 +18,8 @@ struct UtilityConfig {
   double gamma = 1.0;      ///< weight of visited locations against k(f) (sweep: docs) [-]
   double tau_s = 600.0;    ///< age at which a visit weighs 1/e [s]
   double k_radius_m = 0.75;  ///< an F_o cell this close makes k(f) = 1 [m]
+  double visit_radius_m = 0.0;  ///< r_v: visits this close count, w falls to 0 there; 0 = eps [m]
+  bool saturate = false;   ///< penalty gamma * (1 - exp(-P)) instead of gamma * P
   void validate() const;   ///< throws ConfigError naming the bad fields
 };
 
