@@ -87,9 +87,21 @@ eval::ErrorStats over_tours(const std::vector<std::map<std::string, double>>& to
   return eval::error_stats(values);
 }
 
+/// Mean over the tours of one value; 0 without tours.
 double mean_over_tours(const std::vector<std::map<std::string, double>>& tours,
                        const std::string& key) {
-  return over_tours(tours, key).mean;
+  return tours.empty() ? 0.0 : over_tours(tours, key).mean;
+}
+
+/// The tours with at least one constraint at threshold p.
+std::vector<std::map<std::string, double>> with_loops(
+    const std::vector<std::map<std::string, double>>& tours, double p) {
+  std::vector<std::map<std::string, double>> out;
+  for (const auto& t : tours) {
+    const auto it = t.find(threshold_key(p, "loops"));
+    if (it != t.end() && it->second > 0) out.push_back(t);
+  }
+  return out;
 }
 
 struct PaperRow {
@@ -155,6 +167,12 @@ std::map<std::string, double> run_vorst_tour(const VorstTourSpec& spec) {
     v[threshold_key(p, "false_loops")] = double(m.false_loops);
     v[threshold_key(p, "loop_error_m")] = m.loop_translation_mean_m;
     v[threshold_key(p, "loop_error_deg")] = m.loop_rotation_mean_deg;
+    // The loops the consistency check dropped (config.loop_max_chi2), and how many were false.
+    fingerprints::FingerprintSlamResult dropped = r;
+    dropped.loop_closures = r.rejected_loop_closures;
+    v[threshold_key(p, "rejected_loops")] = double(r.rejected_loop_closures.size());
+    v[threshold_key(p, "rejected_false_loops")] =
+        double(evaluate_against_truth(dropped, run, {}, spec.false_loop_m).false_loops);
   }
   v["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return v;
@@ -189,36 +207,39 @@ std::string vorst_table1(const std::vector<std::map<std::string, double>>& tours
 std::string vorst_table2(const std::vector<std::map<std::string, double>>& tours,
                          const std::vector<double>& thresholds) {
   std::ostringstream out;
-  out << "| theta_p | constraint error [m] | [deg] | constraints per tour | false per tour |\n"
-      << "|---|---|---|---|---|\n";
+  out << "| theta_p | constraint error [m] | [deg] | constraints per tour | false per tour | "
+         "dropped as inconsistent (false) per tour | paper: error |\n"
+      << "|---|---|---|---|---|---|---|\n";
   for (const double p : thresholds) {
     // The error is averaged over the tours that have constraints at this threshold.
-    std::vector<std::map<std::string, double>> with_loops;
-    for (const auto& t : tours) {
-      const auto it = t.find(threshold_key(p, "loops"));
-      if (it != t.end() && it->second > 0) with_loops.push_back(t);
-    }
-    const double err_m = with_loops.empty() ? 0.0 : mean_over_tours(with_loops, threshold_key(p, "loop_error_m"));
-    const double err_deg = with_loops.empty() ? 0.0 : mean_over_tours(with_loops, threshold_key(p, "loop_error_deg"));
+    const std::vector<std::map<std::string, double>> looped = with_loops(tours, p);
+    const double err_m = mean_over_tours(looped, threshold_key(p, "loop_error_m"));
+    const double err_deg = mean_over_tours(looped, threshold_key(p, "loop_error_deg"));
     out << fmt("| %.1f | %.3f | %.1f |", p, err_m, err_deg)
-        << fmt(" %.1f | %.2f |\n", mean_over_tours(tours, threshold_key(p, "loops")),
-               mean_over_tours(tours, threshold_key(p, "false_loops")));
+        << fmt(" %.1f | %.2f |", mean_over_tours(tours, threshold_key(p, "loops")),
+               mean_over_tours(tours, threshold_key(p, "false_loops")))
+        << fmt(" %.2f (%.2f) |", mean_over_tours(tours, threshold_key(p, "rejected_loops")),
+               mean_over_tours(tours, threshold_key(p, "rejected_false_loops")))
+        << (p >= 0.8 - 1e-9 ? " < 0.6 m, < 12 deg |\n" : " - |\n");
   }
-  out << "\nPaper: constraint errors below 0.6 m and 12 deg for theta_p >= 0.8, falling as theta_p "
-         "grows.\n";
+  out << "\nPaper (text of Sect. V; the table's cells are not in our copy): constraint errors "
+         "below 0.6 m and 12 deg for theta_p >= 0.8, falling as theta_p grows.\n";
   return out.str();
 }
 
 std::string vorst_table3(const std::map<double, std::vector<std::map<std::string, double>>>& by_power,
                          double threshold) {
   std::ostringstream out;
-  out << "| power | ours: mean +- std [m] | median | max | tags/inquiry | paper: mean +- std | "
-         "median | max | tags |\n|---|---|---|---|---|---|---|---|---|\n";
+  out << "| power | ours: mean +- std [m] | median | max | tags/inquiry | constraints per tour | "
+         "constraint error [m] | paper: mean +- std | median | max | tags |\n"
+         "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& [reduction, tours] : by_power) {
     const eval::ErrorStats s = over_tours(tours, threshold_key(threshold, "mean_m"));
     out << (reduction == 0.0 ? std::string("| full |") : fmt("| -%.0f dB |", reduction))
         << fmt(" %.3f +- %.3f | %.3f | %.3f |", s.mean, s.std, s.median, s.max)
-        << fmt(" %.1f |", mean_over_tours(tours, "tags_per_inquiry"));
+        << fmt(" %.1f |", mean_over_tours(tours, "tags_per_inquiry"))
+        << fmt(" %.1f | %.3f |", mean_over_tours(tours, threshold_key(threshold, "loops")),
+               mean_over_tours(with_loops(tours, threshold), threshold_key(threshold, "loop_error_m")));
     bool found = false;
     for (const PaperPower& row : kTable3) {
       if (std::abs(row.reduction_db - reduction) < 1e-9) {

@@ -108,13 +108,11 @@ void write_runs(const std::vector<RunResult>& results, const fs::path& out) {
   write_runs_csv(out / "runs.csv", results);
 }
 
+// Tables I and II come from the same cells (13 tours, full power, same seeds): each sweep
+// writes both.
 void table1_report(const std::vector<RunResult>& results, const fs::path& out) {
   write_runs(results, out);
   io::write_file_atomic(out / "table1.md", vorst_table1(full_power(results), kThresholds));
-}
-
-void table2_report(const std::vector<RunResult>& results, const fs::path& out) {
-  write_runs(results, out);
   io::write_file_atomic(out / "table2.md", vorst_table2(full_power(results), kThresholds));
 }
 
@@ -177,7 +175,7 @@ Experiment vorst_table2_experiment() {
           1,
           [] { return cartesian_cells({{"tour", tour_names(kTours)}}); },
           vorst_run,
-          table2_report};
+          table1_report};
 }
 
 Experiment vorst_table3_experiment() {

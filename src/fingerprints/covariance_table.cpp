@@ -68,12 +68,16 @@ CovarianceTable::CovarianceTable(const TrainingSet& training, const KnnClassifie
   bins_.resize(groups.size());
   for (std::size_t b = 0; b < groups.size(); ++b) {
     const std::vector<Pose2> poses = pooled(groups, b, config.covariance_min_samples);
-    bins_[b] = CovarianceBin{
-        .posterior = double(b) / double(classifier.k()),
-        .samples = groups[b].size(),
-        .pooled_samples = poses.size(),
-        .relative = relative_pose_statistics(poses, config.covariance_min_sigma_m,
-                                             config.covariance_min_sigma_rad)};
+    Gaussian3 relative = relative_pose_statistics(poses, config.covariance_min_sigma_m,
+                                                  config.covariance_min_sigma_rad);
+    if (config.covariance_about_zero) {
+      // The loop edge measures zero: its error is the offset from zero, mean included.
+      relative.cov += relative.mean * relative.mean.transpose();
+    }
+    bins_[b] = CovarianceBin{.posterior = double(b) / double(classifier.k()),
+                             .samples = groups[b].size(),
+                             .pooled_samples = poses.size(),
+                             .relative = relative};
   }
 }
 

@@ -18,12 +18,20 @@ double antenna_norm(const SparseCounts& a) {
   return std::sqrt(s);
 }
 
-/// Screening order: true if a beats b (higher posterior, more tag ids at i, smaller (i, j)).
-bool beats(const LoopCandidate& a, std::size_t tags_a, const LoopCandidate& b,
-           std::size_t tags_b) {
-  if (a.posterior != b.posterior) return a.posterior > b.posterior;
-  if (tags_a != tags_b) return tags_a > tags_b;
-  return std::pair(a.i, a.j) < std::pair(b.i, b.j);
+/// A candidate as screening compares it: the paper's two keys, then the pair's similarity.
+struct Screened {
+  LoopCandidate c;
+  std::size_t tags = 0;   ///< distinct tag ids in the outgoing fingerprint i
+  double cosine = 0.0;    ///< summed per-antenna cosine of the pair (i, j)
+};
+
+/// Screening order: true if a beats b (higher posterior, more tag ids at i, then - beyond the
+/// paper - the higher summed cosine, then the smaller (i, j)).
+bool beats(const Screened& a, const Screened& b) {
+  if (a.c.posterior != b.c.posterior) return a.c.posterior > b.c.posterior;
+  if (a.tags != b.tags) return a.tags > b.tags;
+  if (a.cosine != b.cosine) return a.cosine > b.cosine;
+  return std::pair(a.c.i, a.c.j) < std::pair(b.c.i, b.c.j);
 }
 
 }  // namespace
@@ -243,13 +251,16 @@ std::vector<LoopCandidate> classify_pairs(
 std::vector<LoopCandidate> screen_candidates(const std::vector<LoopCandidate>& candidates,
                                              const std::vector<Fingerprint>& combined,
                                              const FingerprintConfig& config) {
-  std::vector<LoopCandidate> sorted = candidates;
-  const auto travel = [&](const LoopCandidate& c) { return combined.at(c.i).odometry.travel_m; };
-  std::sort(sorted.begin(), sorted.end(), [&](const LoopCandidate& a, const LoopCandidate& b) {
-    return std::pair(travel(a), a) < std::pair(travel(b), b);
+  std::vector<Screened> sorted;
+  sorted.reserve(candidates.size());
+  for (const LoopCandidate& c : candidates) {
+    sorted.push_back({c, distinct_tags(combined.at(c.i)),
+                      summed_cosine(combined.at(c.i), combined.at(c.j))});
+  }
+  const auto travel = [&](const Screened& s) { return combined[s.c.i].odometry.travel_m; };
+  std::sort(sorted.begin(), sorted.end(), [&](const Screened& a, const Screened& b) {
+    return std::pair(travel(a), a.c) < std::pair(travel(b), b.c);
   });
-  std::vector<std::size_t> tags(sorted.size());
-  for (std::size_t c = 0; c < sorted.size(); ++c) tags[c] = distinct_tags(combined[sorted[c].i]);
   std::vector<LoopCandidate> kept;
   std::size_t lo = 0;
   for (std::size_t c = 0; c < sorted.size(); ++c) {
@@ -258,9 +269,9 @@ std::vector<LoopCandidate> screen_candidates(const std::vector<LoopCandidate>& c
     bool best = true;
     for (std::size_t o = lo; o < sorted.size() && best; ++o) {
       if (travel(sorted[o]) - d > config.screening_window_m) break;
-      if (o != c && !beats(sorted[c], tags[c], sorted[o], tags[o])) best = false;
+      if (o != c && !beats(sorted[c], sorted[o])) best = false;
     }
-    if (best) kept.push_back(sorted[c]);
+    if (best) kept.push_back(sorted[c].c);
   }
   std::sort(kept.begin(), kept.end());
   return kept;

@@ -17,6 +17,7 @@
 #include <Eigen/LU>
 #include <Eigen/SparseCholesky>
 
+#include "rfidslam/graph/edge_errors.hpp"
 #include "rfidslam/graph/linear_solve.hpp"
 
 namespace rfidslam::fingerprints {
@@ -396,6 +397,52 @@ PreparedRun prepare_fingerprints(const std::vector<Fingerprint>& raw, std::size_
   return prepare_combined(std::move(p), config, watch);
 }
 
+namespace {
+
+/// Builds and optimises the graph of r.loop_closures; then, while the loop edge with the
+/// largest chi2 exceeds config.loop_max_chi2, moves it to r.rejected_loop_closures and starts
+/// again from odometry (so the result does not depend on the previous solution).
+void optimize_with_consistent_loops(const PreparedRun& prepared, const FingerprintConfig& config,
+                                    FingerprintSlamResult& r) {
+  for (;;) {
+    std::vector<std::size_t> keys;
+    if (config.graph_keyframe_spacing_m > 0.0) {
+      keys = keyframes(prepared.combined, config);
+      r.graph = build_keyframe_graph(prepared.combined, r.loop_closures, keys, config);
+    } else {
+      r.graph = build_pose_graph(prepared.combined, r.loop_closures, config);
+    }
+    if (!r.loop_closures.empty()) {
+      if (config.graph_orientation_first) initialize_orientation_first(r.graph);
+      r.optimization = graph::optimize(r.graph, config.optimizer);
+    }
+    r.estimate.clear();
+    if (config.graph_keyframe_spacing_m > 0.0) {
+      r.estimate = interpolate_keyframes(prepared.combined, r.graph, keys);
+    } else {
+      for (const graph::PoseVertex& v : r.graph.poses()) r.estimate.push_back(v.pose);
+    }
+    if (config.loop_max_chi2 <= 0.0 || r.loop_closures.empty()) return;
+    // Both graphs add the loop edges last, in the order of r.loop_closures.
+    const std::vector<graph::PoseEdge>& edges = r.graph.pose_edges();
+    const std::size_t first_loop = edges.size() - r.loop_closures.size();
+    std::size_t worst = 0;
+    double worst_chi2 = -1.0;
+    for (std::size_t l = 0; l < r.loop_closures.size(); ++l) {
+      const double c = graph::edge_chi2(r.graph, edges[first_loop + l]);
+      if (c > worst_chi2) {
+        worst_chi2 = c;
+        worst = l;
+      }
+    }
+    if (worst_chi2 <= config.loop_max_chi2) return;
+    r.rejected_loop_closures.push_back(r.loop_closures[worst]);
+    r.loop_closures.erase(r.loop_closures.begin() + std::ptrdiff_t(worst));
+  }
+}
+
+}  // namespace
+
 FingerprintSlamResult estimate(const PreparedRun& prepared, const FingerprintConfig& config) {
   config.validate();
   FingerprintSlamResult r;
@@ -410,22 +457,7 @@ FingerprintSlamResult estimate(const PreparedRun& prepared, const FingerprintCon
   if (!screened.empty()) r.loop_closures = to_loop_closures(screened, prepared.model.table);
   watch.lap(r.times.screen_s, r.cpu_times.screen_s);
 
-  if (config.graph_keyframe_spacing_m > 0.0) {
-    const std::vector<std::size_t> keys = keyframes(prepared.combined, config);
-    r.graph = build_keyframe_graph(prepared.combined, r.loop_closures, keys, config);
-    if (!r.loop_closures.empty()) {
-      if (config.graph_orientation_first) initialize_orientation_first(r.graph);
-      r.optimization = graph::optimize(r.graph, config.optimizer);
-    }
-    r.estimate = interpolate_keyframes(prepared.combined, r.graph, keys);
-  } else {
-    r.graph = build_pose_graph(prepared.combined, r.loop_closures, config);
-    if (!r.loop_closures.empty()) {
-      if (config.graph_orientation_first) initialize_orientation_first(r.graph);
-      r.optimization = graph::optimize(r.graph, config.optimizer);
-    }
-    for (const graph::PoseVertex& v : r.graph.poses()) r.estimate.push_back(v.pose);
-  }
+  optimize_with_consistent_loops(prepared, config, r);
   watch.lap(r.times.optimize_s, r.cpu_times.optimize_s);
   for (const Fingerprint& f : prepared.combined) {
     r.odometry.push_back(f.odometry.pose);

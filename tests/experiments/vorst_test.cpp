@@ -74,12 +74,17 @@ TEST(VorstTables, TableOneAggregatesTourMeansByHand) {
 
 TEST(VorstTables, TableThreeShowsPowerRowsAndTags) {
   const std::map<double, std::vector<std::map<std::string, double>>> by_power = {
-      {0.0, {{{"p0.80_mean_m", 0.5}, {"tags_per_inquiry", 10.0}}}},
-      {12.0, {{{"p0.80_mean_m", 0.25}, {"tags_per_inquiry", 3.0}}}}};
+      {0.0, {{{"p0.80_mean_m", 0.5}, {"tags_per_inquiry", 10.0}, {"p0.80_loops", 4.0},
+              {"p0.80_loop_error_m", 0.2}}}},
+      {12.0, {{{"p0.80_mean_m", 0.25}, {"tags_per_inquiry", 3.0}, {"p0.80_loops", 0.0},
+               {"p0.80_loop_error_m", 0.0}},
+              {{"p0.80_mean_m", 0.25}, {"tags_per_inquiry", 3.0}, {"p0.80_loops", 2.0},
+               {"p0.80_loop_error_m", 0.1}}}}};
   const std::string t = vorst_table3(by_power, 0.8);
-  EXPECT_NE(t.find("| full | 0.500 +- 0.000 | 0.500 | 0.500 | 10.0 | 0.446 +- 0.091"),
+  EXPECT_NE(t.find("| full | 0.500 +- 0.000 | 0.500 | 0.500 | 10.0 | 4.0 | 0.200 | 0.446 +- 0.091"),
             std::string::npos) << t;
-  EXPECT_NE(t.find("| -12 dB | 0.250 +- 0.000 | 0.250 | 0.250 | 3.0 | 0.259 +- 0.115"),
+  // Constraints per tour over both tours; their error only over the tour that has some.
+  EXPECT_NE(t.find("| -12 dB | 0.250 +- 0.000 | 0.250 | 0.250 | 3.0 | 1.0 | 0.100 | 0.259 +- 0.115"),
             std::string::npos) << t;
 }
 

@@ -48,6 +48,12 @@ TEST(CovarianceTable, GroupsPositivesByLeaveOneOutPosteriorAndPoolsSparseBins) {
   EXPECT_EQ(table.lookup(0.5).pooled_samples, 2u);
   EXPECT_NEAR(table.lookup(0.99).posterior, 1.0, 1e-15);
   EXPECT_EQ(table.lookup(0.0).samples, 0u);
+  // About zero (the loop edge's measurement): bin 1 holds x = 0, 0.1, 0.2: sample variance
+  // 0.01 plus the squared mean 0.01; about its mean only the variance.
+  EXPECT_NEAR(table.lookup(1.0).relative.cov(0, 0), 0.02, 1e-12);
+  FingerprintConfig centred = config;
+  centred.covariance_about_zero = false;
+  EXPECT_NEAR(CovarianceTable(t, knn, centred).lookup(1.0).relative.cov(0, 0), 0.01, 1e-12);
 }
 
 }  // namespace

@@ -3,6 +3,9 @@
 // labels agree with ground truth; degenerate runs give clear errors or empty results.
 #include "rfidslam/fingerprints/pipeline.hpp"
 
+#include <algorithm>
+#include <optional>
+
 #include <gtest/gtest.h>
 
 #include "rfidslam/core/errors.hpp"
@@ -61,6 +64,41 @@ TEST(FingerprintSlam, SelfSupervisedLabelsAgreeWithGroundTruth) {
   }
   EXPECT_GT(positives, 50u);
   EXPECT_GT(double(agree) / double(t.size()), 0.97);
+}
+
+TEST(FingerprintSlam, ConsistencyCheckDropsAPlantedFalseLoopClosure) {
+  const RunData& run = scenario_run();
+  PreparedRun p = prepare_run(run, kIndexed);
+  const double clean = mean_ate(estimate(p, kIndexed).estimate, run);
+  // A certain (p = 1) candidate between two places > 5 m apart in truth, at an i with no other
+  // candidate within 2 m of travel (so screening keeps it) and >= 20 m of travel after j.
+  const auto travel = [&](std::size_t k) { return p.combined[k].odometry.travel_m; };
+  const auto truth_gap = [&](std::size_t a, std::size_t b) {
+    return (run.truth[a].pose.translation() - run.truth[b].pose.translation()).norm();
+  };
+  std::optional<LoopCandidate> planted;
+  for (std::size_t i = p.combined.size() - 1; i > 0 && !planted; --i) {
+    const bool alone = std::none_of(p.lc_positive.begin(), p.lc_positive.end(), [&](const auto& c) {
+      return std::abs(travel(c.i) - travel(i)) < 2.0;
+    });
+    for (std::size_t j = 0; alone && j < i && travel(i) - travel(j) >= 20.0; ++j) {
+      if (truth_gap(i, j) > 5.0) {
+        planted = LoopCandidate{i, j, 1.0};
+        break;
+      }
+    }
+  }
+  ASSERT_TRUE(planted);
+  p.lc_positive.push_back(*planted);
+  const FingerprintSlamResult checked = estimate(p, kIndexed);
+  ASSERT_EQ(checked.rejected_loop_closures.size(), 1u);
+  EXPECT_EQ(checked.rejected_loop_closures[0].candidate, *planted);
+  EXPECT_NEAR(mean_ate(checked.estimate, run), clean, 1e-9);
+  FingerprintConfig unchecked = kIndexed;
+  unchecked.loop_max_chi2 = 0.0;  // the paper: every screened candidate is an edge
+  const FingerprintSlamResult kept = estimate(p, unchecked);
+  EXPECT_TRUE(kept.rejected_loop_closures.empty());
+  EXPECT_GT(mean_ate(kept.estimate, run), clean + 0.1);
 }
 
 TEST(OnlineFingerprintSlam, FinishEqualsBatchAndCorrectsOnTheWay) {

@@ -26,8 +26,9 @@ class CovarianceTable {
   CovarianceTable() = default;
   /// Groups the LC+ rows of `training` by their leave-one-out posterior under `classifier`.
   /// A bin with fewer than covariance_min_samples pools the nearest bins until it has enough
-  /// (or all); each std is floored at covariance_min_sigma_*. With no LC+ rows, every bin holds
-  /// the floor covariance.
+  /// (or all); each std is floored at covariance_min_sigma_*, then (covariance_about_zero) the
+  /// mean's outer product is added, so cov is the second moment about the zero measurement.
+  /// With no LC+ rows, every bin holds the floor covariance.
   CovarianceTable(const TrainingSet& training, const KnnClassifier& classifier,
                   const FingerprintConfig& config);
 

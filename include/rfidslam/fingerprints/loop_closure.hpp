@@ -122,7 +122,9 @@ std::vector<LoopCandidate> classify_pairs(
 
 /// Screening: a candidate survives if it beats every other candidate whose outgoing node lies
 /// within screening_window_m of its own along the path: higher posterior, then more tag ids in
-/// the outgoing fingerprint, then the smaller (i, j). Result sorted by (i, j).
+/// the outgoing fingerprint (the paper's keys), then the higher summed_cosine of the pair (the
+/// most similar partner among equally certain ones: the posterior saturates at 1 for a run of
+/// neighbouring j), then the smaller (i, j). Result sorted by (i, j).
 std::vector<LoopCandidate> screen_candidates(const std::vector<LoopCandidate>& candidates,
                                              const std::vector<Fingerprint>& combined,
                                              const FingerprintConfig& config);

@@ -67,6 +67,8 @@ struct PreparedRun {
 struct FingerprintSlamResult {
   std::vector<LoopCandidate> candidates;  ///< p >= theta_p, before screening
   std::vector<LoopClosure> loop_closures; ///< after screening: the graph's loop edges
+  /// screened, but dropped as inconsistent (chi2 > config.loop_max_chi2), in order of removal
+  std::vector<LoopClosure> rejected_loop_closures;
   graph::PoseGraph graph;  ///< optimised; vertex k = inquiry k (keyframe graph: keyframes only)
   graph::OptimizeResult optimization;
   std::vector<Pose2> odometry;  ///< odometric pose per inquiry
