@@ -67,6 +67,7 @@ nlohmann::json metrics_json(const fingerprints::FingerprintSlamResult& r,
                       {"pairs_classified", p.pairs_classified},
                       {"candidates", r.candidates.size()},
                       {"loop_closures", r.loop_closures.size()},
+                      {"rejected_loop_closures", r.rejected_loop_closures.size()},
                       {"optimizer_status", graph::to_string(r.optimization.status)},
                       {"seconds", r.times.total()},
                       {"notes", p.notes}};
