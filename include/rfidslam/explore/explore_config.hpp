@@ -57,7 +57,7 @@ struct ExploreConfig {
   TagMemoryConfig memory;             ///< resolution and epsilon of V_r, F_o and the tags
   UtilityConfig utility;
   int tags_per_robot = 100;           ///< magazine of the tag dropper
-  double drop_spacing_m = 2.0;        ///< drop when no known tag is closer (sweep: docs) [m]
+  double drop_spacing_m = 1.0;        ///< drop when no known tag is closer (sweeps: docs) [m]
   double drop_narrow_spacing_m = 2.0; ///< ... or this, in a narrow passage [m]
   double narrow_clearance_m = 0.8;    ///< walls within this on both sides = narrow passage [m]
   double tag_read_radius_m = 0.3;     ///< HF antenna under the robot reads tags this close [m]
