@@ -37,6 +37,8 @@ struct TrackArgs {
   bool no_slip = false;
   bool no_scan_matching = false;
   bool no_imu = false;
+  bool imu_heading = false;
+  bool default_motion_noise = false;
   double laser_range_m = 0.0;
   double search_linear_m = -1.0;
   double search_angular_deg = -1.0;
@@ -45,10 +47,11 @@ struct TrackArgs {
 };
 
 tracking::TrackerConfig make_config(const TrackArgs& a, const Run& run) {
-  tracking::TrackerConfig config = default_tracker_config(run);
+  tracking::TrackerConfig config = default_tracker_config(run, !a.default_motion_noise);
   config.use_slip_detector = !a.no_slip;
   config.use_scan_matching = !a.no_scan_matching;
   config.use_imu = !a.no_imu;
+  config.heading_from_imu = a.imu_heading;
   if (a.search_linear_m >= 0.0) config.scan_matcher.search_linear_m = a.search_linear_m;
   if (a.search_angular_deg >= 0.0) config.scan_matcher.search_angular_rad = deg_to_rad(a.search_angular_deg);
   if (a.max_far_fraction >= 0.0) config.scan_matcher.max_far_fraction = a.max_far_fraction;
@@ -175,6 +178,7 @@ void run_track(const TrackArgs& a) {
   io::Metrics metrics = track_metrics(a.run, run, result, config, seconds);
   metrics.input("slip_model", a.slip_model.empty() ? "none" : a.slip_model);
   metrics.input("laser_range_m", a.laser_range_m);
+  metrics.input("motion_noise", !a.default_motion_noise && simulated_robot(run) ? "robot_config" : "default");
   if (!a.relations.empty()) add_relation_metrics(metrics, a, run, tracked, odometry);
   metrics.write(out.path() / "metrics.json");
   io::write_json(out.path() / "config.json", config_json(config));
@@ -197,6 +201,10 @@ void add_track_command(CLI::App& app) {
   cmd->add_flag("--no-slip-detector", a->no_slip, "do not detect slip");
   cmd->add_flag("--no-scan-matching", a->no_scan_matching, "odometry (and IMU) only");
   cmd->add_flag("--no-imu", a->no_imu, "turn from the encoders even when an IMU is present");
+  cmd->add_flag("--imu-heading", a->imu_heading,
+                "the IMU's yaw is the absolute heading: start at the first IMU yaw, not the start pose's");
+  cmd->add_flag("--default-motion-noise", a->default_motion_noise,
+                "the generic motion noise even when run.yaml carries the simulated robot's config");
   cmd->add_option("--laser-range", a->laser_range_m, "clip the laser to this range [m] (e.g. 4 for a Hokuyo URG)");
   cmd->add_option("--search-linear", a->search_linear_m, "scan matcher search window +- [m]");
   cmd->add_option("--search-angular", a->search_angular_deg, "scan matcher search window +- [deg]");

@@ -14,9 +14,11 @@
 #include "rfidslam/core/trajectory.hpp"
 #include "rfidslam/eval/ate.hpp"
 #include "rfidslam/eval/nees.hpp"
+#include "rfidslam/experiments/tracking_experiments.hpp"
 #include "rfidslam/io/carmen.hpp"
 #include "rfidslam/io/metrics.hpp"
 #include "rfidslam/io/run_io.hpp"
+#include "rfidslam/io/sim_config_io.hpp"
 #include "rfidslam/io/text_reader.hpp"
 #include "rfidslam/tracking/slip_detector.hpp"
 #include "rfidslam/tracking/tracker.hpp"
@@ -41,8 +43,22 @@ inline std::optional<tracking::SlipModel> load_slip_model(const std::string& pat
   return tracking::slip_model_from_text(io::read_text_file(path), path);
 }
 
-inline tracking::TrackerConfig default_tracker_config(const Run& run) {
+/// The simulated robot's config that `rfidslam simulate` stores in run.yaml (none for logs).
+inline std::optional<sim::RobotConfig> simulated_robot(const Run& run) {
+  const auto it = run.info.parameters.find("robot_config");
+  if (it == run.info.parameters.end()) return std::nullopt;
+  return io::parse_robot_config(it->second, "run.yaml robot_config");
+}
+
+/// With `robot_noise`, a simulated run is tracked with its robot's own motion noise
+/// (experiments::motion_noise_of; docs/tracking.md, session 4), others with the defaults.
+inline tracking::TrackerConfig default_tracker_config(const Run& run, bool robot_noise = true) {
   tracking::TrackerConfig config;
+  if (robot_noise) {
+    if (const std::optional<sim::RobotConfig> robot = simulated_robot(run)) {
+      config.motion = experiments::motion_noise_of(*robot, config.scan_matcher.keyframe_distance_m, config.motion);
+    }
+  }
   if (!run.truth.empty()) {
     config.start_pose = run.truth.front().pose;
   } else if (run.wheel_ticks.size() < 2 && !run.odometry.empty()) {
@@ -140,12 +156,15 @@ inline nlohmann::ordered_json config_json(const tracking::TrackerConfig& c) {
           {"track_width_scale", c.track_width_scale},
           {"tag_passage_gap_s", c.tag_passage_gap_s},
           {"start_pose", {c.start_pose.x(), c.start_pose.y(), c.start_pose.yaw()}},
+          {"heading_from_imu", c.heading_from_imu},
+          {"match_gate_chi2", c.match_gate_chi2},
           {"motion", {{"sigma_d_m_per_sqrt_m", n.sigma_d_m_per_sqrt_m},
                       {"sigma_lateral_m_per_sqrt_m", n.sigma_lateral_m_per_sqrt_m},
                       {"sigma_alpha_rad_per_sqrt_m", n.sigma_alpha_rad_per_sqrt_m},
                       {"sigma_alpha_rad_per_sqrt_rad", n.sigma_alpha_rad_per_sqrt_rad},
                       {"sigma_imu_rad_per_sqrt_s", n.sigma_imu_rad_per_sqrt_s},
-                      {"slip_sigma_m_per_sqrt_m", n.slip_sigma_m_per_sqrt_m}}},
+                      {"slip_sigma_m_per_sqrt_m", n.slip_sigma_m_per_sqrt_m},
+                      {"imu_yaw_white_rad", n.imu_yaw_white_rad}}},
           {"scan_matcher", {{"resolution_m", s.resolution_m},
                             {"likelihood_sigma_m", s.likelihood_sigma_m},
                             {"window_keyframes", s.window_keyframes},

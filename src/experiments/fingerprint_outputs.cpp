@@ -123,6 +123,7 @@ Run with_imu_heading(const Run& run) {
   tracker.use_scan_matching = false;
   tracker.use_slip_detector = false;
   tracker.use_imu = true;
+  tracker.heading_from_imu = true;
   if (!run.odometry.empty()) tracker.start_pose = run.odometry.front().pose;
   const tracking::TrackResult track = tracking::track(run, tracker);
   Run out = run;

@@ -121,14 +121,6 @@ tags::TagSlamConfig slam_config_for(const std::vector<Run>& runs, tags::TagSlamC
   return config;
 }
 
-tracking::TrackerConfig tracker_config(const Run& run, const TagSlamPipelineConfig& config) {
-  tracking::TrackerConfig tracker = config.tracker;
-  if (config.heading_from_imu && config.tracker.use_imu && !run.imu.empty()) {
-    tracker.start_pose = Pose2(0.0, 0.0, run.imu.front().yaw_rad);
-  }
-  return tracker;
-}
-
 }  // namespace
 
 void TagSlamPipelineConfig::validate() const {
@@ -146,7 +138,7 @@ TagSlamPipelineResult track_runs(const std::vector<Run>& runs,
   for (std::size_t r = 0; r < runs.size(); ++r) {
     RobotOutcome robot;
     robot.name = runs[r].info.robot_description.name + "_" + std::to_string(r);
-    robot.track = tracking::track(runs[r], tracker_config(runs[r], config), slip_model);
+    robot.track = tracking::track(runs[r], config.tracker, slip_model);
     robot.tracked = tracked_trajectory(robot.track);
     robot.odometry = dead_reckoning(robot.track);
     robot.truth = to_trajectory(runs[r].truth);

@@ -5,7 +5,7 @@ rfidslam_add_test(tracking_tests
 # Scenario tests on simulated runs (the library itself does not depend on the simulator).
 rfidslam_add_test(tracking_sim_tests
   SOURCES simulated_drift_test.cpp
-  DEPS rfidslam::tracking rfidslam::sim rfidslam::world)
+  DEPS rfidslam::tracking rfidslam::sim rfidslam::world rfidslam::experiments)
 # The readers of real laser logs (io/carmen.hpp) belong to the tracking work.
 rfidslam_add_test(tracking_io_tests
   SOURCES carmen_test.cpp

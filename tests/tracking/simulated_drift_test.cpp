@@ -6,13 +6,18 @@
 // slip detector (trained on other simulated drives) the EKF must beat raw odometry.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include "rfidslam/core/random.hpp"
+#include "rfidslam/experiments/tracking_experiments.hpp"
 #include "rfidslam/sim/robot_config.hpp"
 #include "rfidslam/sim/simulation.hpp"
 #include "rfidslam/sim/tour.hpp"
 #include "rfidslam/tracking/tracker.hpp"
+#include "rfidslam/tracking/wheel_odometry.hpp"
 #include "rfidslam/world/generator.hpp"
 
 namespace rfidslam::tracking {
@@ -86,6 +91,63 @@ TEST(SimulatedDrift, ImuAndSlipDetectorBeatRawOdometryAtHighNoise) {
         << (model == &tree ? "tree" : "threshold") << ": raw " << raw.position_m
         << " m, EKF without detector " << imu.position_m << " m";
     EXPECT_FALSE(detected.slips.empty());
+  }
+}
+
+// The tracker's motion noise for a simulated robot (experiments::motion_noise_of) is what its
+// encoders really do: over stretches of one keyframe distance (0.25 m of travel) without slip
+// or pushing, the encoders' distance minus the body's true path length, divided by the
+// predicted std, has an rms near 1 (measured 1.58 / 1.11 / 1.11 at low / medium / bad; the
+// default 5 cm/sqrt(m) gives 0.05 / 0.10 / 0.92: far too loose below `bad`).
+TEST(SimulatedDrift, TheRobotsMotionNoiseMatchesItsEncoders) {
+  for (const sim::OdometryNoiseLevel level :
+       {sim::OdometryNoiseLevel::kLow, sim::OdometryNoiseLevel::kMedium, sim::OdometryNoiseLevel::kBad}) {
+    const rfidslam::Run run = simulate(11, 12, level, 60.0);
+    sim::RobotConfig robot = sim::robot_preset("kleiner");
+    robot.encoders.noise = sim::odometry_noise(level);
+    const MotionNoise noise = experiments::motion_noise_of(robot, 0.25);
+    // True path length at the truth's times, and whether the body was slipping or stuck.
+    std::vector<double> path{0.0};
+    for (std::size_t i = 1; i < run.truth.size(); ++i) {
+      path.push_back(path.back() + (run.truth[i].pose.translation() - run.truth[i - 1].pose.translation()).norm());
+    }
+    const auto path_at = [&](double t) {
+      const auto it = std::lower_bound(run.truth.begin(), run.truth.end(), t,
+                                       [](const TruthState& s, double v) { return s.t_s < v; });
+      const auto i = static_cast<std::size_t>(std::clamp<std::ptrdiff_t>(it - run.truth.begin(), 1, static_cast<std::ptrdiff_t>(run.truth.size()) - 1));
+      const double f = std::clamp((t - run.truth[i - 1].t_s) / (run.truth[i].t_s - run.truth[i - 1].t_s), 0.0, 1.0);
+      return path[i - 1] + f * (path[i] - path[i - 1]);
+    };
+    const auto disturbed = [&](double t0, double t1) {
+      return std::any_of(run.truth.begin(), run.truth.end(), [&](const TruthState& s) {
+        return s.t_s >= t0 - 0.1 && s.t_s <= t1 + 0.1 && (s.slipping || s.stuck);
+      });
+    };
+    const std::vector<OdometryStep> steps = wheel_odometry_steps(run.wheel_ticks, run.info.robot_description);
+    double sum_z2 = 0.0;
+    double sum_default_z2 = 0.0;
+    std::size_t n = 0;
+    double d = 0.0;
+    double t0 = steps.front().t0_s;
+    for (const OdometryStep& s : steps) {
+      d += s.d_m;
+      if (std::abs(d) < 0.25) continue;
+      if (!disturbed(t0, s.t1_s)) {
+        const double e = std::abs(d) - (path_at(s.t1_s) - path_at(t0));
+        sum_z2 += e * e / (noise.sigma_d_m_per_sqrt_m * noise.sigma_d_m_per_sqrt_m * std::abs(d));
+        sum_default_z2 += e * e / (MotionNoise{}.sigma_d_m_per_sqrt_m * MotionNoise{}.sigma_d_m_per_sqrt_m * std::abs(d));
+        ++n;
+      }
+      d = 0.0;
+      t0 = s.t1_s;
+    }
+    ASSERT_GT(n, 50U);
+    const double rms = std::sqrt(sum_z2 / static_cast<double>(n));
+    const double rms_default = std::sqrt(sum_default_z2 / static_cast<double>(n));
+    std::printf("%s: %zu stretches, normalised error rms %.2f (default noise %.3f)\n",
+                std::string(sim::to_string(level)).c_str(), n, rms, rms_default);
+    EXPECT_GT(rms, 0.5) << sim::to_string(level);
+    EXPECT_LT(rms, 2.0) << sim::to_string(level);
   }
 }
 

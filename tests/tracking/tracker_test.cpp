@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "synthetic_world.hpp"
 #include "test_support.hpp"
 
@@ -150,6 +152,50 @@ TEST(Tracker, MatchesThatDisagreeWithOdometryAreGated) {
   };
   EXPECT_LT(error_at(gated), 0.02);
   EXPECT_GT(error_at(open), 0.03);
+}
+
+// TrackerConfig::heading_from_imu: the IMU's yaw is the world heading, the start pose gives
+// only the position; otherwise the IMU is aligned with the start pose's yaw.
+TEST(Tracker, TheImuYawIsTheAbsoluteHeadingWhenAsked) {
+  rfidslam::Run run;
+  run.info.robot_description.ticks_per_metre = 1000.0;
+  run.info.robot_description.track_width_m = 0.4;
+  for (int k = 0; k <= 100; ++k) {
+    const double t = 0.02 * k;
+    WheelTicks ticks{.t_s = t};
+    for (std::size_t w = 0; w < 4; ++w) ticks.ticks[w] = 4 * k;  // 0.2 m/s straight ahead
+    run.wheel_ticks.push_back(ticks);
+    run.imu.push_back({t, 0.7, 0.0});
+  }
+  TrackerConfig config{.use_scan_matching = false, .use_slip_detector = false, .start_pose = Pose2(1.0, 2.0, 0.0)};
+  const TrackResult aligned = track(run, config);
+  EXPECT_EQ(aligned.orientation_source, "imu");
+  EXPECT_NEAR(aligned.poses.back().estimate.pose.yaw(), 0.0, 1e-9);
+  EXPECT_NEAR(aligned.poses.back().estimate.pose.x(), 1.4, 1e-3);
+  config.heading_from_imu = true;
+  const TrackResult absolute = track(run, config);
+  EXPECT_EQ(absolute.orientation_source, "imu_absolute");
+  EXPECT_NEAR(absolute.start_pose.yaw(), 0.7, 1e-12);
+  EXPECT_NEAR(absolute.poses.back().estimate.pose.yaw(), 0.7, 1e-9);
+  EXPECT_NEAR(absolute.poses.back().estimate.pose.x(), 1.0 + 0.4 * std::cos(0.7), 1e-3);
+  EXPECT_NEAR(absolute.poses.back().estimate.pose.y(), 2.0 + 0.4 * std::sin(0.7), 1e-3);
+  config.use_imu = false;  // no IMU heading to take: the start pose as it is
+  EXPECT_NEAR(track(run, config).start_pose.yaw(), 0.0, 1e-12);
+}
+
+// The benchmark's synthetic room (session 3: the gate rejected 44 % of its matches). Its truth
+// then drove sideways, which encoders cannot see; a skid-steered robot that drives along its
+// heading, with the same 2 % scale error and an exact IMU, has almost no match gated.
+TEST(Tracker, OdometryGateKeepsTheMatchesOfAConsistentDrive) {
+  const std::vector<testing::Segment> room = testing::small_room();
+  // A circle of radius 1.67 m around the room's block, one and a half times.
+  const rfidslam::Run run = testing::drive({{0.2, 0.12, 80.0}}, Pose2(1.17, 0.0, kPi / 2),
+                                           DriveOptions{.wheel_scale_error = 0.02, .imu = true, .walls = &room});
+  const TrackResult r = track(run, TrackerConfig{});
+  const auto gated = std::count_if(r.scans.begin(), r.scans.end(), [](const ScanLogEntry& e) { return e.gated; });
+  EXPECT_LT(static_cast<double>(gated), 0.02 * static_cast<double>(r.scans.size()));
+  EXPECT_GT(r.count(ScanStatus::kMatched), r.scans.size() * 9 / 10);
+  EXPECT_LT((r.poses.back().estimate.pose.translation() - run.truth.back().pose.translation()).norm(), 0.05);
 }
 
 TEST(Tracker, ScansWithManyFarReadingsAreSkipped) {

@@ -18,16 +18,21 @@
 
 namespace rfidslam::experiments {
 
+/// The pipeline's tracker: each robot's track starts at (0, 0, first IMU yaw)
+/// (tracking::TrackerConfig::heading_from_imu): the IMU's yaw is absolute (compass referenced,
+/// as Kleiner's), so robots that started anywhere share the orientation of their frames and the
+/// tags that tie them need only give the translations (the linear merge).
+inline tracking::TrackerConfig pipeline_tracker_config() {
+  tracking::TrackerConfig config;
+  config.heading_from_imu = true;
+  return config;
+}
+
 struct TagSlamPipelineConfig {
-  tracking::TrackerConfig tracker;
+  tracking::TrackerConfig tracker = pipeline_tracker_config();
   tags::TagSlamConfig slam;
   bool build_map = true;
   mapping::MapBuildConfig map;
-  /// Start each robot's track at (0, 0, first IMU yaw): the IMU's yaw is absolute (compass
-  /// referenced, as Kleiner's), so robots that started anywhere share the orientation of their
-  /// frames and the tags that tie them need only give the translations (the linear merge).
-  /// Off: every track starts at tracker.start_pose.
-  bool heading_from_imu = true;
   void validate() const;
 };
 
