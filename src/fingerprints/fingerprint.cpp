@@ -111,7 +111,6 @@ void merge_entries(SparseCounts& entries) {
     }
   }
   entries.resize(out);
-  if (entries.capacity() > 2 * out) entries.shrink_to_fit();  // combined sums shrink ~4x
 }
 
 std::string antenna_error(std::size_t inquiry, double t_s, std::uint32_t antenna,
@@ -173,6 +172,9 @@ std::vector<Fingerprint> make_fingerprints(const Run& run, std::size_t antennas,
   tbb::parallel_for(std::size_t{0}, out.size(), [&](std::size_t k) {
     const UhfInquiry& q = run.uhf_inquiries[k];
     std::vector<SparseCounts> per_antenna(antennas);
+    for (const UhfAntennaReads& reads : q.antennas) {  // exact sizes: no growth slack
+      per_antenna[reads.antenna].reserve(per_antenna[reads.antenna].size() + reads.tags.size());
+    }
     for (const UhfAntennaReads& reads : q.antennas) {
       for (const UhfTagCount& c : reads.tags) {
         if (c.count > 0) per_antenna[reads.antenna].push_back({c.tag, double(c.count)});
@@ -203,18 +205,22 @@ Fingerprint combine_one(const std::vector<Fingerprint>& raw, std::size_t t,
   while (first > 0 && combination_weight(ft.odometry, raw[first - 1].odometry, config) != 0.0) {
     --first;
   }
+  // Concatenated and merged in a per-thread buffer, then copied at its final size: at 10^6
+  // inquiries, growing and shrinking every sum in place fragmented the heap by gigabytes.
+  thread_local SparseCounts scratch;
+  std::vector<double> weight(t + 1 - first);
+  for (std::size_t j = first; j <= t; ++j) {
+    weight[j - first] = combination_weight(ft.odometry, raw[j].odometry, config);
+  }
   for (std::size_t a = 0; a < sums.size(); ++a) {
-    std::size_t entries = 0;
-    for (std::size_t j = first; j <= t; ++j) entries += raw[j].antennas[a].size();
-    sums[a].reserve(entries);
-  }
-  for (std::size_t j = t + 1; j-- > first;) {  // newest first, as the sums were always formed
-    const double w = combination_weight(ft.odometry, raw[j].odometry, config);
-    for (std::size_t a = 0; a < sums.size(); ++a) {
-      for (const TagWeight& e : raw[j].antennas[a]) sums[a].push_back({e.tag, w * e.weight});
+    scratch.clear();
+    for (std::size_t j = t + 1; j-- > first;) {  // newest first, as the sums were always formed
+      const double w = weight[j - first];
+      for (const TagWeight& e : raw[j].antennas[a]) scratch.push_back({e.tag, w * e.weight});
     }
+    merge_entries(scratch);
+    sums[a].assign(scratch.begin(), scratch.end());
   }
-  for (SparseCounts& a : sums) merge_entries(a);
   return Fingerprint{.inquiry = ft.inquiry, .odometry = ft.odometry, .antennas = std::move(sums)};
 }
 

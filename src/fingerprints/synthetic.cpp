@@ -112,10 +112,13 @@ double hashed_gaussian(std::uint64_t a, std::uint64_t b, std::uint64_t c) {
 }
 
 int shelves_between(const Warehouse& w, double ya, double yt) {
+  // (s > ya) != (s > yt) holds for the shelves in (min, max]: a range of the sorted shelf_y
+  // (a loop over all shelves made the source quadratic-ish: 48 shelves at 10^6 inquiries).
+  const auto begin = std::upper_bound(w.shelf_y.begin(), w.shelf_y.end(), std::min(ya, yt));
+  const auto end = std::upper_bound(begin, w.shelf_y.end(), std::max(ya, yt));
   int n = 0;
-  for (double s : w.shelf_y) {
-    if (std::abs(s - yt) < 0.25) continue;  // the tag's own shelf
-    if ((s > ya) != (s > yt)) ++n;
+  for (auto s = begin; s != end; ++s) {
+    if (std::abs(*s - yt) >= 0.25) ++n;  // not the tag's own shelf
   }
   return n;
 }
