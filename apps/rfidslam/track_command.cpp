@@ -43,6 +43,10 @@ struct TrackArgs {
   double search_linear_m = -1.0;
   double search_angular_deg = -1.0;
   double max_far_fraction = -1.0;
+  double match_range_margin_m = -1.0;
+  double likelihood_sigma_m = -1.0;
+  double keyframe_distance_m = -1.0;
+  int window_keyframes = -1;
   double relation_gap_s = 1.0;
 };
 
@@ -55,6 +59,10 @@ tracking::TrackerConfig make_config(const TrackArgs& a, const Run& run) {
   if (a.search_linear_m >= 0.0) config.scan_matcher.search_linear_m = a.search_linear_m;
   if (a.search_angular_deg >= 0.0) config.scan_matcher.search_angular_rad = deg_to_rad(a.search_angular_deg);
   if (a.max_far_fraction >= 0.0) config.scan_matcher.max_far_fraction = a.max_far_fraction;
+  if (a.match_range_margin_m >= 0.0) config.scan_matcher.match_range_margin_m = a.match_range_margin_m;
+  if (a.likelihood_sigma_m > 0.0) config.scan_matcher.likelihood_sigma_m = a.likelihood_sigma_m;
+  if (a.keyframe_distance_m > 0.0) config.scan_matcher.keyframe_distance_m = a.keyframe_distance_m;
+  if (a.window_keyframes > 0) config.scan_matcher.window_keyframes = static_cast<std::size_t>(a.window_keyframes);
   config.validate();
   return config;
 }
@@ -209,6 +217,10 @@ void add_track_command(CLI::App& app) {
   cmd->add_option("--search-linear", a->search_linear_m, "scan matcher search window +- [m]");
   cmd->add_option("--search-angular", a->search_angular_deg, "scan matcher search window +- [deg]");
   cmd->add_option("--max-far-fraction", a->max_far_fraction, "skip scans with more max-range beams than this share");
+  cmd->add_option("--match-range-margin", a->match_range_margin_m, "points this close to the range limit are mapped, not matched [m]");
+  cmd->add_option("--likelihood-sigma", a->likelihood_sigma_m, "smoothing of the scan matcher's likelihood field [m]");
+  cmd->add_option("--keyframe-distance", a->keyframe_distance_m, "new local-map keyframe after this travel [m]");
+  cmd->add_option("--window-keyframes", a->window_keyframes, "keyframe scans in the local map");
   cmd->callback([a] { run_track(*a); });
 }
 
