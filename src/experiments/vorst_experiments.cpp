@@ -76,6 +76,9 @@ std::map<std::string, double> vorst_run(const RunSpec& spec) {
   if (robust != spec.params.end()) {
     tour.pipeline.optimizer.robust = {graph::parse_robust_kernel(robust->second), 1.0, true};
   }
+  // Sequence support before screening (beyond the paper; "support=0" turns it off).
+  const auto support = spec.params.find("support");
+  tour.pipeline.support_min = support == spec.params.end() ? 1 : std::stoul(support->second);
   tour.thresholds = kThresholds;
   std::map<std::string, double> v = run_vorst_tour(tour);
   if (tour.world) v["world_tags"] = double(tour.world->uhf_tags.size());

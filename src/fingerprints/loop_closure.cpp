@@ -248,6 +248,43 @@ std::vector<LoopCandidate> classify_pairs(
   return out;
 }
 
+std::vector<LoopCandidate> supported_candidates(const std::vector<LoopCandidate>& candidates,
+                                                const std::vector<Fingerprint>& combined,
+                                                const FingerprintConfig& config) {
+  if (config.support_min == 0) return candidates;
+  const auto travel = [&](std::size_t k) { return combined.at(k).odometry.travel_m; };
+  std::vector<std::size_t> order(candidates.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return std::pair(travel(candidates[a].i), a) < std::pair(travel(candidates[b].i), b);
+  });
+  std::vector<std::uint8_t> keep(candidates.size(), 0);
+  std::size_t lo = 0;
+  for (std::size_t n = 0; n < order.size(); ++n) {
+    const LoopCandidate& c = candidates[order[n]];
+    const double d = travel(c.i);
+    while (d - travel(candidates[order[lo]].i) > config.support_max_offset_m) ++lo;
+    const Pose2& pi = combined[c.i].odometry.pose;
+    const Pose2& pj = combined[c.j].odometry.pose;
+    std::size_t support = 0;
+    for (std::size_t m = lo; m < order.size() && support < config.support_min; ++m) {
+      const LoopCandidate& o = candidates[order[m]];
+      const double offset = travel(o.i) - d;
+      if (offset > config.support_max_offset_m) break;
+      if (std::abs(offset) < config.support_min_offset_m) continue;
+      const Vec2 along_i = pi.between(combined[o.i].odometry.pose).translation();
+      const Vec2 along_j = pj.between(combined[o.j].odometry.pose).translation();
+      if ((along_i - along_j).norm() <= config.support_tolerance_m) ++support;
+    }
+    keep[order[n]] = support >= config.support_min;
+  }
+  std::vector<LoopCandidate> out;
+  for (std::size_t k = 0; k < candidates.size(); ++k) {
+    if (keep[k]) out.push_back(candidates[k]);
+  }
+  return out;
+}
+
 std::vector<LoopCandidate> screen_candidates(const std::vector<LoopCandidate>& candidates,
                                              const std::vector<Fingerprint>& combined,
                                              const FingerprintConfig& config) {

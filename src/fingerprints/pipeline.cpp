@@ -452,8 +452,8 @@ FingerprintSlamResult estimate(const PreparedRun& prepared, const FingerprintCon
   for (const LoopCandidate& c : prepared.lc_positive) {
     if (c.posterior >= config.posterior_threshold) r.candidates.push_back(c);
   }
-  const std::vector<LoopCandidate> screened =
-      screen_candidates(r.candidates, prepared.combined, config);
+  const std::vector<LoopCandidate> screened = screen_candidates(
+      supported_candidates(r.candidates, prepared.combined, config), prepared.combined, config);
   if (!screened.empty()) r.loop_closures = to_loop_closures(screened, prepared.model.table);
   watch.lap(r.times.screen_s, r.cpu_times.screen_s);
 

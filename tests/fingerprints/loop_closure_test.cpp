@@ -198,6 +198,33 @@ TEST(ScreenCandidates, KeepsTheBestWithinTheWindowByHand) {
   EXPECT_EQ(screen_candidates(same, f, {}), (std::vector<LoopCandidate>{{4, 1, 1.0}}));
 }
 
+TEST(ScreenCandidates, BreaksPosteriorAndTagTiesByTheSummedCosine) {
+  // Outgoing node 3 sees tags {1, 2}; of its equally certain partners, node 1 shares both.
+  const auto f = tagged({{0, {1}}, {1, {1, 2}}, {2, {2}}, {30, {1, 2}}});
+  const std::vector<LoopCandidate> c = {{3, 0, 1.0}, {3, 1, 1.0}, {3, 2, 1.0}};
+  EXPECT_EQ(screen_candidates(c, f, {}), (std::vector<LoopCandidate>{{3, 1, 1.0}}));
+}
+
+TEST(SupportedCandidates, KeepsClosuresWithASequenceConsistentNeighbourByHand) {
+  // First pass at travel 0, 2, 4, 8, 9 (odometric x = travel); the second pass returns over
+  // it at travel 32, 34, 35, 38 (x = travel - 30).
+  std::vector<Fingerprint> f;
+  for (const double d : {0.0, 2.0, 4.0, 8.0, 9.0}) f.push_back(fingerprint(d, 0.0, {}, Pose2(d, 0, 0)));
+  for (const double d : {32.0, 34.0, 35.0, 38.0}) {
+    f.push_back(fingerprint(d, 0.0, {}, Pose2(d - 30.0, 0, 0)));
+  }
+  // (5, 1) and (6, 2): both move 2 m along i and along j. (7, 3): 1 m along i from (6, 2) but
+  // 4 m along j (and 3 vs 6 m from (5, 1)). (8, 4): no neighbour within 1-3 m agrees.
+  const std::vector<LoopCandidate> c = {{5, 1, 1.0}, {6, 2, 1.0}, {7, 3, 1.0}, {8, 4, 1.0}};
+  FingerprintConfig config;
+  EXPECT_EQ(supported_candidates(c, f, config), c);  // support_min 0: the paper, all kept
+  config.support_min = 1;
+  EXPECT_EQ(supported_candidates(c, f, config),
+            (std::vector<LoopCandidate>{{5, 1, 1.0}, {6, 2, 1.0}}));
+  config.support_tolerance_m = 4.5;  // loose enough for (7, 3) and (8, 4) as well
+  EXPECT_EQ(supported_candidates(c, f, config), c);
+}
+
 TEST(ClassifyPairs, KeepsPairsAtOrAboveThresholdOnly) {
   // One antenna; training: identical fingerprints (cos 1) positive, disjoint ones negative.
   FeatureMatrix m{.dim = 2, .values = {1, 0.5, 1, 0.6, 1, 0.7, 0, 0.5, 0, 0.6, 0, 0.7}};

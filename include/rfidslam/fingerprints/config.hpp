@@ -59,6 +59,13 @@ struct FingerprintConfig {
   /// (the paper). 16.27 is chi2(3 dof) at 0.999: a loop the odometry and the other loops
   /// cannot agree with at 3.3 sigma.
   double loop_max_chi2 = 16.27;
+  /// Beyond the paper: candidates need this many sequence-consistent neighbours
+  /// (supported_candidates) before screening; 0: off (the paper). The vorst experiments use 1
+  /// (docs/fingerprints.md: it removes most of the map world's near-miss false closures).
+  std::size_t support_min = 0;
+  double support_min_offset_m = 1.0;   ///< neighbours at least this far along i [m]
+  double support_max_offset_m = 3.0;   ///< and at most this far [m]
+  double support_tolerance_m = 0.6;    ///< displacement i -> i' vs j -> j' [m]
   // Inverted-index defaults: measured loop recall 0.98 of the exhaustive search's closures
   // (docs/benchmarks.md, fingerprints, session 3).
   std::size_t index_candidates_per_query = 4;  ///< inverted index: pairs kept per fingerprint

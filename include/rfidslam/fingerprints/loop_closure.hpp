@@ -120,6 +120,15 @@ std::vector<LoopCandidate> classify_pairs(
     const std::vector<std::pair<std::size_t, std::size_t>>& pairs, const LoopModel& model,
     const FingerprintConfig& config);
 
+/// Sequence support (beyond the paper; config.support_min > 0): a revisit is seen along a
+/// stretch, so a true closure (i, j) has neighbouring candidates (i', j') with
+/// support_min_offset_m <= |d_i' - d_i| <= support_max_offset_m whose odometric displacement
+/// from i to i' matches the one from j to j' (each in its own frame) within support_tolerance_m.
+/// Returns the candidates with at least support_min such neighbours, in their order.
+std::vector<LoopCandidate> supported_candidates(const std::vector<LoopCandidate>& candidates,
+                                                const std::vector<Fingerprint>& combined,
+                                                const FingerprintConfig& config);
+
 /// Screening: a candidate survives if it beats every other candidate whose outgoing node lies
 /// within screening_window_m of its own along the path: higher posterior, then more tag ids in
 /// the outgoing fingerprint (the paper's keys), then the higher summed_cosine of the pair (the
