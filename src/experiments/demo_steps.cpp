@@ -31,7 +31,8 @@ void tag_slam_demo_step(viz::DemoState& state) {
   const KleinerScenario scenario{.noise = sim::OdometryNoiseLevel::kHigh,
                                  .run_seed = state.config.seed,
                                  .covered_share = 0.8,
-                                 .max_tour_m = 400.0};
+                                 .max_tour_m = 200.0,
+                                 .return_to_start = true};
   const Run run = simulate_kleiner_run(*state.world, scenario);
   TagSlamPipelineConfig config;
   const TagSlamPipelineResult result =
@@ -41,15 +42,18 @@ void tag_slam_demo_step(viz::DemoState& state) {
   state.metrics["tag_slam"] = tag_slam_metrics(result, config);
 
   const RobotOutcome& robot = result.robots.front();
+  const std::size_t loops =
+      result.team.group_graphs.empty() ? 0 : result.team.group_graphs.front().loop_closures;
   viz::Section section{"Tag SLAM (Kleiner 2006)", {}};
   section.blocks.push_back(viz::Paragraph{
       "The Kleiner robot (HF reader and tag dropper, laser, IMU, high odometry noise) drove a "
-      "search tour, dropped " +
+      "search tour and back along it to its start, dropped " +
       std::to_string(run.hf_drops.size()) + " tags and passed tags " +
       std::to_string(robot.track.tag_passages.size()) +
-      " times. The EKF tracked it; linear Lu & Milios on the tag graph corrected the "
-      "trajectory and the map was rebuilt from it. Errors after rigid alignment to ground "
-      "truth, in metres."});
+      " times, " + std::to_string(loops) +
+      " of them closing a loop. The EKF tracked it; linear Lu & Milios on the tag graph "
+      "corrected the trajectory and the map was rebuilt from it. Errors after rigid alignment "
+      "to ground truth, in metres."});
   section.blocks.push_back(
       viz::Table{{"trajectory", "mean position error [m]"},
                  {{"raw odometry", metres(robot.odometry_errors)},

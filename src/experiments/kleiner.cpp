@@ -19,11 +19,19 @@ world::World kleiner_world(const KleinerScenario& scenario) {
   return world::generate_floor_plan(config);
 }
 
+sim::TagDropperConfig dense_dropper() {
+  sim::TagDropperConfig d = sim::robot_preset("kleiner").dropper;
+  d.density_radius_m = 1.5;  // preset 2.5
+  d.base_p = 0.4;             // preset 0.12
+  return d;
+}
+
 namespace {
 
 sim::RobotConfig kleiner_robot(const KleinerScenario& scenario) {
   sim::RobotConfig robot = sim::robot_preset("kleiner");
   robot.encoders.noise = sim::odometry_noise(scenario.noise);
+  if (scenario.dropper) robot.dropper = *scenario.dropper;
   // The tag falls under the reader's antenna, so the drop itself is the tag's first passage
   // (the tag's position is then known from the pose at the drop, as in Kleiner's robot).
   robot.dropper.T_robot_dropper = robot.hf.T_robot_antenna;
@@ -43,7 +51,12 @@ sim::Tour search_tour(const world::World& world, const KleinerScenario& scenario
 }  // namespace
 
 Run simulate_kleiner_run(const world::World& world, const KleinerScenario& scenario) {
-  const sim::Tour tour = search_tour(world, scenario, scenario.max_tour_m, "kleiner-start");
+  sim::Tour tour = search_tour(world, scenario, scenario.max_tour_m, "kleiner-start");
+  if (scenario.return_to_start && !tour.waypoints.empty()) {
+    std::vector<Vec2> back(tour.waypoints.rbegin() + 1, tour.waypoints.rend());
+    back.push_back(tour.start.translation());
+    tour.waypoints.insert(tour.waypoints.end(), back.begin(), back.end());
+  }
   sim::SimulationConfig config;
   config.seed = scenario.run_seed;
   return sim::simulate_robot(world, kleiner_robot(scenario), tour.start, tour.waypoints, config);

@@ -4,10 +4,12 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <numeric>
 #include <stdexcept>
 #include <tuple>
 #include <unordered_map>
 
+#include "rfidslam/eval/alignment.hpp"
 #include "rfidslam/eval/ate.hpp"
 #include "rfidslam/experiments/datasets.hpp"
 #include "rfidslam/experiments/kleiner.hpp"
@@ -112,14 +114,107 @@ std::pair<double, double> edge_consistency(const TagSlamPipelineResult& r, const
   return {sum / double(n), double(over) / double(n)};
 }
 
+// Mean error of the tag map after the best similarity (Umeyama with scale) onto the true
+// tags, and that scale: a uniform scale error of the odometry (wheel radii) is consistent with
+// every loop, so no tag graph can see it; if it dominated, this error would be far below the
+// rigid one. {NaN, NaN} with fewer than 3 tags.
+std::pair<double, double> similarity_error_m(const std::vector<tags::TagEstimate>& estimates,
+                                             const std::unordered_map<TagId, Vec2>& truth) {
+  std::vector<Vec2> e;
+  std::vector<Vec2> t;
+  for (const tags::TagEstimate& tag : estimates) {
+    const auto it = truth.find(tag.tag);
+    if (it == truth.end()) continue;
+    e.push_back(tag.position);
+    t.push_back(it->second);
+  }
+  if (e.size() < 3) return {std::nan(""), std::nan("")};
+  // The rotation of the similarity is the rigid one (Umeyama 1991); the scale is then the
+  // least-squares factor between the centred point sets.
+  const Mat2 R = eval::align_rigid(e, t).rotation();
+  const Vec2 mean_e = std::accumulate(e.begin(), e.end(), Vec2(Vec2::Zero())) / double(e.size());
+  const Vec2 mean_t = std::accumulate(t.begin(), t.end(), Vec2(Vec2::Zero())) / double(t.size());
+  double along = 0.0;
+  double spread = 0.0;
+  for (std::size_t i = 0; i < e.size(); ++i) {
+    along += (t[i] - mean_t).dot(R * (e[i] - mean_e));
+    spread += (e[i] - mean_e).squaredNorm();
+  }
+  const double scale = along / spread;
+  double sum = 0.0;
+  for (std::size_t i = 0; i < e.size(); ++i) {
+    sum += (mean_t + scale * R * (e[i] - mean_e) - t[i]).norm();
+  }
+  return {sum / double(e.size()), scale};
+}
+
+// Where the corrected error comes from. The corrected trajectory is the tracked one moved by
+// corrections at the passages and interpolated between them, so its error has two sources: the
+// corrections (how well the graph placed the tags) and the segments between passages (how the
+// tracked motion deviates from the interpolated correction). Two oracles separate them, both
+// with the same interpolation: "oracle_tags" corrects each passage from the TRUE tag position
+// (linear rule, tracked yaw), "oracle_poses" sets each passage to the TRUE robot pose; both
+// brought into the tracked frame by the tracked trajectory's alignment. Also the share of
+// samples outside [first, last passage] (rigidly moved only) and their mean error.
+std::map<std::string, double> error_decomposition(const TagSlamPipelineResult& r,
+                                                  const Run& run,
+                                                  const tags::TagSlamConfig& slam) {
+  std::map<std::string, double> out;
+  const RobotOutcome& robot = r.robots.front();
+  const tags::TagPassages& passages = robot.track.tag_passages;
+  if (passages.empty() || robot.truth.empty() || robot.tracked.empty()) return out;
+  const Pose2 T_estimate_truth =
+      eval::absolute_trajectory_error(robot.tracked, robot.truth).T_truth_estimate.inverse();
+  std::unordered_map<TagId, Vec2> truth;
+  for (const TagTruth& t : run.tag_truth) truth[t.tag] = t.position;
+  std::vector<tags::PoseCorrection> by_tag;
+  std::vector<tags::PoseCorrection> by_pose;
+  for (const tags::TagPassage& p : passages) {
+    const Pose2& X = p.pose.pose;
+    const auto tag = truth.find(p.tag);
+    if (tag != truth.end()) {
+      const Vec2 l = T_estimate_truth.act(tag->second);
+      by_tag.push_back({p.t_s, X, Pose2(l - X.rotation() * slam.graph.antenna_offset_m, X.yaw())});
+    }
+    if (const auto pose = interpolate(robot.truth, p.t_s)) {
+      by_pose.push_back({p.t_s, X, T_estimate_truth * *pose});
+    }
+  }
+  const auto error = [&](const std::vector<tags::PoseCorrection>& c) {
+    return eval::absolute_trajectory_error(tags::correct_trajectory(robot.tracked, c), robot.truth)
+        .position_m.mean;
+  };
+  out["oracle_tags_mean_m"] = error(by_tag);
+  const auto [similarity_error, scale] = similarity_error_m(r.team.group_tags.front(), truth);
+  out["tag_error_similarity_m"] = similarity_error;
+  out["tag_scale"] = scale;
+  out["oracle_poses_mean_m"] = error(by_pose);
+  const double t0 = passages.front().t_s;
+  const double t1 = passages.back().t_s;
+  const eval::AteResult ate = eval::absolute_trajectory_error(robot.corrected, robot.truth);
+  const eval::Association a = eval::associate(robot.corrected, robot.truth);
+  double outside_sum = 0.0;
+  std::size_t outside = 0;
+  for (std::size_t i = 0; i < a.pairs.size() && i < ate.position_errors_m.size(); ++i) {
+    if (a.pairs[i].t_s >= t0 && a.pairs[i].t_s <= t1) continue;
+    outside_sum += ate.position_errors_m[i];
+    ++outside;
+  }
+  out["outside_passages_share"] =
+      a.pairs.empty() ? std::nan("") : double(outside) / double(a.pairs.size());
+  out["outside_passages_mean_m"] = outside ? outside_sum / double(outside) : std::nan("");
+  return out;
+}
+
 // One simulated run, tracked as the cell's "tracker" says (odometry: the four encoders, the
 // IMU and the slip detector, the paper's Fig. 3 setting of correcting odometry-based
 // trajectories; laser: the same plus scan matching, as the paper's robot had a laser), then
 // corrected with the linear and with the non-linear variant.
 std::map<std::string, double> fig3ab_run(const RunSpec& spec) {
   const std::string& map = spec.params.at("map");
-  const KleinerScenario scenario{.noise = noise_level(spec.params.at("noise")),
-                                 .run_seed = spec.seed};
+  KleinerScenario scenario{.noise = noise_level(spec.params.at("noise")), .run_seed = spec.seed};
+  const auto drops = spec.params.find("drops");
+  if (drops != spec.params.end() && drops->second == "dense") scenario.dropper = dense_dropper();
   const Run run = simulate_kleiner_run(cached_world(map), scenario);
   const std::vector<Run> runs{run};
   TagSlamPipelineConfig config;
@@ -132,6 +227,7 @@ std::map<std::string, double> fig3ab_run(const RunSpec& spec) {
   correct_runs(runs, config, r);
   const RobotOutcome& robot = r.robots.front();
   const auto [nees, nees_over] = edge_consistency(r, run);
+  std::map<std::string, double> decomposition = error_decomposition(r, run, config.slam);
   std::map<std::string, double> out{
       {"odometry_mean_m", mean_error(robot.odometry_errors)},
       {"odometry_final_m",
@@ -150,6 +246,7 @@ std::map<std::string, double> fig3ab_run(const RunSpec& spec) {
       {"tour_m", path_length(robot.truth)},
       {"tracking_s", r.tracking_seconds},
       {"correction_s", r.slam_seconds}};
+  out.merge(decomposition);
   // The same linear graph with a Huber kernel at the chi^2 95 % bound (2 dof): the edge NEES
   // is heavy-tailed at high noise.
   config.slam.optimizer.robust = {.type = graph::RobustKernelType::kHuber,
@@ -344,7 +441,8 @@ Experiment kleiner_fig3ab_experiment() {
           [] {
             return cartesian_cells({{"map", {"263", "589", "1240"}},
                                     {"noise", kNoiseNames},
-                                    {"tracker", {"odometry", "laser"}}});
+                                    {"tracker", {"odometry", "laser"}},
+                                    {"drops", {"preset", "dense"}}});
           },
           fig3ab_run,
           fig3ab_report};
@@ -357,8 +455,10 @@ Experiment kleiner_fig3ab_maps_experiment() {
           [] {
             std::vector<std::string> maps;
             for (const auto& [name, size] : kDatasetMaps) maps.push_back(name);
-            return cartesian_cells(
-                {{"map", maps}, {"noise", kNoiseNames}, {"tracker", {"odometry", "laser"}}});
+            return cartesian_cells({{"map", maps},
+                                    {"noise", kNoiseNames},
+                                    {"tracker", {"odometry", "laser"}},
+                                    {"drops", {"preset", "dense"}}});
           },
           fig3ab_run,
           fig3ab_report};

@@ -46,6 +46,37 @@ TEST(TagSlamPipeline, CorrectsASimulatedSearchRun) {
   EXPECT_GT(r.map->scans_inserted, 100u);
 }
 
+// The demo's tour: out on a search tour and back along it, so the robot passes its tags again
+// on the way back and tag SLAM has loops to close (a search tour alone may pass none twice).
+TEST(TagSlamPipeline, ATourBackToTheStartPassesItsTagsAgain) {
+  KleinerScenario scenario{.area_m2 = 120.0,
+                           .noise = sim::OdometryNoiseLevel::kHigh,
+                           .world_seed = 3,
+                           .run_seed = 4,
+                           .covered_share = 0.8,
+                           .max_tour_m = 120.0};
+  const world::World world = kleiner_world(scenario);
+  const rfidslam::Run out = simulate_kleiner_run(world, scenario);
+  scenario.return_to_start = true;
+  const rfidslam::Run there_and_back = simulate_kleiner_run(world, scenario);
+  ASSERT_GE(there_and_back.hf_drops.size(), 3u);
+  // Back where it started, and about twice the way.
+  const Vec2 start = there_and_back.truth.front().pose.translation();
+  EXPECT_LT((there_and_back.truth.back().pose.translation() - start).norm(), 1.0);
+  EXPECT_GT(there_and_back.truth.back().t_s, 1.6 * out.truth.back().t_s);
+  TagSlamPipelineConfig config;
+  config.tracker.use_scan_matching = false;
+  config.build_map = false;
+  const TagSlamPipelineResult r = run_tag_slam_pipeline(
+      {there_and_back}, config, &kleiner_slip_models(sim::OdometryNoiseLevel::kHigh).tree);
+  ASSERT_EQ(r.team.group_graphs.size(), 1u);
+  // Most tags of the way out are passed again on the way back.
+  EXPECT_GE(2 * r.team.group_graphs.front().loop_closures, there_and_back.hf_drops.size());
+  const RobotOutcome& robot = r.robots.at(0);
+  ASSERT_TRUE(robot.corrected_errors && robot.tracked_errors);
+  EXPECT_LT(robot.corrected_errors->position_m.mean, robot.tracked_errors->position_m.mean);
+}
+
 TEST(TagSlamPipeline, MergesATeamThatStartedApartThroughSharedTags) {
   const KleinerScenario scenario{.area_m2 = 120.0,
                                  .noise = sim::OdometryNoiseLevel::kHigh,

@@ -4,10 +4,12 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "rfidslam/core/run_data.hpp"
 #include "rfidslam/sim/odometry_noise.hpp"
+#include "rfidslam/sim/robot_config.hpp"
 #include "rfidslam/world/world.hpp"
 
 namespace rfidslam::experiments {
@@ -20,7 +22,20 @@ struct KleinerScenario {
   double covered_share = 0.9;    ///< of the reachable space the search tour covers
   double max_tour_m = 2000.0;
   bool slip_zones = true;
+  /// After the search tour the robot drives back along it to its start (to report at the
+  /// entry), passing its tags again in reverse order: every tag of the way out closes a loop.
+  bool return_to_start = false;
+  /// The robot's tag dropper; nullopt: the "kleiner" preset's (sparse: ~14 tags on 263 m^2).
+  std::optional<sim::TagDropperConfig> dropper;
 };
+
+/// A denser dropper, towards the paper's robot (Kleiner et al. report ~50 tags dropped on the
+/// 263 m^2 map, Sec. VI; the preset drops ~14 there): the same rule (likelier where few tags
+/// are near and obstacles are close on both sides, i.e. in corridors and doors, where the
+/// robot passes again), with tags counted as local within 1.5 m instead of 2.5 m and a
+/// drop chance of 0.4 instead of 0.12 per check. The magazine (100) is unchanged, so on
+/// 1240 m^2 it runs empty halfway (docs/tags.md, session 4).
+sim::TagDropperConfig dense_dropper();
 
 /// The building of a scenario (same world_seed and area, same building).
 world::World kleiner_world(const KleinerScenario& scenario);
