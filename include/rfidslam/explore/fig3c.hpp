@@ -24,7 +24,7 @@ world::World fig3c_world(double free_area_m2);
 /// The settings of a Fig. 3c run: ExploreConfig{} with a time limit of 3600 s, so that runs
 /// end at the coverage target and the score compares whole explorations (with 1800 s, teams of
 /// two on Willow Garage stopped short in up to a quarter of the runs; one robot there needs
-/// ~2600 s).
+/// 1600-2400 s).
 ExploreConfig fig3c_config();
 
 /// Named numbers of a run: score, explored_m2, coverage, distance_m, overlap, end_s,
