@@ -7,18 +7,12 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
-
-#include <functional>
-#include <limits>
-#include <queue>
 #include <utility>
 
 #include <Eigen/Cholesky>
-#include <Eigen/LU>
-#include <Eigen/SparseCholesky>
 
 #include "rfidslam/graph/edge_errors.hpp"
-#include "rfidslam/graph/linear_solve.hpp"
+#include "rfidslam/graph/initialization.hpp"
 
 namespace rfidslam::fingerprints {
 namespace {
@@ -196,101 +190,6 @@ graph::PoseGraph build_keyframe_graph(const std::vector<Fingerprint>& combined,
   return g;
 }
 
-void initialize_orientation_first(graph::PoseGraph& g) {
-  std::vector<graph::PoseVertex>& v = g.poses();
-  const std::vector<graph::PoseEdge>& edges = g.pose_edges();
-  const std::size_t n = v.size();
-  if (n == 0) return;
-  const auto at = [&](VertexId id) { return g.find(id)->index; };
-  // 1. Minimum-uncertainty spanning tree (Dijkstra on the edges' translational variance) from
-  //    the fixed vertices: the poses composed along it, yaw unwrapped.
-  std::vector<std::vector<std::pair<std::size_t, std::size_t>>> adjacent(n);  // (edge, other)
-  std::vector<double> cost(edges.size());
-  for (std::size_t e = 0; e < edges.size(); ++e) {
-    const std::size_t f = at(edges[e].from);
-    const std::size_t t = at(edges[e].to);
-    adjacent[f].emplace_back(e, t);
-    adjacent[t].emplace_back(e, f);
-    const Mat3 cov = edges[e].information.inverse();
-    cost[e] = std::max(cov(0, 0) + cov(1, 1), 1e-12);
-  }
-  std::vector<double> dist(n, std::numeric_limits<double>::infinity());
-  std::vector<double> yaw(n, 0.0);
-  std::vector<Pose2> pose(n);
-  using Item = std::pair<double, std::size_t>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
-  const bool none_fixed =
-      std::none_of(v.begin(), v.end(), [](const graph::PoseVertex& x) { return x.fixed; });
-  for (std::size_t k = 0; k < n; ++k) {
-    if (v[k].fixed || (k == 0 && none_fixed)) {  // the optimiser's gauge
-      dist[k] = 0.0;
-      pose[k] = v[k].pose;
-      yaw[k] = v[k].pose.yaw();
-      queue.emplace(0.0, k);
-    }
-  }
-  while (!queue.empty()) {
-    const auto [d, k] = queue.top();
-    queue.pop();
-    if (d > dist[k]) continue;
-    for (const auto& [e, o] : adjacent[k]) {
-      if (d + cost[e] >= dist[o]) continue;
-      dist[o] = d + cost[e];
-      const bool forward = at(edges[e].from) == k;  // X_to = X_from Z
-      pose[o] = forward ? pose[k] * edges[e].measurement : pose[k] * edges[e].measurement.inverse();
-      yaw[o] = yaw[k] + (forward ? 1.0 : -1.0) * edges[e].measurement.yaw();
-      queue.emplace(dist[o], o);
-    }
-  }
-  // 2. Orientations alone, linear once each edge's 2 pi multiple is taken from the tree:
-  //    min sum w_e (yaw_to - yaw_from - z_e - 2 pi k_e)^2, w_e the edge's yaw information.
-  std::vector<int> column(n, -1);
-  int free = 0;
-  for (std::size_t k = 0; k < n; ++k) {
-    if (!v[k].fixed && std::isfinite(dist[k]) && dist[k] > 0.0) column[k] = free++;
-  }
-  if (free > 0) {
-    std::vector<Eigen::Triplet<double>> triplets;
-    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(free);
-    for (std::size_t e = 0; e < edges.size(); ++e) {
-      const std::size_t f = at(edges[e].from);
-      const std::size_t t = at(edges[e].to);
-      const double z = edges[e].measurement.yaw();
-      const double r = z + 2.0 * kPi * std::round((yaw[t] - yaw[f] - z) / (2.0 * kPi));
-      const double w = edges[e].information(2, 2);
-      // residual yaw_t - yaw_f - r
-      if (column[t] >= 0) {
-        triplets.emplace_back(column[t], column[t], w);
-        rhs[column[t]] += w * r;
-      }
-      if (column[f] >= 0) {
-        triplets.emplace_back(column[f], column[f], w);
-        rhs[column[f]] -= w * r;
-      }
-      if (column[t] >= 0 && column[f] >= 0) {
-        triplets.emplace_back(column[t], column[f], -w);
-        triplets.emplace_back(column[f], column[t], -w);
-      }
-      if (column[t] >= 0 && column[f] < 0) rhs[column[t]] += w * yaw[f];
-      if (column[f] >= 0 && column[t] < 0) rhs[column[f]] += w * yaw[t];
-    }
-    Eigen::SparseMatrix<double> h(free, free);
-    h.setFromTriplets(triplets.begin(), triplets.end());
-    const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(h);
-    if (ldlt.info() == Eigen::Success) {
-      const Eigen::VectorXd theta = ldlt.solve(rhs);
-      for (std::size_t k = 0; k < n; ++k) {
-        if (column[k] >= 0) yaw[k] = theta[column[k]];
-      }
-    }
-  }
-  for (std::size_t k = 0; k < n; ++k) {
-    if (!v[k].fixed && std::isfinite(dist[k])) v[k].pose = Pose2(pose[k].translation(), yaw[k]);
-  }
-  // 3. Positions with those orientations held: one linear solve (Lu & Milios).
-  graph::solve_linear_positions(g);
-}
-
 std::vector<Pose2> interpolate_keyframes(const std::vector<Fingerprint>& combined,
                                          const graph::PoseGraph& graph,
                                          const std::vector<std::size_t>& keys) {
@@ -413,7 +312,7 @@ void optimize_with_consistent_loops(const PreparedRun& prepared, const Fingerpri
       r.graph = build_pose_graph(prepared.combined, r.loop_closures, config);
     }
     if (!r.loop_closures.empty()) {
-      if (config.graph_orientation_first) initialize_orientation_first(r.graph);
+      if (config.graph_orientation_first) graph::initialize_orientation_first(r.graph);
       r.optimization = graph::optimize(r.graph, config.optimizer);
     }
     r.estimate.clear();

@@ -100,7 +100,7 @@ struct FingerprintConfig {
   /// travel [m]; odometry composed between them; the other inquiries' poses interpolated.
   double graph_keyframe_spacing_m = 0.0;
   /// Initial estimate of the optimiser. false: the odometry (paper). true (scale): spanning
-  /// tree, then orientations, then positions linearly (initialize_orientation_first), which
+  /// tree, then orientations, then positions linearly (graph::initialize_orientation_first), which
   /// survives a heading drift of many turns over a long run.
   bool graph_orientation_first = false;
   /// The graph back end's options. Paper: no kernel; a kernel set here acts on loop edges only

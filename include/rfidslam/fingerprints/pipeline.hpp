@@ -129,15 +129,6 @@ graph::PoseGraph build_keyframe_graph(const std::vector<Fingerprint>& combined,
                                       const std::vector<std::size_t>& keys,
                                       const FingerprintConfig& config);
 
-/// Initial estimate that survives odometry drifting by many turns (config
-/// graph_orientation_first; cf. LAGO, Carlone et al. 2014): (1) poses composed along the
-/// minimum-uncertainty spanning tree (Dijkstra on each edge's translational variance, from the
-/// fixed vertices), so a place revisited after kilometres is reached through its loop edges,
-/// not through the kilometres; (2) orientations alone by linear least squares, each edge's
-/// 2 pi multiple taken from the tree; (3) positions with those orientations held, linearly
-/// (graph::solve_linear_positions). Vertices not reached keep their pose.
-void initialize_orientation_first(graph::PoseGraph& graph);
-
 /// Pose of every fingerprint from an optimised keyframe graph: keyframes as optimised; between
 /// keyframes a and b, the odometric pose moved by the world-frame correction
 /// C = T_opt * T_odo^-1 interpolated (translation and yaw) between C_a and C_b by travel.
