@@ -19,15 +19,6 @@ world::World kleiner_world(const KleinerScenario& scenario) {
   return world::generate_floor_plan(config);
 }
 
-sim::TagDropperConfig dense_dropper() {
-  sim::TagDropperConfig d = sim::robot_preset("kleiner").dropper;
-  d.density_radius_m = 1.5;  // preset 2.5
-  d.base_p = 0.4;             // preset 0.12
-  return d;
-}
-
-namespace {
-
 sim::RobotConfig kleiner_robot(const KleinerScenario& scenario) {
   sim::RobotConfig robot = sim::robot_preset("kleiner");
   robot.encoders.noise = sim::odometry_noise(scenario.noise);
@@ -37,6 +28,15 @@ sim::RobotConfig kleiner_robot(const KleinerScenario& scenario) {
   robot.dropper.T_robot_dropper = robot.hf.T_robot_antenna;
   return robot;
 }
+
+sim::TagDropperConfig dense_dropper() {
+  sim::TagDropperConfig d = sim::robot_preset("kleiner").dropper;
+  d.density_radius_m = 1.5;  // preset 2.5
+  d.base_p = 0.4;             // preset 0.12
+  return d;
+}
+
+namespace {
 
 sim::Tour search_tour(const world::World& world, const KleinerScenario& scenario,
                       double max_length_m, const std::string& stream) {

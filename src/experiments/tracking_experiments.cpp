@@ -81,13 +81,6 @@ void add_detection(const tracking::SlipModel& model, const tracking::Dataset& da
   values[prefix + "_fn"] = static_cast<double>(s.false_negative);
 }
 
-// The robot of the drive (the kleiner preset at the cell's encoder noise), as simulated.
-sim::RobotConfig kleiner_robot_config(const KleinerScenario& scenario) {
-  sim::RobotConfig robot = sim::robot_preset("kleiner");
-  robot.encoders.noise = sim::odometry_noise(scenario.noise);
-  return robot;
-}
-
 template <typename Predicate>
 double share(const tracking::TrackResult& r, Predicate predicate) {
   const auto n = std::count_if(r.scans.begin(), r.scans.end(), predicate);
@@ -110,7 +103,7 @@ std::map<std::string, double> drift_run(const RunSpec& spec) {
   // Scan matching with the motion noise of the robot the run was simulated with (session 4),
   // and with the generic default (5 cm/sqrt(m) at every level; sessions 2-3) beside it.
   tracking::TrackerConfig calibrated = config;
-  calibrated.motion = motion_noise_of(kleiner_robot_config(scenario), config.scan_matcher.keyframe_distance_m);
+  calibrated.motion = motion_noise_of(kleiner_robot(scenario), config.scan_matcher.keyframe_distance_m);
   add_errors(run, track(run, calibrated, &models.tree), false, "slipcal", values);
   calibrated.use_scan_matching = true;
   const tracking::TrackResult scan = track(run, calibrated, &models.tree);
@@ -120,8 +113,8 @@ std::map<std::string, double> drift_run(const RunSpec& spec) {
   add_errors(run, track(run, config, &models.tree), false, "scan0", values);
   values["scan_minus_slip_mean_m"] = values.at("scan_mean_m") - values.at("slip_mean_m");
   values["scan0_minus_slip_mean_m"] = values.at("scan0_mean_m") - values.at("slip_mean_m");
-  values["scan_matched_share"] = static_cast<double>(scan.count(tracking::ScanStatus::kMatched)) /
-                                 static_cast<double>(std::max<std::size_t>(1, scan.scans.size()));
+  values["scan_matched_share"] = share(
+      scan, [](const tracking::ScanLogEntry& e) { return e.status == tracking::ScanStatus::kMatched; });
   const tracking::Dataset labelled = tracking::slip_dataset(run, kWindowS);
   add_detection(models.tree, labelled, "tree", values);
   add_detection(models.threshold, labelled, "threshold", values);

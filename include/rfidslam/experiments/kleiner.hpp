@@ -37,6 +37,10 @@ struct KleinerScenario {
 /// 1240 m^2 it runs empty halfway (docs/tags.md, session 4).
 sim::TagDropperConfig dense_dropper();
 
+/// The robot of a scenario: the kleiner preset at the scenario's encoder noise and dropper, the
+/// tag dropped under the HF antenna.
+sim::RobotConfig kleiner_robot(const KleinerScenario& scenario);
+
 /// The building of a scenario (same world_seed and area, same building).
 world::World kleiner_world(const KleinerScenario& scenario);
 
