@@ -303,10 +303,12 @@ namespace {
 /// again from odometry (so the result does not depend on the previous solution).
 void optimize_with_consistent_loops(const PreparedRun& prepared, const FingerprintConfig& config,
                                     FingerprintSlamResult& r) {
+  // The keyframes depend on travel only, not on the loop closures: chosen once.
+  const std::vector<std::size_t> keys = config.graph_keyframe_spacing_m > 0.0
+                                            ? keyframes(prepared.combined, config)
+                                            : std::vector<std::size_t>{};
   for (;;) {
-    std::vector<std::size_t> keys;
     if (config.graph_keyframe_spacing_m > 0.0) {
-      keys = keyframes(prepared.combined, config);
       r.graph = build_keyframe_graph(prepared.combined, r.loop_closures, keys, config);
     } else {
       r.graph = build_pose_graph(prepared.combined, r.loop_closures, config);
