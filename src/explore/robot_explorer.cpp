@@ -44,7 +44,10 @@ constexpr double kSqrt2 = 1.4142135623730951;
 RobotExplorer::RobotExplorer(RobotId id, const MapLimits& limits, const ExploreConfig& config)
     : id_(id),
       config_(config),
-      map_(limits, mapping::OccupancyGridConfig{.max_range_clear_m = config.laser_range_m}),
+      // The exploration's simulated laser has no dropouts; its maps keep clearing along
+      // no-return beams as in the kleiner-fig3c sweeps measured so far.
+      map_(limits, mapping::OccupancyGridConfig{.max_range_clear_m = config.laser_range_m,
+                                                .no_return_stops_at_occupied = false}),
       frontiers_(limits),
       inflation_(limits, 0),
       flags_(limits, 0),

@@ -113,6 +113,10 @@ std::vector<CellIndex> OccupancyGrid::insert_scan(const Pose2& T_world_laser,
         cells_on_segment(limits(), T_world_laser.translation(), beam.end);
     const std::size_t misses = beam.hit && !cells.empty() ? cells.size() - 1 : cells.size();
     for (std::size_t i = 0; i < misses; ++i) {
+      if (!beam.hit && config_.no_return_stops_at_occupied &&
+          state(cells[i]) == CellState::kOccupied) {
+        break;
+      }
       if (update(cells[i], config_.log_odds_miss)) changed.push_back(cells[i]);
     }
   }

@@ -1,5 +1,6 @@
 // Tests of the log-odds occupancy grid: segment traversal against dense sampling, scan
-// insertion in a square room, max-range clearing, change lists against a full comparison.
+// insertion in a square room, max-range clearing (never through a known wall), change lists
+// against a full comparison.
 #include "rfidslam/mapping/occupancy_grid.hpp"
 
 #include <gtest/gtest.h>
@@ -8,6 +9,8 @@
 #include <cmath>
 #include <random>
 #include <set>
+#include <utility>
+#include <vector>
 
 #include "rfidslam/core/errors.hpp"
 #include "test_support.hpp"
@@ -46,6 +49,16 @@ LaserScan square_room_scan(const Vec2& origin, double h, int beams, double range
     const double r = range_to_square(origin, scan.angle_min_rad + i * scan.angle_increment_rad, h);
     scan.ranges_m.push_back(static_cast<float>(std::min(r, range_max)));
   }
+  return scan;
+}
+
+/// Beams along +x from the laser (all at angle 0), reading up to 4 m.
+LaserScan beams_along_x(std::vector<float> ranges) {
+  LaserScan scan;
+  scan.angle_min_rad = 0.0;
+  scan.angle_increment_rad = 0.0;
+  scan.range_max_m = 4.0;
+  scan.ranges_m = std::move(ranges);
   return scan;
 }
 
@@ -100,11 +113,7 @@ TEST(OccupancyGrid, SquareRoomScanMarksWallsOccupiedAndInsideFree) {
 
 TEST(OccupancyGrid, MaxRangeBeamsClearUpToTheConfiguredDistanceWithoutHit) {
   OccupancyGrid grid(room_limits(), OccupancyGridConfig{.max_range_clear_m = 2.0});
-  LaserScan scan;
-  scan.angle_min_rad = 0.0;
-  scan.angle_increment_rad = 0.0;
-  scan.range_max_m = 4.0;
-  scan.ranges_m = {4.0f};
+  const LaserScan scan = beams_along_x({4.0f});
   grid.insert_scan(Pose2(0.0, 0.05, 0.0), scan);
   EXPECT_EQ(grid.state(grid.limits().cell_of(Vec2(1.95, 0.05))), CellState::kFree);
   EXPECT_EQ(grid.state(grid.limits().cell_of(Vec2(2.15, 0.05))), CellState::kUnknown);
@@ -112,6 +121,26 @@ TEST(OccupancyGrid, MaxRangeBeamsClearUpToTheConfiguredDistanceWithoutHit) {
 
   OccupancyGrid ignoring(room_limits(), OccupancyGridConfig{.max_range_clear_m = 0.0});
   EXPECT_TRUE(ignoring.insert_scan(Pose2(0.0, 0.05, 0.0), scan).empty());
+}
+
+TEST(OccupancyGrid, AMaxRangeBeamDoesNotClearThroughAKnownWall) {
+  OccupancyGrid grid(room_limits());
+  const LaserScan wall_hit = beams_along_x({1.0f});  // a wall at x = 1
+  const LaserScan no_return = beams_along_x({4.0f});  // the same beam drops out
+  grid.insert_scan(Pose2(0.0, 0.05, 0.0), wall_hit);
+  const CellIndex wall = grid.limits().cell_of(Vec2(1.05, 0.05));
+  ASSERT_EQ(grid.state(wall), CellState::kOccupied);
+  grid.insert_scan(Pose2(0.0, 0.05, 0.0), no_return);
+  EXPECT_EQ(grid.state(grid.limits().cell_of(Vec2(0.55, 0.05))), CellState::kFree);
+  EXPECT_EQ(grid.state(wall), CellState::kOccupied);
+  EXPECT_FLOAT_EQ(grid.log_odds().at(wall), grid.config().log_odds_hit);
+  EXPECT_EQ(grid.state(grid.limits().cell_of(Vec2(1.55, 0.05))), CellState::kUnknown)
+      << "a free streak behind the wall";
+
+  OccupancyGrid clearing(room_limits(), OccupancyGridConfig{.no_return_stops_at_occupied = false});
+  clearing.insert_scan(Pose2(0.0, 0.05, 0.0), wall_hit);
+  clearing.insert_scan(Pose2(0.0, 0.05, 0.0), no_return);
+  EXPECT_EQ(clearing.state(clearing.limits().cell_of(Vec2(1.55, 0.05))), CellState::kFree);
 }
 
 TEST(OccupancyGrid, RepeatedHitsSaturateAndMissesCanClearAgain) {
@@ -154,12 +183,8 @@ TEST(OccupancyGrid, ChangedCellsEqualAFullComparisonOfStates) {
 
 TEST(OccupancyGrid, HitWinsOverMissInTheSameScan) {
   OccupancyGrid grid(room_limits());
-  LaserScan scan;
-  scan.angle_min_rad = 0.0;
-  scan.angle_increment_rad = 0.0;
-  scan.range_max_m = 4.0;
-  scan.ranges_m = {1.0f, 3.0f};  // same direction: the second beam passes the first one's end
-  grid.insert_scan(Pose2(0.0, 0.05, 0.0), scan);
+  // Same direction: the second beam passes the first one's end.
+  grid.insert_scan(Pose2(0.0, 0.05, 0.0), beams_along_x({1.0f, 3.0f}));
   EXPECT_EQ(grid.state(grid.limits().cell_of(Vec2(1.0 + 1e-3, 0.05))), CellState::kOccupied);
 }
 

@@ -27,6 +27,10 @@ struct OccupancyGridConfig {
   /// Beams reading >= the scan's range_max_m clear free space up to this distance (0 = not at
   /// all), since a max-range reading says nothing was there (or glass) [m].
   double max_range_clear_m = 4.0;
+  /// A beam without a return stops clearing at the first cell already known to be occupied:
+  /// a dropout cannot have seen through a wall, and clearing on would paint free streaks
+  /// through walls into the space behind them.
+  bool no_return_stops_at_occupied = true;
   /// Throws ConfigError naming the bad fields.
   void validate() const;
 };
