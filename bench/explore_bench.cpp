@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include <atomic>
+#include <ctime>
 #include <thread>
 #include <vector>
 
@@ -23,10 +24,11 @@ void BM_TeamRun(benchmark::State& state) {
   ExploreConfig config;
   config.robots = robots;
   config.coordination = mode;
+  const ExplorationSite site = make_exploration_site(w, config);
   std::uint64_t seed = 1;
   double robot_seconds = 0.0;
   for (auto _ : state) {
-    const ExplorationResult r = run_team_exploration(w, config, seed++);
+    const ExplorationResult r = run_team_exploration(w, site, config, seed++);
     for (const RobotTrack& t : r.robots) robot_seconds += std::max(0.0, r.end_s - t.start_s);
     benchmark::DoNotOptimize(r.score);
   }
@@ -41,26 +43,40 @@ BENCHMARK(BM_TeamRun)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
 
+/// CPU time of the calling thread [s].
+double thread_cpu_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 // The Fig. 3c goal: 100 runs of 5 robots on the 1240 m^2 building (rfid, the slowest mode:
-// it evaluates the utility of many more frontiers) on two threads, wall time.
+// it evaluates the utility of many more frontiers) on two threads, wall time. The counters
+// give each worker thread's CPU time (cpu0_s, cpu1_s) and their sum (cpu_s): on a loaded
+// machine the wall time is the share of the cores the process got, the CPU time what the
+// work costs (wall on two free cores ~ max(cpu0_s, cpu1_s)).
 void BM_Fig3cCell100Runs(benchmark::State& state) {
   const world::World w = fig3c_world(1240.0);
   ExploreConfig config = fig3c_config();
   config.robots = 5;
   config.coordination = static_cast<Coordination>(state.range(0));
+  const ExplorationSite site = make_exploration_site(w, config);
   constexpr int kRuns = 100;
   constexpr int kThreads = 2;
   double robot_seconds = 0.0;
+  std::vector<double> cpu(kThreads, 0.0);
   for (auto _ : state) {
     std::atomic<int> next{0};
     std::vector<double> per_thread(kThreads, 0.0);
     std::vector<std::thread> threads;
     for (int k = 0; k < kThreads; ++k) {
       threads.emplace_back([&, k] {
+        const double cpu_start = thread_cpu_s();
         for (int i = next++; i < kRuns; i = next++) {
-          const ExplorationResult r = run_team_exploration(w, config, 1000 + i);
+          const ExplorationResult r = run_team_exploration(w, site, config, 1000 + i);
           for (const RobotTrack& t : r.robots) per_thread[k] += std::max(0.0, r.end_s - t.start_s);
         }
+        cpu[k] += thread_cpu_s() - cpu_start;
       });
     }
     for (std::thread& t : threads) t.join();
@@ -68,8 +84,14 @@ void BM_Fig3cCell100Runs(benchmark::State& state) {
   }
   state.counters["robot_s"] = benchmark::Counter(robot_seconds, benchmark::Counter::kIsRate);
   // Wall seconds per simulated robot-second (both threads together).
-  state.counters["s_per_robot_s"] = benchmark::Counter(
-      robot_seconds, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["s_per_robot_s"] =
+      benchmark::Counter(robot_seconds, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["cpu0_s"] = cpu[0];
+  state.counters["cpu1_s"] = cpu[1];
+  state.counters["cpu_s"] = cpu[0] + cpu[1];
+  // CPU seconds per simulated robot-second (both threads' CPU over all robot-seconds).
+  state.counters["cpu_s_per_robot_s"] =
+      robot_seconds > 0.0 ? (cpu[0] + cpu[1]) / robot_seconds : 0.0;
 }
 BENCHMARK(BM_Fig3cCell100Runs)
     ->Arg(static_cast<int>(Coordination::kRfid))
@@ -134,7 +156,8 @@ BENCHMARK(BM_WholeGridDijkstra)->Unit(benchmark::kMicrosecond);
 
 void BM_TagCodecRoundTrip(benchmark::State& state) {
   TagContent c;
-  for (int i = 0; i < 60; ++i) c.visited.push_back({Vec2(0.07 * i - 2, 0.05 * i - 1), i * 3.0, RobotId{1}});
+  for (int i = 0; i < 60; ++i)
+    c.visited.push_back({Vec2(0.07 * i - 2, 0.05 * i - 1), i * 3.0, RobotId{1}});
   for (int i = 0; i < 100; ++i) c.frontiers.push_back(Vec2(0.04 * i - 2, 1.0 - 0.03 * i));
   c.t_s = 200.0;
   const TagCodecConfig codec;

@@ -60,9 +60,16 @@ void add_explore_command(CLI::App& app) {
   cmd->add_option("--tag-spacing", args->config.drop_spacing_m,
                   "drop a tag when no known tag is this close [m]")
       ->capture_default_str();
+  cmd->add_option("--tags", args->config.tags_per_robot, "tags in each robot's magazine")
+      ->capture_default_str();
+  cmd->add_option("--magazine-reserve", args->config.magazine_reserve,
+                  "with fewer than this share of the magazine left the spacing grows; 0: fixed")
+      ->capture_default_str();
   cmd->add_option("--k-radius", args->config.utility.k_radius_m,
                   "k(f) = 1 when a frontier of others is this close [m]; 0: no k(f)")
       ->capture_default_str();
+  cmd->add_flag("--open-ignores-past", args->config.utility.open_ignores_past,
+                "frontiers others reported open: only their planned visits count in U(f)");
   cmd->add_option("--inflated-cost", args->config.inflated_cost,
                   "planner cost multiplier beside a wall; inf: hard inflation (session 2)")
       ->capture_default_str();

@@ -55,6 +55,21 @@ const world::World& fig3c_world_cached(const std::string& map) {
   return *slot;
 }
 
+// The site of a map (start cells, explorable mask), made once: it is the same for every run
+// and mode (the footprint and map grid of fig3c_config(), which the utility settings keep).
+const explore::ExplorationSite& fig3c_site_cached(const std::string& map) {
+  static std::mutex mutex;
+  static std::map<std::string, std::unique_ptr<explore::ExplorationSite>> cache;
+  const world::World& w = fig3c_world_cached(map);
+  const std::lock_guard lock(mutex);
+  auto& slot = cache[map];
+  if (!slot) {
+    slot = std::make_unique<explore::ExplorationSite>(
+        explore::make_exploration_site(w, explore::fig3c_config()));
+  }
+  return *slot;
+}
+
 // One run = the same start positions explored in every mode (paired: the modes' differences
 // are not buried under the spread of start positions). Values "<mode>.<name>", and per run
 // the ratios rfid/full and rfid/none of the score and the difference rfid - none.
@@ -64,7 +79,8 @@ std::map<std::string, double> fig3c_run(const RunSpec& spec) {
   std::map<std::string, double> out;
   for (const std::string& mode : kFig3cModes) {
     std::map<std::string, double> values =
-        explore::run_fig3c(w, robots, explore::parse_coordination(mode), spec.seed);
+        explore::run_fig3c(w, fig3c_site_cached(spec.params.at("map")), robots,
+                           explore::parse_coordination(mode), spec.seed);
     // Nobody moved (every start in a room whose door the inflated footprint cannot pass, seen on
     // HouseExpo maps): the score explored / distance is undefined, so it is left out.
     if (values.at("distance_m") <= 0.0) values.erase("score");
@@ -134,14 +150,20 @@ void fig3c_report(const std::vector<RunResult>& results, const fs::path& out) {
 
 // kleiner-fig3c-utility: the utility's form and the tag spacing, swept on the same starts.
 // A setting is "none", "full", or "rfid" with modifiers separated by '_': g<gamma>, r<visit
-// radius [m]>, s<tag spacing [m]>, sat (saturating penalty); "rfid" alone is the default.
+// radius [m]>, s<tag spacing [m]>, m<magazine reserve> (ExploreConfig::magazine_reserve; the
+// default here is fig3c_config()'s 0, a fixed spacing until the magazine is empty), sat (saturating penalty), open (UtilityConfig::open_ignores_past); "rfid" alone is
+// the default.
 const std::vector<std::string> kUtilitySettings{
     "none",        "full",          "rfid",       "rfid_g0.3", "rfid_g3", "rfid_r2.5",
-    "rfid_g3_r2.5", "rfid_s4",      "rfid_s1",    "rfid_sat",  "rfid_g3_sat"};
-// The cells where session 3 could not tell rfid from none, and two where it could.
+    "rfid_g3_r2.5", "rfid_s4",      "rfid_s1",    "rfid_sat",  "rfid_g3_sat", "rfid_m0.5",
+    "rfid_m1",     "rfid_open"};
+// The cells where session 3 could not tell rfid from none, and two where it could; the two
+// teams of two on the large maps, where the magazine runs out, and two cells session 4 left
+// undecided (session 5).
 const std::vector<std::pair<std::string, std::string>> kUtilityCells{
     {"263", "3"},  {"263", "5"},  {"houseexpo_15ded3a1", "5"}, {"houseexpo_1eb932a2", "3"},
-    {"589", "2"},  {"1240", "3"}, {"navtut_willow-full", "3"}};
+    {"589", "2"},  {"1240", "3"}, {"navtut_willow-full", "3"}, {"1240", "2"},
+    {"navtut_willow-full", "2"}, {"589", "5"}, {"houseexpo_1eb932a2", "4"}};
 
 explore::ExploreConfig utility_setting(const std::string& setting) {
   explore::ExploreConfig c = explore::fig3c_config();
@@ -156,10 +178,14 @@ explore::ExploreConfig utility_setting(const std::string& setting) {
       first = false;
     } else if (token == "sat") {
       c.utility.saturate = true;
+    } else if (token == "open") {
+      c.utility.open_ignores_past = true;
     } else if (token.size() > 1 && token[0] == 'g') {
       c.utility.gamma = std::stod(token.substr(1));
     } else if (token.size() > 1 && token[0] == 'r') {
       c.utility.visit_radius_m = std::stod(token.substr(1));
+    } else if (token.size() > 1 && token[0] == 'm') {
+      c.magazine_reserve = std::stod(token.substr(1));
     } else if (token.size() > 1 && token[0] == 's') {
       c.drop_spacing_m = std::stod(token.substr(1));
       c.drop_narrow_spacing_m = c.drop_spacing_m;
@@ -175,10 +201,10 @@ std::map<std::string, double> utility_run(const RunSpec& spec) {
   const world::World& w = fig3c_world_cached(spec.params.at("map"));
   const std::uint64_t seed = derive_seed(spec.master_seed, "fig3c-utility." +
                                                                std::to_string(spec.repetition));
+  const explore::ExploreConfig config = utility_setting(spec.params.at("setting"));
   std::map<std::string, double> values =
-      explore::run_fig3c(w, std::stoi(spec.params.at("robots")),
-                         utility_setting(spec.params.at("setting")).coordination, seed,
-                         utility_setting(spec.params.at("setting")));
+      explore::run_fig3c(w, fig3c_site_cached(spec.params.at("map")),
+                         std::stoi(spec.params.at("robots")), config.coordination, seed, config);
   if (values.at("distance_m") <= 0.0) values.erase("score");
   return values;
 }

@@ -59,6 +59,7 @@ void ExploreConfig::validate() const {
   if (tags_per_robot < 0) bad += " tags_per_robot";
   positive(drop_spacing_m, "drop_spacing_m");
   positive(drop_narrow_spacing_m, "drop_narrow_spacing_m");
+  if (!(magazine_reserve >= 0.0 && magazine_reserve <= 1.0)) bad += " magazine_reserve";
   non_negative(narrow_clearance_m, "narrow_clearance_m");
   positive(tag_read_radius_m, "tag_read_radius_m");
   non_negative(tag_read_s, "tag_read_s");
@@ -70,6 +71,12 @@ void ExploreConfig::validate() const {
   memory.validate();
   utility.validate();
   codec().validate();
+}
+
+double ExploreConfig::drop_spacing_factor(int tags_left) const {
+  const double reserve = magazine_reserve * tags_per_robot;
+  if (tags_left <= 0 || tags_left >= reserve) return 1.0;
+  return reserve / tags_left;
 }
 
 TagCodecConfig ExploreConfig::codec() const {

@@ -19,6 +19,7 @@ world::World fig3c_world(double free_area_m2) {
 ExploreConfig fig3c_config() {
   ExploreConfig config;
   config.time_limit_s = 3600.0;
+  config.magazine_reserve = 0.0;
   return config;
 }
 
@@ -63,10 +64,19 @@ std::map<std::string, double> run_fig3c(const world::World& world,
                                         Coordination mode,
                                         std::uint64_t seed,
                                         const ExploreConfig& base) {
+  return run_fig3c(world, make_exploration_site(world, base), robots, mode, seed, base);
+}
+
+std::map<std::string, double> run_fig3c(const world::World& world,
+                                        const ExplorationSite& site,
+                                        int robots,
+                                        Coordination mode,
+                                        std::uint64_t seed,
+                                        const ExploreConfig& base) {
   ExploreConfig config = base;
   config.robots = robots;
   config.coordination = mode;
-  return summary_metrics(run_team_exploration(world, config, seed));
+  return summary_metrics(run_team_exploration(world, site, config, seed));
 }
 
 }  // namespace rfidslam::explore

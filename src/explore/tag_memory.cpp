@@ -68,35 +68,12 @@ void RobotMemory::remove_other_frontiers_if(const std::function<bool(const Vec2&
   });
 }
 
-template <typename Fn>
-void RobotMemory::for_each_bucket(const Vec2& center, double radius, Fn&& fn) const {
-  const MapLimits& limits = visited_.limits();
-  const CellIndex lo = limits.cell_of(center - Vec2(radius, radius));
-  const CellIndex hi = limits.cell_of(center + Vec2(radius, radius));
-  for (int y = std::max(lo.y, 0); y <= std::min(hi.y, limits.height() - 1); ++y) {
-    for (int x = std::max(lo.x, 0); x <= std::min(hi.x, limits.width() - 1); ++x) {
-      const Vec2 c = limits.center_of({x, y});
-      if ((c - center).norm() < radius) fn(CellIndex{x, y}, c);
-    }
-  }
-}
-
-std::vector<VisitedLocation> RobotMemory::visited_within(const Vec2& center,
-                                                         double radius) const {
+std::vector<VisitedLocation> RobotMemory::visited_within(const Vec2& center, double radius) const {
   std::vector<VisitedLocation> out;
   for_each_bucket(center, radius, [&](const CellIndex& b, const Vec2& c) {
     for (const Stamp& s : visited_.at(b)) out.push_back({c, s.t_s, s.robot});
   });
   return out;
-}
-
-void RobotMemory::for_each_other_visited(
-    const Vec2& p, double radius, const std::function<void(const VisitedLocation&)>& fn) const {
-  for_each_bucket(p, radius, [&](const CellIndex& b, const Vec2& c) {
-    for (const Stamp& s : visited_.at(b)) {
-      if (s.robot != self_) fn({c, s.t_s, s.robot});
-    }
-  });
 }
 
 std::vector<Vec2> RobotMemory::other_frontiers_within(const Vec2& center, double radius) const {
@@ -110,9 +87,8 @@ std::vector<Vec2> RobotMemory::other_frontiers_within(const Vec2& center, double
 bool RobotMemory::near_other_frontier(const Vec2& p, double radius) const {
   if (frontier_count_ == 0) return false;
   bool found = false;
-  for_each_bucket(p, radius, [&](const CellIndex& b, const Vec2&) {
-    found = found || frontiers_.at(b) != 0;
-  });
+  for_each_bucket(p, radius,
+                  [&](const CellIndex& b, const Vec2&) { found = found || frontiers_.at(b) != 0; });
   return found;
 }
 
@@ -156,8 +132,8 @@ void sync_frontiers(RobotMemory& memory,
   for (const Vec2& f : own_frontiers) {
     if (!add(f)) continue;
     const Vec2 offset = f - tag_position;
-    memory.add_written_frontier(tag_position + q * Vec2(std::round(offset.x() / q),
-                                                        std::round(offset.y() / q)));
+    memory.add_written_frontier(tag_position +
+                                q * Vec2(std::round(offset.x() / q), std::round(offset.y() / q)));
     memory.add_written_frontier(f);
   }
   for (const Vec2& f : memory.other_frontiers_within(tag_position, eps)) add(f);

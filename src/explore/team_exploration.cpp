@@ -77,35 +77,15 @@ MapLimits robot_map_limits(const world::World& world, const ExploreConfig& confi
                    static_cast<int>(std::ceil((w.height_m() + 2.0 * m) / res)));
 }
 
-/// 1 where the map cell's centre lies in the world's largest free component.
-GridMap<std::uint8_t> explorable_mask(const world::World& world, const MapLimits& limits) {
-  const GridMap<std::uint8_t> component = world::largest_free_component(world);
-  GridMap<std::uint8_t> mask(limits, 0);
-  for (std::size_t i = 0; i < limits.cell_count(); ++i) {
-    const CellIndex w = component.limits().cell_of(limits.center_of(limits.unlinear(i)));
-    mask.data()[i] = component.get(w).value_or(0);
-  }
-  return mask;
-}
-
-std::vector<Pose2> draw_starts(const world::World& world, const ExploreConfig& config,
+std::vector<Pose2> draw_starts(const ExplorationSite& site,
+                               const ExploreConfig& config,
                                std::uint64_t seed) {
-  const GridMap<std::uint8_t> component = world::largest_free_component(world);
-  const GridMap<float> clearance = world::obstacle_distance(world);
-  std::vector<std::size_t> eligible;
-  for (std::size_t i = 0; i < component.data().size(); ++i) {
-    if (component.data()[i] != 0 &&
-        clearance.data()[i] >= config.robot_radius_m + kStartClearanceM) {
-      eligible.push_back(i);
-    }
-  }
-  if (eligible.empty()) throw std::invalid_argument("explore: no free cell to start a robot");
   Rng rng = make_rng(seed, "explore.starts");
-  std::uniform_int_distribution<std::size_t> pick(0, eligible.size() - 1);
+  std::uniform_int_distribution<std::size_t> pick(0, site.start_positions.size() - 1);
   std::uniform_real_distribution<double> yaw(-kPi, kPi);
   std::vector<Pose2> starts;
   for (int r = 0; r < config.robots; ++r) {
-    const Vec2 p = component.limits().center_of(component.limits().unlinear(eligible[pick(rng)]));
+    const Vec2 p = site.start_positions[pick(rng)];
     starts.emplace_back(p, yaw(rng));
   }
   return starts;
@@ -113,20 +93,28 @@ std::vector<Pose2> draw_starts(const world::World& world, const ExploreConfig& c
 
 class TeamRun {
  public:
-  TeamRun(const world::World& world, const ExploreConfig& config, std::uint64_t seed)
+  TeamRun(const world::World& world,
+          const ExplorationSite& site,
+          const ExploreConfig& config,
+          std::uint64_t seed)
       : world_(world),
         config_(config),
-        limits_(robot_map_limits(world, config)),
-        explorable_(explorable_mask(world, limits_)),
+        limits_(site.limits),
+        explorable_(site.explorable),
         observed_(limits_, 0u) {
     config_.validate();
+    if (site.robot_radius_m != config.robot_radius_m ||
+        site.map_resolution_m != config.map_resolution_m ||
+        site.map_margin_m != config.map_margin_m) {
+      throw std::invalid_argument("explore: the site was made for another footprint or map grid");
+    }
     result_.first_seen_s = GridMap<float>(limits_, std::numeric_limits<float>::infinity());
-    result_.free_area_m2 = static_cast<double>(std::count(explorable_.data().begin(),
-                                                           explorable_.data().end(), 1)) *
+    result_.free_area_m2 =
+        static_cast<double>(std::count(explorable_.data().begin(), explorable_.data().end(), 1)) *
                            cell_area();
     result_.victim_count = world.victims.size();
     victim_found_.assign(world.victims.size(), false);
-    const std::vector<Pose2> starts = draw_starts(world, config_, seed);
+    const std::vector<Pose2> starts = draw_starts(site, config_, seed);
     for (int r = 0; r < config_.robots; ++r) {
       const RobotId id{static_cast<std::uint32_t>(r)};
       robots_.push_back(RobotState{RobotExplorer(id, limits_, config_), {}, starts[r]});
@@ -155,8 +143,8 @@ class TeamRun {
         result_.coverage_reached = true;
         break;
       }
-      if (all_started(t) && std::all_of(robots_.begin(), robots_.end(),
-                                        [](const RobotState& r) { return r.idle; })) {
+      if (all_started(t) &&
+          std::all_of(robots_.begin(), robots_.end(), [](const RobotState& r) { return r.idle; })) {
         break;  // nobody can reach a frontier any more, and nothing will change that
       }
     }
@@ -167,9 +155,7 @@ class TeamRun {
   double cell_area() const { return limits_.resolution_m() * limits_.resolution_m(); }
   bool rfid() const { return config_.coordination == Coordination::kRfid; }
 
-  bool all_started(double t) const {
-    return t >= (config_.robots - 1) * config_.start_interval_s;
-  }
+  bool all_started(double t) const { return t >= (config_.robots - 1) * config_.start_interval_s; }
 
   void activate_robots(double t) {
     for (std::size_t i = 0; i < robots_.size(); ++i) {
@@ -234,8 +220,8 @@ class TeamRun {
       const world::RayHit hit = world::cast_ray(world_, robot.pose.translation(), bearing, range);
       if (hit.hit && hit.range_m < range - limits_.resolution_m()) continue;  // out of sight
       victim_found_[v] = true;
-      result_.victims_found.push_back({world_.victims[v].id, world_.victims[v].position,
-                                       robot.track.id, t});
+      result_.victims_found.push_back(
+          {world_.victims[v].id, world_.victims[v].position, robot.track.id, t});
     }
   }
 
@@ -480,7 +466,8 @@ class TeamRun {
     RobotExplorer& ex = robot.explorer;
     const Vec2& at = tag.info.position;
     sync_visited(ex.memory(), content, at);
-    sync_frontiers(ex.memory(), content, at, [&](const Vec2& p) { return ex.is_open(p); },
+    sync_frontiers(
+        ex.memory(), content, at, [&](const Vec2& p) { return ex.is_open(p); },
                    ex.frontiers_within(at, config_.memory.epsilon_m));
     content.writer = robot.track.id;
     content.sequence = static_cast<std::uint8_t>(content.sequence + 1);
@@ -491,9 +478,10 @@ class TeamRun {
     const std::size_t blocks = block_count(image.bytes);
     const double write_s = dwell_s - config_.tag_read_s;
     const std::size_t written =
-        write_s <= 0.0 ? 0
-                       : static_cast<std::size_t>(std::min(
-                             static_cast<double>(blocks), std::floor(write_s / config_.tag_block_write_s)));
+        write_s <= 0.0
+            ? 0
+            : static_cast<std::size_t>(std::min(static_cast<double>(blocks),
+                                                std::floor(write_s / config_.tag_block_write_s)));
     tag.image = partial_write(tag.image, image.bytes, written);
     if (written >= blocks) {
       ++traffic.full_writes;
@@ -516,7 +504,9 @@ class TeamRun {
     const double yaw = robot.pose.yaw();
     const bool narrow = robot.explorer.free_distance(p, yaw + 0.5 * kPi, c) < c &&
                         robot.explorer.free_distance(p, yaw - 0.5 * kPi, c) < c;
-    if (nearest < config_.drop_spacing_m && !(narrow && nearest >= config_.drop_narrow_spacing_m)) {
+    const double factor = config_.drop_spacing_factor(robot.tags_left);  // rationing
+    if (nearest < factor * config_.drop_spacing_m &&
+        !(narrow && nearest >= factor * config_.drop_narrow_spacing_m)) {
       return;
     }
     const TagId id{static_cast<std::uint64_t>(tags_.size() + 1)};
@@ -534,8 +524,7 @@ class TeamRun {
     for (std::size_t i = 0; i < robots_.size(); ++i) {
       for (std::size_t j = 0; j < robots_.size(); ++j) {
         if (i == j || !robots_[i].active || !robots_[j].active) continue;
-        const double d =
-            (robots_[i].pose.translation() - robots_[j].pose.translation()).norm();
+        const double d = (robots_[i].pose.translation() - robots_[j].pose.translation()).norm();
         if (d > config_.radio_range_m) continue;
         const std::vector<CellIndex>& log = robots_[j].explorer.change_log();
         std::size_t& cursor = robots_[i].radio_cursor[j];
@@ -580,7 +569,7 @@ class TeamRun {
   const world::World& world_;
   ExploreConfig config_;
   MapLimits limits_;
-  GridMap<std::uint8_t> explorable_;
+  const GridMap<std::uint8_t>& explorable_;  ///< the site's (it outlives the run)
   GridMap<std::uint32_t> observed_;  ///< bit r: robot r's own laser saw the cell
   std::vector<bool> victim_found_;
   std::vector<RobotState> robots_;
@@ -590,10 +579,43 @@ class TeamRun {
 
 }  // namespace
 
+ExplorationSite make_exploration_site(const world::World& world, const ExploreConfig& config) {
+  config.validate();
+  ExplorationSite site;
+  site.robot_radius_m = config.robot_radius_m;
+  site.map_resolution_m = config.map_resolution_m;
+  site.map_margin_m = config.map_margin_m;
+  site.limits = robot_map_limits(world, config);
+  const GridMap<std::uint8_t> component = world::largest_free_component(world);
+  site.explorable = GridMap<std::uint8_t>(site.limits, 0);
+  for (std::size_t i = 0; i < site.limits.cell_count(); ++i) {
+    const CellIndex w = component.limits().cell_of(site.limits.center_of(site.limits.unlinear(i)));
+    site.explorable.data()[i] = component.get(w).value_or(0);
+  }
+  const GridMap<float> clearance = world::obstacle_distance(world);
+  for (std::size_t i = 0; i < component.data().size(); ++i) {
+    if (component.data()[i] != 0 &&
+        clearance.data()[i] >= config.robot_radius_m + kStartClearanceM) {
+      site.start_positions.push_back(component.limits().center_of(component.limits().unlinear(i)));
+    }
+  }
+  if (site.start_positions.empty()) {
+    throw std::invalid_argument("explore: no free cell to start a robot");
+  }
+  return site;
+}
+
 ExplorationResult run_team_exploration(const world::World& world,
                                        const ExploreConfig& config,
                                        std::uint64_t seed) {
-  return TeamRun(world, config, seed).run();
+  return run_team_exploration(world, make_exploration_site(world, config), config, seed);
+}
+
+ExplorationResult run_team_exploration(const world::World& world,
+                                       const ExplorationSite& site,
+                                       const ExploreConfig& config,
+                                       std::uint64_t seed) {
+  return TeamRun(world, site, config, seed).run();
 }
 
 }  // namespace rfidslam::explore

@@ -29,8 +29,10 @@ double frontier_utility(const Vec2& f, double t_s, const RobotMemory& memory,
   if (config.gamma == 0.0) return k;
   const double eps = memory.config().epsilon_m;
   const double radius = config.visit_radius_m > 0.0 ? std::min(config.visit_radius_m, eps) : eps;
+  const bool only_planned = config.open_ignores_past && k > 0.0;
   double penalty = 0.0;
   memory.for_each_other_visited(f, radius, [&](const VisitedLocation& l) {
+    if (only_planned && l.t_s <= t_s) return;
     penalty += visited_weight((l.position - f).norm(), t_s - l.t_s, radius, config.tau_s);
   });
   if (config.saturate) penalty = 1.0 - std::exp(-penalty);

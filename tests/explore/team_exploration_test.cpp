@@ -108,6 +108,37 @@ TEST(TeamExploration, OneRobotBehavesAlikeInEveryMode) {
   }
 }
 
+// A magazine too small for the building: rationed (magazine_reserve 0.5), the second half of the
+// tags goes down ever sparser (tag k at least reserve / tags_left times the spacing from every
+// earlier one) and later; with a fixed spacing the magazine is empty early.
+TEST(TeamExploration, ARationedMagazineLastsLongerWithSparserTags) {
+  const world::World w = fig3c_world(263.0);
+  ExploreConfig c = team_config(1, Coordination::kRfid);
+  c.tags_per_robot = 20;
+  c.magazine_reserve = 0.5;
+  EXPECT_EQ(c.drop_spacing_factor(20), 1.0);
+  EXPECT_EQ(c.drop_spacing_factor(10), 1.0);
+  EXPECT_DOUBLE_EQ(c.drop_spacing_factor(5), 2.0);
+  EXPECT_DOUBLE_EQ(c.drop_spacing_factor(1), 10.0);
+  const ExplorationResult rationed = run_team_exploration(w, c, 5);
+  c.magazine_reserve = 0.0;
+  EXPECT_EQ(c.drop_spacing_factor(1), 1.0);
+  const ExplorationResult fixed = run_team_exploration(w, c, 5);
+  ASSERT_EQ(fixed.tags.size(), 20u) << "the fixed spacing empties the magazine";
+  ASSERT_GT(rationed.tags.size(), 12u);
+  // One robot drives the same way in both (OneRobotBehavesAlikeInEveryMode): the first half of
+  // the magazine lies at the same places.
+  for (std::size_t k = 0; k < 10; ++k) EXPECT_EQ(rationed.tags[k].position, fixed.tags[k].position);
+  for (std::size_t k = 10; k < rationed.tags.size(); ++k) {
+    double nearest = 1e9;
+    for (std::size_t i = 0; i < k; ++i) {
+      nearest = std::min(nearest, (rationed.tags[k].position - rationed.tags[i].position).norm());
+    }
+    EXPECT_GE(nearest, 10.0 / static_cast<double>(20 - k) - 1e-9) << "tag " << k;
+  }
+  EXPECT_GT(rationed.tags.back().t_s, fixed.tags.back().t_s + 30.0) << "the last tag went down later";
+}
+
 // A start found by kleiner-fig3c (1240 m^2, one robot) where the robot used to bump into a
 // wall finer than its map cells at every step for the whole run (3576 bumps, 3 % explored):
 // it now backs off along its trail and explores the building.

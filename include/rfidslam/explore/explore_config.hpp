@@ -59,6 +59,11 @@ struct ExploreConfig {
   int tags_per_robot = 100;           ///< magazine of the tag dropper
   double drop_spacing_m = 1.0;        ///< drop when no known tag is closer (sweeps: docs) [m]
   double drop_narrow_spacing_m = 2.0; ///< ... or this, in a narrow passage [m]
+  /// Rationing: with fewer than this share of tags_per_robot left, both spacings grow by
+  /// magazine_reserve * tags_per_robot / tags_left (half the magazine left: x1, a quarter: x2,
+  /// the last tag: x50 with 100 tags and 0.5), so that a magazine too small for the building
+  /// still leaves tags, ever sparser, in its later parts; 0 = fixed spacing until empty [-]
+  double magazine_reserve = 0.5;
   double narrow_clearance_m = 0.8;    ///< walls within this on both sides = narrow passage [m]
   double tag_read_radius_m = 0.3;     ///< HF antenna under the robot reads tags this close [m]
   double tag_read_s = 0.1;            ///< reading the whole tag (2048 bit at 26 kbit/s + overhead)
@@ -69,6 +74,8 @@ struct ExploreConfig {
   double radio_period_s = 2.0;        ///< kRadio: exchange period [s]
   /// Throws ConfigError naming every bad field.
   void validate() const;
+  /// The spacing factor with `tags_left` tags in the magazine (magazine_reserve) [-].
+  double drop_spacing_factor(int tags_left) const;
   /// The codec settings that match `memory`.
   TagCodecConfig codec() const;
 };

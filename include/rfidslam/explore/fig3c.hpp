@@ -24,7 +24,9 @@ world::World fig3c_world(double free_area_m2);
 /// The settings of a Fig. 3c run: ExploreConfig{} with a time limit of 3600 s, so that runs
 /// end at the coverage target and the score compares whole explorations (with 1800 s, teams of
 /// two on Willow Garage stopped short in up to a quarter of the runs; one robot there needs
-/// 1600-2400 s).
+/// 1600-2400 s), and a fixed tag spacing (magazine_reserve 0): the Fig. 3c numbers since session
+/// 4 were measured so, and rationing the magazine did not change the score where it runs out
+/// (kleiner-fig3c-utility, session 5: docs/exploration.md).
 ExploreConfig fig3c_config();
 
 /// Named numbers of a run: score, explored_m2, coverage, distance_m, overlap, end_s,
@@ -35,6 +37,13 @@ std::map<std::string, double> summary_metrics(const ExplorationResult& result);
 /// One run of a Fig. 3c cell: `robots` robots with coordination `mode` on `world`, start
 /// positions from `seed`; `base` supplies every other parameter.
 std::map<std::string, double> run_fig3c(const world::World& world,
+                                        int robots,
+                                        Coordination mode,
+                                        std::uint64_t seed,
+                                        const ExploreConfig& base = fig3c_config());
+/// The same on a site made beforehand by make_exploration_site(world, base) (same result).
+std::map<std::string, double> run_fig3c(const world::World& world,
+                                        const ExplorationSite& site,
                                         int robots,
                                         Coordination mode,
                                         std::uint64_t seed,

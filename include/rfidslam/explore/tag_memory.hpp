@@ -4,6 +4,7 @@
 // (synchronise V_r and V_tag) and Algorithm 2 (synchronise F_r and F_tag).
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -75,10 +76,16 @@ class RobotMemory {
   std::vector<Vec2> other_frontiers_within(const Vec2& center, double radius) const;
   /// True when an F_o cell lies within `radius` of p.
   bool near_other_frontier(const Vec2& p, double radius) const;
-  /// Calls fn for each V_r entry of another robot within `radius` of p (for the utility).
-  void for_each_other_visited(const Vec2& p,
-                              double radius,
-                              const std::function<void(const VisitedLocation&)>& fn) const;
+  /// Calls fn for each V_r entry of another robot within `radius` of p (for the utility; a
+  /// template, as it runs for every frontier the target search settles).
+  template <typename Fn>
+  void for_each_other_visited(const Vec2& p, double radius, Fn&& fn) const {
+    for_each_bucket(p, radius, [&](const CellIndex& b, const Vec2& c) {
+      for (const Stamp& s : visited_.at(b)) {
+        if (s.robot != self_) fn(VisitedLocation{c, s.t_s, s.robot});
+      }
+    });
+  }
 
   /// The memory bucket of a position (one tag entry per bucket).
   CellIndex bucket_of(const Vec2& position) const { return visited_.limits().cell_of(position); }
@@ -91,8 +98,19 @@ class RobotMemory {
     RobotId robot;
     double t_s = 0.0;
   };
+  /// Calls fn(bucket, bucket centre) for each bucket whose centre lies within `radius`.
   template <typename Fn>
-  void for_each_bucket(const Vec2& center, double radius, Fn&& fn) const;
+  void for_each_bucket(const Vec2& center, double radius, Fn&& fn) const {
+    const MapLimits& limits = visited_.limits();
+    const CellIndex lo = limits.cell_of(center - Vec2(radius, radius));
+    const CellIndex hi = limits.cell_of(center + Vec2(radius, radius));
+    for (int y = std::max(lo.y, 0); y <= std::min(hi.y, limits.height() - 1); ++y) {
+      for (int x = std::max(lo.x, 0); x <= std::min(hi.x, limits.width() - 1); ++x) {
+        const Vec2 c = limits.center_of({x, y});
+        if ((c - center).norm() < radius) fn(CellIndex{x, y}, c);
+      }
+    }
+  }
 
   RobotId self_;
   TagMemoryConfig config_;

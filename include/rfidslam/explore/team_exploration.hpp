@@ -84,10 +84,32 @@ struct ExplorationResult {
   std::size_t plans = 0;  ///< target selections over all robots
 };
 
+/// What a run needs of its world that depends neither on the seed nor on the coordination: the
+/// robots' map grid, the explorable cells on it, and the cells a robot may start at (a distance
+/// transform of the whole world). Made once per world and footprint, shared by many runs
+/// (kleiner-fig3c explores 100 start draws in four modes on each map).
+struct ExplorationSite {
+  double robot_radius_m = 0.0;  ///< the footprint, map resolution and margin it was made for
+  double map_resolution_m = 0.0;
+  double map_margin_m = 0.0;
+  MapLimits limits;                   ///< the robots' map grid
+  GridMap<std::uint8_t> explorable;   ///< 1: cell centre in the world's largest free component
+  std::vector<Vec2> start_positions;  ///< world cell centres with room to start a robot
+};
+
+/// Throws std::invalid_argument for a world without room to start a robot.
+ExplorationSite make_exploration_site(const world::World& world, const ExploreConfig& config);
+
 /// Runs one team exploration of `world`. Same world, config and seed give the same result.
 /// Throws ConfigError for an invalid config and std::invalid_argument for a world without room
 /// to start the robots.
 ExplorationResult run_team_exploration(const world::World& world,
+                                       const ExploreConfig& config,
+                                       std::uint64_t seed);
+/// The same with the site of `world` made beforehand (the same result as above); throws
+/// std::invalid_argument when the site was made for another footprint or map grid.
+ExplorationResult run_team_exploration(const world::World& world,
+                                       const ExplorationSite& site,
                                        const ExploreConfig& config,
                                        std::uint64_t seed);
 

@@ -20,6 +20,9 @@ struct UtilityConfig {
   double k_radius_m = 0.75;  ///< an F_o cell this close makes k(f) = 1 [m]
   double visit_radius_m = 0.0;  ///< r_v: visits this close count, w falls to 0 there; 0 = eps [m]
   bool saturate = false;   ///< penalty gamma * (1 - exp(-P)) instead of gamma * P
+  /// When k(f) = 1 (another robot reported a frontier cell near f still open after its visits
+  /// there), only planned (future) visits count in the sum: the past ones did not explore f.
+  bool open_ignores_past = false;
   void validate() const;   ///< throws ConfigError naming the bad fields
 };
 
