@@ -1,17 +1,23 @@
 // Vorst & Zell's Tables I-III on simulated tours (see vorst.hpp).
 #include "rfidslam/experiments/vorst.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <optional>
 #include <cstdio>
 #include <mutex>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 
+#include "rfidslam/core/trajectory.hpp"
 #include "rfidslam/eval/error_stats.hpp"
 #include "rfidslam/experiments/fingerprint_evaluation.hpp"
 #include "rfidslam/fingerprints/pipeline.hpp"
 #include "rfidslam/fingerprints/tag_mapping.hpp"
+#include "rfidslam/graph/edge_errors.hpp"
+#include "rfidslam/graph/robust_kernel.hpp"
 #include "rfidslam/sim/robot_config.hpp"
 #include "rfidslam/sim/simulation.hpp"
 #include "rfidslam/sim/tour.hpp"
@@ -62,6 +68,66 @@ std::pair<double, double> tags_per_inquiry(const Run& run) {
   return {run.uhf_inquiries.empty() ? 0.0 : sum / double(run.uhf_inquiries.size()), most};
 }
 
+/// True pose at each inquiry (interpolated in run.truth).
+std::vector<Pose2> truth_at_inquiries(const Run& run) {
+  const Trajectory truth = to_trajectory(run.truth);
+  std::vector<Pose2> out;
+  out.reserve(run.uhf_inquiries.size());
+  for (const UhfInquiry& q : run.uhf_inquiries) {
+    const std::optional<Pose2> p = interpolate(truth, q.t_s);
+    if (!p) throw std::invalid_argument("vorst: no ground truth at an inquiry");
+    out.push_back(*p);
+  }
+  return out;
+}
+
+/// Median and 90th percentile of the true antenna-tag distance over all detections.
+std::pair<double, double> read_distances(const Run& run, const std::vector<Pose2>& truth) {
+  std::map<TagId, Vec2> tags;
+  for (const TagTruth& t : run.tag_truth) tags[t.tag] = t.position;
+  const std::vector<Pose2>& mounts = run.info.robot_description.T_robot_uhf_antennas;
+  std::vector<double> d;
+  for (std::size_t k = 0; k < run.uhf_inquiries.size(); ++k) {
+    for (const UhfAntennaReads& a : run.uhf_inquiries[k].antennas) {
+      if (a.antenna >= mounts.size()) continue;
+      const Vec2 antenna = (truth[k] * mounts[a.antenna]).translation();
+      for (const UhfTagCount& c : a.tags) {
+        const auto it = tags.find(c.tag);
+        if (c.count > 0 && it != tags.end()) d.push_back((it->second - antenna).norm());
+      }
+    }
+  }
+  if (d.empty()) return {0.0, 0.0};
+  std::sort(d.begin(), d.end());
+  return {d[d.size() / 2], d[std::min(d.size() - 1, d.size() * 9 / 10)]};
+}
+
+/// What the classifier could and did find, against truth, per combined fingerprint i
+/// (inquiry index): true revisits are fingerprints with an earlier one the travel rule allows
+/// inside the LC+ label region (|delta d| < label distance, |delta theta| <= label turn).
+struct RevisitTruth {
+  const std::vector<Pose2>& truth;
+  const fingerprints::FingerprintConfig& config;
+  double distance(std::size_t i, std::size_t j) const {
+    return (truth[i].translation() - truth[j].translation()).norm();
+  }
+  bool in_label(std::size_t i, std::size_t j) const {
+    return distance(i, j) < config.label_max_distance_m &&
+           std::abs(wrap_angle(truth[i].yaw() - truth[j].yaw())) <= config.label_max_rotation_rad;
+  }
+};
+
+std::vector<std::uint8_t> true_revisits(const std::vector<fingerprints::Fingerprint>& combined,
+                                        const RevisitTruth& t) {
+  std::vector<std::uint8_t> out(combined.size(), 0);
+  for (std::size_t i = 0; i < combined.size(); ++i) {
+    const std::size_t horizon =
+        fingerprints::loop_horizon(combined, i, t.config.min_loop_travel_m);
+    for (std::size_t j = 0; j < horizon && !out[i]; ++j) out[i] = t.in_label(i, j);
+  }
+  return out;
+}
+
 void put_stats(std::map<std::string, double>& v, const std::string& prefix,
                const eval::ErrorStats& s) {
   v[prefix + "mean_m"] = s.mean;
@@ -93,15 +159,21 @@ double mean_over_tours(const std::vector<std::map<std::string, double>>& tours,
   return tours.empty() ? 0.0 : over_tours(tours, key).mean;
 }
 
-/// The tours with at least one constraint at threshold p.
-std::vector<std::map<std::string, double>> with_loops(
-    const std::vector<std::map<std::string, double>>& tours, double p) {
+/// The tours whose value of `key` is positive.
+std::vector<std::map<std::string, double>> tours_with(
+    const std::vector<std::map<std::string, double>>& tours, const std::string& key) {
   std::vector<std::map<std::string, double>> out;
   for (const auto& t : tours) {
-    const auto it = t.find(threshold_key(p, "loops"));
+    const auto it = t.find(key);
     if (it != t.end() && it->second > 0) out.push_back(t);
   }
   return out;
+}
+
+/// The tours with at least one constraint at threshold p.
+std::vector<std::map<std::string, double>> with_loops(
+    const std::vector<std::map<std::string, double>>& tours, double p) {
+  return tours_with(tours, threshold_key(p, "loops"));
 }
 
 struct PaperRow {
@@ -152,6 +224,25 @@ std::map<std::string, double> run_vorst_tour(const VorstTourSpec& spec) {
   v["length_m"] = prepared.combined.empty() ? 0.0 : prepared.combined.back().odometry.travel_m;
   const std::vector<fingerprints::Fingerprint> raw = fingerprints::make_fingerprints(
       run, prepared.antennas, fingerprints::odometry_at_inquiries(run));
+  // Diagnostics against truth (Table III): how near the reads are, and the classifier's
+  // precision, recall and resolution at each threshold.
+  const std::vector<Pose2> truth = truth_at_inquiries(run);
+  const auto [read_median, read_p90] = read_distances(run, truth);
+  v["read_distance_median_m"] = read_median;
+  v["read_distance_p90_m"] = read_p90;
+  const RevisitTruth revisit{truth, spec.pipeline};
+  const std::vector<std::uint8_t> revisits = true_revisits(prepared.combined, revisit);
+  double revisit_count = 0.0;
+  for (const std::uint8_t r : revisits) revisit_count += r;
+  v["true_revisits"] = revisit_count;
+  double p1_distance = 0.0;
+  double p1_count = 0.0;
+  for (const fingerprints::LoopCandidate& c : prepared.lc_positive) {
+    if (c.posterior < 1.0) continue;
+    p1_distance += revisit.distance(c.i, c.j);
+    ++p1_count;
+  }
+  v["p1_true_distance_m"] = p1_count > 0 ? p1_distance / p1_count : 0.0;
   for (const double p : spec.thresholds) {
     fingerprints::FingerprintConfig config = spec.pipeline;
     config.posterior_threshold = p;
@@ -167,6 +258,41 @@ std::map<std::string, double> run_vorst_tour(const VorstTourSpec& spec) {
     v[threshold_key(p, "false_loops")] = double(m.false_loops);
     v[threshold_key(p, "loop_error_m")] = m.loop_translation_mean_m;
     v[threshold_key(p, "loop_error_deg")] = m.loop_rotation_mean_deg;
+    // Candidates (p >= theta_p, before screening) inside the label region in truth, and the
+    // share of true revisits with a candidate less than 1 m away in truth.
+    double in_label = 0.0;
+    std::vector<std::uint8_t> found(revisits.size(), 0);
+    for (const fingerprints::LoopCandidate& c : r.candidates) {
+      in_label += revisit.in_label(c.i, c.j);
+      if (revisit.distance(c.i, c.j) < spec.false_loop_m) found[c.i] = 1;
+    }
+    double recalled = 0.0;
+    for (std::size_t i = 0; i < revisits.size(); ++i) recalled += revisits[i] && found[i];
+    v[threshold_key(p, "candidates")] = double(r.candidates.size());
+    v[threshold_key(p, "candidate_precision")] =
+        r.candidates.empty() ? 0.0 : in_label / double(r.candidates.size());
+    v[threshold_key(p, "revisit_recall")] = revisit_count > 0 ? recalled / revisit_count : 0.0;
+    // With a robust kernel: the kernel's weight rho'(chi2) of each kept loop edge at the
+    // optimum, true and false ones apart (1 without a kernel: every edge counts fully).
+    const std::size_t first_loop = r.graph.pose_edges().size() - r.loop_closures.size();
+    double weight_true = 0.0;
+    double weight_false = 0.0;
+    double effective_false = 0.0;
+    for (std::size_t l = 0; l < m.loops.size(); ++l) {
+      const double chi2 = graph::edge_chi2(r.graph, r.graph.pose_edges()[first_loop + l]);
+      const double w = graph::evaluate_kernel(config.optimizer.robust, chi2).weight;
+      if (m.loops[l].is_false) {
+        weight_false += w;
+        effective_false += w >= 0.5;
+      } else {
+        weight_true += w;
+      }
+    }
+    const double n_false = double(m.false_loops);
+    const double n_true = double(m.loops.size()) - n_false;
+    v[threshold_key(p, "loop_weight_true")] = n_true > 0 ? weight_true / n_true : 0.0;
+    v[threshold_key(p, "loop_weight_false")] = n_false > 0 ? weight_false / n_false : 0.0;
+    v[threshold_key(p, "effective_false_loops")] = effective_false;
     // The loops the consistency check dropped (config.loop_max_chi2), and how many were false.
     fingerprints::FingerprintSlamResult dropped = r;
     dropped.loop_closures = r.rejected_loop_closures;
@@ -208,8 +334,9 @@ std::string vorst_table2(const std::vector<std::map<std::string, double>>& tours
                          const std::vector<double>& thresholds) {
   std::ostringstream out;
   out << "| theta_p | constraint error [m] | [deg] | constraints per tour | false per tour | "
-         "dropped as inconsistent (false) per tour | paper: error |\n"
-      << "|---|---|---|---|---|---|---|\n";
+         "dropped as inconsistent (false) per tour | kernel weight true / false | "
+         "false with weight >= 0.5 per tour | paper: error |\n"
+      << "|---|---|---|---|---|---|---|---|---|\n";
   for (const double p : thresholds) {
     // The error is averaged over the tours that have constraints at this threshold.
     const std::vector<std::map<std::string, double>> looped = with_loops(tours, p);
@@ -220,26 +347,38 @@ std::string vorst_table2(const std::vector<std::map<std::string, double>>& tours
                mean_over_tours(tours, threshold_key(p, "false_loops")))
         << fmt(" %.2f (%.2f) |", mean_over_tours(tours, threshold_key(p, "rejected_loops")),
                mean_over_tours(tours, threshold_key(p, "rejected_false_loops")))
+        << fmt(" %.2f / %.2f |", mean_over_tours(looped, threshold_key(p, "loop_weight_true")),
+               mean_over_tours(tours_with(tours, threshold_key(p, "false_loops")),
+                               threshold_key(p, "loop_weight_false")))
+        << fmt(" %.2f |", mean_over_tours(tours, threshold_key(p, "effective_false_loops")))
         << (p >= 0.8 - 1e-9 ? " < 0.6 m, < 12 deg |\n" : " - |\n");
   }
-  out << "\nPaper (text of Sect. V; the table's cells are not in our copy): constraint errors "
-         "below 0.6 m and 12 deg for theta_p >= 0.8, falling as theta_p grows.\n";
+  out << "\nKernel weight: rho'(chi2) of the kept loop edges at the optimum (1 without a robust "
+         "kernel), mean over the tours that have such edges. Paper (text of Sect. V; the table's "
+         "cells are not in our copy): constraint errors below 0.6 m and 12 deg for theta_p >= 0.8, "
+         "falling as theta_p grows.\n";
   return out.str();
 }
 
 std::string vorst_table3(const std::map<double, std::vector<std::map<std::string, double>>>& by_power,
                          double threshold) {
   std::ostringstream out;
-  out << "| power | ours: mean +- std [m] | median | max | tags/inquiry | constraints per tour | "
-         "constraint error [m] | paper: mean +- std | median | max | tags |\n"
-         "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  out << "| power | ours: mean +- std [m] | median | max | tags/inquiry | reads: median / p90 "
+         "[m] | constraints per tour | constraint error [m] | candidate precision | revisit "
+         "recall | p = 1 pairs apart [m] | paper: mean +- std | median | max | tags |\n"
+         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& [reduction, tours] : by_power) {
     const eval::ErrorStats s = over_tours(tours, threshold_key(threshold, "mean_m"));
     out << (reduction == 0.0 ? std::string("| full |") : fmt("| -%.0f dB |", reduction))
         << fmt(" %.3f +- %.3f | %.3f | %.3f |", s.mean, s.std, s.median, s.max)
         << fmt(" %.1f |", mean_over_tours(tours, "tags_per_inquiry"))
+        << fmt(" %.2f / %.2f |", mean_over_tours(tours, "read_distance_median_m"),
+               mean_over_tours(tours, "read_distance_p90_m"))
         << fmt(" %.1f | %.3f |", mean_over_tours(tours, threshold_key(threshold, "loops")),
-               mean_over_tours(with_loops(tours, threshold), threshold_key(threshold, "loop_error_m")));
+               mean_over_tours(with_loops(tours, threshold), threshold_key(threshold, "loop_error_m")))
+        << fmt(" %.3f | %.3f |", mean_over_tours(tours, threshold_key(threshold, "candidate_precision")),
+               mean_over_tours(tours, threshold_key(threshold, "revisit_recall")))
+        << fmt(" %.3f |", mean_over_tours(tours, "p1_true_distance_m"));
     bool found = false;
     for (const PaperPower& row : kTable3) {
       if (std::abs(row.reduction_db - reduction) < 1e-9) {
@@ -251,7 +390,13 @@ std::string vorst_table3(const std::map<double, std::vector<std::map<std::string
     if (!found) out << " - | - | - | - |";
     out << "\n";
   }
-  out << fmt("\ntheta_p = %.1f.\n", threshold);
+  out << fmt("\ntheta_p = %.1f.", threshold)
+      << " Reads: true antenna-tag distance of the detections. Candidate precision: share of the "
+         "candidates (p >= theta_p, before screening) whose poses lie in the LC+ label region in "
+         "truth (< 0.5 m, <= 30 deg). Revisit recall: share of the true revisits (fingerprints "
+         "with an earlier one >= 20 m of travel back in the label region) with a candidate < 1 m "
+         "away in truth. p = 1 pairs apart: mean true distance of the pairs the classifier gives "
+         "16 of 16 votes. Means over the tours.\n";
   return out.str();
 }
 

@@ -75,17 +75,63 @@ TEST(VorstTables, TableOneAggregatesTourMeansByHand) {
 TEST(VorstTables, TableThreeShowsPowerRowsAndTags) {
   const std::map<double, std::vector<std::map<std::string, double>>> by_power = {
       {0.0, {{{"p0.80_mean_m", 0.5}, {"tags_per_inquiry", 10.0}, {"p0.80_loops", 4.0},
-              {"p0.80_loop_error_m", 0.2}}}},
+              {"p0.80_loop_error_m", 0.2}, {"read_distance_median_m", 1.5},
+              {"read_distance_p90_m", 4.0}, {"p0.80_candidate_precision", 0.9},
+              {"p0.80_revisit_recall", 0.8}, {"p1_true_distance_m", 0.15}}}},
       {12.0, {{{"p0.80_mean_m", 0.25}, {"tags_per_inquiry", 3.0}, {"p0.80_loops", 0.0},
-               {"p0.80_loop_error_m", 0.0}},
+               {"p0.80_loop_error_m", 0.0}, {"read_distance_median_m", 1.0},
+               {"read_distance_p90_m", 2.0}, {"p0.80_candidate_precision", 1.0},
+               {"p0.80_revisit_recall", 0.2}, {"p1_true_distance_m", 0.1}},
               {{"p0.80_mean_m", 0.25}, {"tags_per_inquiry", 3.0}, {"p0.80_loops", 2.0},
-               {"p0.80_loop_error_m", 0.1}}}}};
+               {"p0.80_loop_error_m", 0.1}, {"read_distance_median_m", 1.2},
+               {"read_distance_p90_m", 3.0}, {"p0.80_candidate_precision", 0.8},
+               {"p0.80_revisit_recall", 0.4}, {"p1_true_distance_m", 0.2}}}}};
   const std::string t = vorst_table3(by_power, 0.8);
-  EXPECT_NE(t.find("| full | 0.500 +- 0.000 | 0.500 | 0.500 | 10.0 | 4.0 | 0.200 | 0.446 +- 0.091"),
+  EXPECT_NE(t.find("| full | 0.500 +- 0.000 | 0.500 | 0.500 | 10.0 | 1.50 / 4.00 | 4.0 | 0.200 | "
+                   "0.900 | 0.800 | 0.150 | 0.446 +- 0.091"),
             std::string::npos) << t;
   // Constraints per tour over both tours; their error only over the tour that has some.
-  EXPECT_NE(t.find("| -12 dB | 0.250 +- 0.000 | 0.250 | 0.250 | 3.0 | 1.0 | 0.100 | 0.259 +- 0.115"),
+  EXPECT_NE(t.find("| -12 dB | 0.250 +- 0.000 | 0.250 | 0.250 | 3.0 | 1.10 / 2.50 | 1.0 | 0.100 | "
+                   "0.900 | 0.300 | 0.150 | 0.259 +- 0.115"),
             std::string::npos) << t;
+}
+
+TEST(VorstTables, TableTwoShowsKernelWeightsOfTrueAndFalseLoops) {
+  // Weights of false loops are averaged over the tours that have false loops only.
+  const std::vector<std::map<std::string, double>> tours = {
+      {{"p0.80_loops", 4.0}, {"p0.80_false_loops", 1.0}, {"p0.80_loop_weight_true", 0.9},
+       {"p0.80_loop_weight_false", 0.2}, {"p0.80_effective_false_loops", 0.0}},
+      {{"p0.80_loops", 2.0}, {"p0.80_false_loops", 0.0}, {"p0.80_loop_weight_true", 0.7},
+       {"p0.80_loop_weight_false", 0.0}, {"p0.80_effective_false_loops", 0.0}}};
+  const std::string t = vorst_table2(tours, {0.8});
+  EXPECT_NE(t.find("| 0.80 / 0.20 | 0.00 |"), std::string::npos) << t;
+}
+
+TEST(VorstTour, DiagnosticsAgainstTruthOnAShortTour) {
+  // Tour 1 (84 m) at full power and -12 dB, theta_p 0.8 only: the reads are nearer at lower
+  // power, the classifier's candidates lie in the label region in truth and find part of the
+  // true revisits; a pair with 16 of 16 votes lies well inside the 0.5 m label.
+  VorstTourSpec spec;
+  spec.tour = 1;
+  spec.thresholds = {0.8};
+  const std::map<std::string, double> full = run_vorst_tour(spec);
+  spec.power_reduction_db = 12.0;
+  const std::map<std::string, double> low = run_vorst_tour(spec);
+  for (const auto* v : {&full, &low}) {
+    EXPECT_GT(v->at("read_distance_median_m"), 0.3);
+    EXPECT_LT(v->at("read_distance_median_m"), v->at("read_distance_p90_m"));
+    EXPECT_GT(v->at("true_revisits"), 10.0);
+    EXPECT_GT(v->at("p0.80_candidate_precision"), 0.8);
+    EXPECT_GT(v->at("p0.80_revisit_recall"), 0.0);
+    EXPECT_LE(v->at("p0.80_revisit_recall"), 1.0);
+    EXPECT_LT(v->at("p1_true_distance_m"), 0.4);
+    // No kernel: every kept loop edge has weight 1.
+    if (v->at("p0.80_loops") > v->at("p0.80_false_loops")) {
+      EXPECT_DOUBLE_EQ(v->at("p0.80_loop_weight_true"), 1.0);
+    }
+  }
+  EXPECT_LT(low.at("read_distance_median_m"), full.at("read_distance_median_m"));
+  EXPECT_LT(low.at("tags_per_inquiry"), full.at("tags_per_inquiry"));
 }
 
 }  // namespace

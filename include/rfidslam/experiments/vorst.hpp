@@ -38,7 +38,15 @@ Run simulate_vorst_tour(const VorstTourSpec& spec);
 /// "max_tags_per_inquiry", "training_vectors", "odometry_mean_m" (..._std_m, _median_m, _max_m),
 /// and per threshold p (as "p0.80_"): "mean_m", "std_m", "median_m", "max_m", "loops",
 /// "false_loops", "loop_error_m", "loop_error_deg", "tag_error_mean_m", "tag_error_median_m"
-/// (map_tags on the estimate, against the tags' truth); "seconds".
+/// (map_tags on the estimate, against the tags' truth), "rejected_loops",
+/// "rejected_false_loops"; diagnostics against truth: "read_distance_median_m" and
+/// "read_distance_p90_m" (antenna-tag distance per detection), "true_revisits",
+/// "p1_true_distance_m" (mean true distance of the pairs with posterior 1) and per threshold
+/// "candidates", "candidate_precision" (share in the LC+ label region in truth),
+/// "revisit_recall" (share of true revisits with a candidate < false_loop_m away),
+/// "loop_weight_true", "loop_weight_false" (the robust kernel's rho'(chi2) of the kept loop
+/// edges at the optimum; 1 without a kernel), "effective_false_loops" (weight >= 0.5);
+/// "seconds".
 std::map<std::string, double> run_vorst_tour(const VorstTourSpec& spec);
 
 /// Key of a per-threshold value, e.g. threshold_key(0.8, "mean_m") = "p0.80_mean_m".
