@@ -42,6 +42,7 @@ void FingerprintConfig::validate() const {
   require(index_max_posting > 0, "index_max_posting", "must be > 0", bad);
   require(non_negative(index_visit_window_m), "index_visit_window_m", "must be >= 0", bad);
   require(non_negative(index_min_score), "index_min_score", "must be >= 0", bad);
+  require(non_negative(index_min_weight), "index_min_weight", "must be >= 0", bad);
   require(index_stride > 0, "index_stride", "must be > 0", bad);
   require(index_coarse_stride > 0, "index_coarse_stride", "must be > 0", bad);
   require(non_negative(odometry_sigma_xy_per_sqrt_m), "odometry_sigma_xy_per_sqrt_m",

@@ -16,8 +16,7 @@ double squared_norm(const SparseCounts& a) {
 
 }  // namespace
 
-double cosine_similarity(const SparseCounts& a, const SparseCounts& b) {
-  if (a.empty() || b.empty()) return 0.0;  // paper: cos := 0 when both are empty
+double sparse_dot(const SparseCounts& a, const SparseCounts& b) {
   double dot = 0.0;
   std::size_t i = 0;
   std::size_t j = 0;
@@ -30,7 +29,14 @@ double cosine_similarity(const SparseCounts& a, const SparseCounts& b) {
       dot += a[i++].weight * b[j++].weight;
     }
   }
-  return dot / (std::sqrt(squared_norm(a)) * std::sqrt(squared_norm(b)));  // Eq. (5)
+  return dot;
+}
+
+double norm(const SparseCounts& a) { return std::sqrt(squared_norm(a)); }
+
+double cosine_similarity(const SparseCounts& a, const SparseCounts& b) {
+  if (a.empty() || b.empty()) return 0.0;  // paper: cos := 0 when both are empty
+  return sparse_dot(a, b) / (norm(a) * norm(b));  // Eq. (5)
 }
 
 std::size_t union_size(const SparseCounts& a, const SparseCounts& b) {

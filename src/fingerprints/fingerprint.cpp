@@ -205,20 +205,49 @@ Fingerprint combine_one(const std::vector<Fingerprint>& raw, std::size_t t,
   while (first > 0 && combination_weight(ft.odometry, raw[first - 1].odometry, config) != 0.0) {
     --first;
   }
-  // Concatenated and merged in a per-thread buffer, then copied at its final size: at 10^6
-  // inquiries, growing and shrinking every sum in place fragmented the heap by gigabytes.
+  // Each raw vector is sorted by tag: a k-way merge of the window's vectors (newest first on
+  // equal tags, the order the sums were always meant to have) into a per-thread buffer, then
+  // copied at its final size. Session 5: was concatenate + sort + merge (the sort was 3/4 of
+  // the step at scale); at 10^6 inquiries growing the sums in place had fragmented the heap.
   thread_local SparseCounts scratch;
-  std::vector<double> weight(t + 1 - first);
-  for (std::size_t j = first; j <= t; ++j) {
-    weight[j - first] = combination_weight(ft.odometry, raw[j].odometry, config);
+  thread_local std::vector<double> weight;
+  thread_local std::vector<const TagWeight*> head;
+  thread_local std::vector<const TagWeight*> end;
+  const std::size_t window = t + 1 - first;
+  weight.resize(window);
+  head.resize(window);
+  end.resize(window);
+  for (std::size_t n = 0; n < window; ++n) {  // n = 0 is t, the newest
+    weight[n] = combination_weight(ft.odometry, raw[t - n].odometry, config);
   }
   for (std::size_t a = 0; a < sums.size(); ++a) {
     scratch.clear();
-    for (std::size_t j = t + 1; j-- > first;) {  // newest first, as the sums were always formed
-      const double w = weight[j - first];
-      for (const TagWeight& e : raw[j].antennas[a]) scratch.push_back({e.tag, w * e.weight});
+    for (std::size_t n = 0; n < window; ++n) {
+      const SparseCounts& v = raw[t - n].antennas[a];
+      head[n] = v.data();
+      end[n] = v.data() + v.size();
     }
-    merge_entries(scratch);
+    for (;;) {
+      bool any = false;
+      TagId next;
+      for (std::size_t n = 0; n < window; ++n) {
+        if (head[n] != end[n] && (!any || head[n]->tag < next)) {
+          next = head[n]->tag;
+          any = true;
+        }
+      }
+      if (!any) break;
+      double sum = 0.0;
+      bool started = false;
+      for (std::size_t n = 0; n < window; ++n) {
+        if (head[n] == end[n] || head[n]->tag != next) continue;
+        const double x = weight[n] * head[n]->weight;
+        sum = started ? sum + x : x;
+        started = true;
+        ++head[n];
+      }
+      scratch.push_back({next, sum});
+    }
     sums[a].assign(scratch.begin(), scratch.end());
   }
   return Fingerprint{.inquiry = ft.inquiry, .odometry = ft.odometry, .antennas = std::move(sums)};

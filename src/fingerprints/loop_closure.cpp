@@ -12,12 +12,6 @@
 namespace rfidslam::fingerprints {
 namespace {
 
-double antenna_norm(const SparseCounts& a) {
-  double s = 0.0;
-  for (const TagWeight& e : a) s += e.weight * e.weight;
-  return std::sqrt(s);
-}
-
 /// A candidate as screening compares it: the paper's two keys, then the pair's similarity.
 struct Screened {
   LoopCandidate c;
@@ -46,18 +40,36 @@ std::size_t loop_horizon(const std::vector<Fingerprint>& combined, std::size_t i
   return static_cast<std::size_t>(it - combined.begin());
 }
 
+TagIndex::TagIndex(double min_weight) : min_weight_(min_weight) {
+  if (!(min_weight >= 0.0)) throw std::invalid_argument("TagIndex: min_weight must be >= 0");
+}
+
+const TagIndex::List* TagIndex::list(std::uint64_t tag, std::size_t antenna) const {
+  const auto it = slot_.find(tag);
+  if (it == slot_.end()) return nullptr;
+  const std::vector<List>& per_slot = lists_[antenna];
+  return it->second < per_slot.size() ? &per_slot[it->second] : nullptr;
+}
+
 void TagIndex::add(std::size_t index, const Fingerprint& f) {
-  if (index < travel_.size()) {
+  if (!fingerprint_.empty() && index <= fingerprint_.back()) {
     throw std::invalid_argument("TagIndex: fingerprints must be added in order");
   }
   if (index > std::size_t{0xfffffffeu}) throw std::invalid_argument("TagIndex: index >= 2^32 - 1");
   if (lists_.size() < f.antennas.size()) lists_.resize(f.antennas.size());
-  travel_.resize(index + 1, f.odometry.travel_m);
+  const auto added = std::uint32_t(fingerprint_.size());
+  fingerprint_.push_back(std::uint32_t(index));
+  travel_.push_back(f.odometry.travel_m);
   for (std::size_t a = 0; a < f.antennas.size(); ++a) {
-    const double norm = antenna_norm(f.antennas[a]);
-    if (!(norm > 0.0)) continue;
+    const double length = norm(f.antennas[a]);
+    if (!(length > 0.0)) continue;
+    std::vector<List>& per_slot = lists_[a];
     for (const TagWeight& e : f.antennas[a]) {
-      lists_[a][e.tag.value].push_back({std::uint32_t(index), float(e.weight / norm)});
+      const double w = e.weight / length;
+      if (w < min_weight_) continue;
+      const auto [it, fresh] = slot_.try_emplace(e.tag.value, std::uint32_t(slot_.size()));
+      if (per_slot.size() <= it->second) per_slot.resize(std::size_t{it->second} + 1);
+      per_slot[it->second].push_back({added, float(w)});
       ++postings_;
     }
   }
@@ -67,55 +79,63 @@ std::vector<std::size_t> TagIndex::query(const Fingerprint& f, std::size_t horiz
                                          const IndexQuery& q, Scratch& scratch) const {
   std::vector<float>& score = scratch.score;
   std::vector<std::uint32_t>& touched = scratch.touched;
-  if (score.size() < travel_.size()) score.resize(travel_.size(), 0.0f);
+  if (score.size() < fingerprint_.size()) score.resize(fingerprint_.size(), 0.0f);
   touched.clear();
-  horizon = std::min(horizon, travel_.size());
+  // Added fingerprints below the horizon: a prefix of the order of addition.
+  const auto below = std::uint32_t(
+      std::lower_bound(fingerprint_.begin(), fingerprint_.end(), horizon) - fingerprint_.begin());
   constexpr float kTiny = std::numeric_limits<float>::min();  // a touched score stays > 0
   for (std::size_t a = 0; a < std::min(f.antennas.size(), lists_.size()); ++a) {
-    const double norm = antenna_norm(f.antennas[a]);
-    if (!(norm > 0.0)) continue;
+    const double length = norm(f.antennas[a]);
+    if (!(length > 0.0)) continue;
     for (const TagWeight& e : f.antennas[a]) {
-      const auto it = lists_[a].find(e.tag.value);
-      if (it == lists_[a].end()) continue;
-      const std::vector<Posting>& list = it->second;
+      const double w_ia = e.weight / length;
+      if (w_ia < min_weight_) continue;
+      const List* found = list(e.tag.value, a);
+      if (found == nullptr) continue;
+      const List& postings = *found;
       const auto end = std::lower_bound(
-          list.begin(), list.end(), horizon,
-          [](const Posting& p, std::size_t h) { return std::size_t{p.index} < h; });
+          postings.begin(), postings.end(), below,
+          [](const Posting& p, std::uint32_t h) { return p.added < h; });
       const auto begin =
-          end - std::min<std::ptrdiff_t>(end - list.begin(), std::ptrdiff_t(q.max_posting));
-      const auto w = float(e.weight / norm);
+          end - std::min<std::ptrdiff_t>(end - postings.begin(), std::ptrdiff_t(q.max_posting));
+      const auto w = float(w_ia);
       for (auto p = begin; p != end; ++p) {
-        float& s = score[p->index];
-        if (s == 0.0f) touched.push_back(p->index);
+        float& s = score[p->added];
+        if (s == 0.0f) touched.push_back(p->added);
         s += std::max(w * p->weight, kTiny);
       }
     }
   }
+  // The order of addition is the order of the fingerprints: ties by the smaller j.
   const auto better = [&](std::uint32_t x, std::uint32_t y) {
     return score[x] != score[y] ? score[x] > score[y] : x < y;
   };
   // Greedy over the best m (doubled until q.count partners are taken or all are seen).
-  std::vector<std::size_t> out;
+  std::vector<std::size_t> taken;  // added order
   std::size_t m = std::min(touched.size(), std::max<std::size_t>(8 * q.count, 64));
   for (;;) {
     std::partial_sort(touched.begin(), touched.begin() + std::ptrdiff_t(m), touched.end(), better);
-    out.clear();
+    taken.clear();
     bool gated = false;
-    for (std::size_t k = 0; k < m && out.size() < q.count; ++k) {
+    for (std::size_t k = 0; k < m && taken.size() < q.count; ++k) {
       if (double(score[touched[k]]) < q.min_score) {
         gated = true;  // sorted: every later one scores lower too
         break;
       }
       const double d = travel_[touched[k]];
-      const bool apart = std::all_of(out.begin(), out.end(), [&](std::size_t o) {
+      const bool apart = std::all_of(taken.begin(), taken.end(), [&](std::size_t o) {
         return std::abs(travel_[o] - d) >= q.visit_window_m;
       });
-      if (apart) out.push_back(touched[k]);
+      if (apart) taken.push_back(touched[k]);
     }
-    if (gated || out.size() == q.count || m == touched.size()) break;
+    if (gated || taken.size() == q.count || m == touched.size()) break;
     m = std::min(touched.size(), 2 * m);
   }
   for (const std::uint32_t j : touched) score[j] = 0.0f;
+  std::vector<std::size_t> out;
+  out.reserve(taken.size());
+  for (const std::size_t k : taken) out.push_back(fingerprint_[k]);
   std::sort(out.begin(), out.end());
   return out;
 }
@@ -148,19 +168,38 @@ double summed_cosine(const Fingerprint& a, const Fingerprint& b) {
   return s;
 }
 
+namespace {
+
+/// summed_cosine(a, b) with a's antenna norms given (the same value, bitwise: refine_partners
+/// compares one query with up to 3 x partners neighbours, so a's norms are formed once).
+double summed_cosine_with(const Fingerprint& a, const std::vector<double>& a_norm,
+                          const Fingerprint& b) {
+  double s = 0.0;
+  for (std::size_t k = 0; k < std::min(a.antennas.size(), b.antennas.size()); ++k) {
+    const SparseCounts& x = a.antennas[k];
+    const SparseCounts& y = b.antennas[k];
+    s += x.empty() || y.empty() ? 0.0 : sparse_dot(x, y) / (a_norm[k] * norm(y));
+  }
+  return s;
+}
+
+}  // namespace
+
 std::vector<std::size_t> refine_partners(const std::vector<Fingerprint>& combined, std::size_t i,
                                          std::vector<std::size_t> coarse, std::size_t horizon,
                                          const FingerprintConfig& config) {
   const std::size_t s = config.index_coarse_stride;
   if (s <= 1) return coarse;
+  std::vector<double> i_norm;
+  for (const SparseCounts& a : combined[i].antennas) i_norm.push_back(norm(a));
   for (std::size_t& c : coarse) {
-    double best = summed_cosine(combined[i], combined[c]);
+    double best = summed_cosine_with(combined[i], i_norm, combined[c]);
     const std::size_t first = c >= s - 1 ? c - (s - 1) : 0;
     const std::size_t last = std::min(c + (s - 1), horizon - 1);  // c < horizon
     std::size_t pick = c;
     for (std::size_t j = first; j <= last; ++j) {
       if (j == c || !is_indexed(j, config)) continue;
-      const double score = summed_cosine(combined[i], combined[j]);
+      const double score = summed_cosine_with(combined[i], i_norm, combined[j]);
       if (score > best || (score == best && j < pick)) {
         best = score;
         pick = j;
@@ -201,7 +240,7 @@ std::vector<std::pair<std::size_t, std::size_t>> candidate_pairs(
   }
   // Every query reads only postings below its horizon (< i), so one index over all
   // fingerprints answers each exactly as the growing index of the online mode does.
-  TagIndex index;
+  TagIndex index(config.index_min_weight);
   for (std::size_t i = 0; i < combined.size(); ++i) {
     if (is_posted(i, config)) index.add(i, combined[i]);
   }

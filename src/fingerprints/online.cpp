@@ -33,7 +33,7 @@ std::size_t first_at_or_after(const std::vector<LoopCandidate>& c,
 
 OnlineFingerprintSlam::OnlineFingerprintSlam(const FingerprintConfig& config,
                                              std::size_t antennas)
-    : config_(config), antennas_(antennas) {
+    : config_(config), antennas_(antennas), index_(config.index_min_weight) {
   config_.validate();
   if (antennas == 0) throw std::invalid_argument("OnlineFingerprintSlam: antennas must be > 0");
 }

@@ -68,6 +68,30 @@ TEST(TagIndex, RanksEarlierFingerprintsBySummedCosineByHand) {
   EXPECT_THROW(index.add(2, f[2]), std::invalid_argument);
 }
 
+TEST(TagIndex, MinWeightSkipsFaintEntriesOnBothSides) {
+  // f0 = (tag 1: 3, tag 2: 1): weights / norm 0.949 and 0.316; at min_weight 0.5 tag 2 is not
+  // posted, and a query's faint entries are not looked up.
+  const std::vector<Fingerprint> f = {fingerprint(0, 0, {counts({{1, 3.0}, {2, 1.0}})}),
+                                      fingerprint(1, 0, {counts({{2, 1.0}})})};
+  const IndexQuery q{.count = 2, .max_posting = 100, .visit_window_m = 0.0};
+  TagIndex exact;
+  TagIndex pruned(0.5);
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    exact.add(i, f[i]);
+    pruned.add(i, f[i]);
+  }
+  EXPECT_EQ(exact.postings(), 3u);
+  EXPECT_EQ(pruned.postings(), 2u);  // f0's tag 2 skipped; f1's tag 2 has weight 1
+  const Fingerprint only_2 = fingerprint(30, 0, {counts({{2, 1.0}})});
+  EXPECT_EQ(exact.query(only_2, 2, q), (std::vector<std::size_t>{0, 1}));
+  EXPECT_EQ(pruned.query(only_2, 2, q), (std::vector<std::size_t>{1}));
+  // Query (tag 1: 1, tag 2: 3): tag 1 (0.316) is faint, so f0 is not found through it.
+  const Fingerprint faint_1 = fingerprint(30, 0, {counts({{1, 1.0}, {2, 3.0}})});
+  EXPECT_EQ(exact.query(faint_1, 2, q), (std::vector<std::size_t>{0, 1}));
+  EXPECT_EQ(pruned.query(faint_1, 2, q), (std::vector<std::size_t>{1}));
+  EXPECT_THROW(TagIndex(-1.0), std::invalid_argument);
+}
+
 TEST(TagIndex, MatchesTagsOnlyOnTheSameAntenna) {
   TagIndex index;
   index.add(0, fingerprint(0, 0, {counts({{5, 1.0}}), {}}));     // tag 5 on antenna 0

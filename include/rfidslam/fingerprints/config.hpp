@@ -72,6 +72,9 @@ struct FingerprintConfig {
   std::size_t index_max_posting = 1024;  ///< inverted index: latest postings per (tag, antenna)
   double index_visit_window_m = 2.0;    ///< inverted index: partners this far apart in travel [m]
   double index_min_score = 0.0;  ///< inverted index: partners need sum_a cos_a >= this [0, A]
+  /// inverted index: entries with weight / norm of their antenna vector below this are neither
+  /// posted nor looked up (the faint edge of a lobe; 0: all, the exact summed cosine)
+  double index_min_weight = 0.0;
   /// inverted index: only every stride-th fingerprint is indexed and queried (successive
   /// combined fingerprints overlap; screening keeps one loop per theta_w anyway)
   std::size_t index_stride = 1;

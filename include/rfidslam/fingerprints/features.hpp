@@ -10,8 +10,15 @@
 
 namespace rfidslam::fingerprints {
 
-/// Cosine similarity of two sparse vectors, Eq. (5); 0 when either is empty.
+/// Cosine similarity of two sparse vectors, Eq. (5); 0 when either is empty. Equal (bitwise)
+/// to sparse_dot(a, b) / (norm(a) * norm(b)) for non-empty a and b.
 double cosine_similarity(const SparseCounts& a, const SparseCounts& b);
+
+/// Dot product of two sparse vectors (sum over common tags, in tag order).
+double sparse_dot(const SparseCounts& a, const SparseCounts& b);
+
+/// Euclidean norm of a sparse vector's weights.
+double norm(const SparseCounts& a);
 
 /// Number of tag ids present in a or b.
 std::size_t union_size(const SparseCounts& a, const SparseCounts& b);

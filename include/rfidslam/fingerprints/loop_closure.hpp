@@ -52,14 +52,20 @@ struct IndexQuery {
 /// entry's weight divided by the antenna vector's norm; so one pass over a query's postings
 /// gives every indexed fingerprint's score s_ij = sum_a cos(f_{i,a}, f_{j,a}), the sum of the
 /// classifier's per-antenna cosine features (Eq. 4-5). Fingerprints are added in order.
+/// Storage (session 5): one slot per tag id for all antennas, posting lists per (slot,
+/// antenna), and postings name the added fingerprints by their order of addition (dense, so
+/// a query's score array has one float per added fingerprint, not per fingerprint of the run).
 class TagIndex {
  public:
+  /// min_weight: entries with weight / norm below it are neither posted nor read by a query
+  /// (they add at most min_weight x the partner's weight to a cosine; 0: every entry).
+  explicit TagIndex(double min_weight = 0.0);
   /// Adds fingerprint `index` (must exceed every index added before).
   void add(std::size_t index, const Fingerprint& f);
   /// Reusable buffers of a query (one per thread).
   struct Scratch {
-    std::vector<float> score;            ///< s_ij per fingerprint (0 when untouched)
-    std::vector<std::uint32_t> touched;  ///< fingerprints with a posting read
+    std::vector<float> score;            ///< s_ij per added fingerprint (0 when untouched)
+    std::vector<std::uint32_t> touched;  ///< added fingerprints with a posting read
   };
   /// Up to q.count fingerprints j below `horizon`, greedily by descending s_ij (ties: the
   /// smaller j), skipping any j less than q.visit_window_m of travel from one already taken
@@ -72,15 +78,22 @@ class TagIndex {
   /// The same with the index's own scratch (one query at a time).
   std::vector<std::size_t> query(const Fingerprint& f, std::size_t horizon, const IndexQuery& q);
   std::size_t postings() const { return postings_; }
-  std::size_t size() const { return travel_.size(); }
+  /// Fingerprints added.
+  std::size_t size() const { return fingerprint_.size(); }
 
  private:
   struct Posting {
-    std::uint32_t index = 0;
-    float weight = 0.0f;  ///< entry weight / norm of the antenna vector
+    std::uint32_t added = 0;  ///< order of addition of the fingerprint
+    float weight = 0.0f;      ///< entry weight / norm of the antenna vector
   };
-  std::vector<std::unordered_map<std::uint64_t, std::vector<Posting>>> lists_;  ///< [antenna][tag]
-  std::vector<double> travel_;  ///< travel_m per fingerprint
+  using List = std::vector<Posting>;
+  const List* list(std::uint64_t tag, std::size_t antenna) const;
+
+  double min_weight_ = 0.0;
+  std::unordered_map<std::uint64_t, std::uint32_t> slot_;  ///< tag id -> slot
+  std::vector<std::vector<List>> lists_;                   ///< [antenna][slot]
+  std::vector<std::uint32_t> fingerprint_;                 ///< per added: its index
+  std::vector<double> travel_;                             ///< per added: travel_m
   std::size_t postings_ = 0;
   Scratch scratch_;
 };
