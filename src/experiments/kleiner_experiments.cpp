@@ -1,3 +1,4 @@
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
@@ -10,6 +11,7 @@
 #include <unordered_map>
 
 #include "rfidslam/eval/alignment.hpp"
+#include "rfidslam/graph/linear_solve.hpp"
 #include "rfidslam/eval/ate.hpp"
 #include "rfidslam/experiments/datasets.hpp"
 #include "rfidslam/experiments/kleiner.hpp"
@@ -86,32 +88,84 @@ double mean_error(const std::optional<TagErrors>& e) {
 // displacement of the tags (rotated into the tracked frame by the tracked trajectory's
 // alignment to ground truth): chi^2 with 2 degrees of freedom if C is right, so mean 2 and
 // 5 % of the edges above 5.99. Returns {mean, share above 5.99}; NaN without edges.
-std::pair<double, double> edge_consistency(const TagSlamPipelineResult& r, const Run& run) {
+// The error of every edge of the group's linear tag graph against the true displacement of its
+// two tags, rotated into the tracked frame by the tracked trajectory's alignment to ground
+// truth (nullopt for an edge whose tags have no truth). Empty without a graph or truth.
+std::vector<std::optional<Vec2>> edge_errors(const TagSlamPipelineResult& r, const Run& run) {
   const RobotOutcome& robot = r.robots.front();
-  if (r.team.group_graphs.empty() || robot.truth.empty() || robot.tracked.empty()) {
-    return {std::nan(""), std::nan("")};
-  }
+  if (r.team.group_graphs.empty() || robot.truth.empty() || robot.tracked.empty()) return {};
   const Mat2 R_estimate_truth = eval::absolute_trajectory_error(robot.tracked, robot.truth)
                                     .T_truth_estimate.rotation()
                                     .transpose();
   std::unordered_map<TagId, Vec2> truth;
   for (const TagTruth& t : run.tag_truth) truth[t.tag] = t.position;
   const tags::TagGraph& g = r.team.group_graphs.front();
-  double sum = 0.0;
-  std::size_t over = 0;
-  std::size_t n = 0;
+  std::vector<std::optional<Vec2>> out;
   for (const graph::PointEdge& e : g.graph.point_edges()) {
     const auto a = truth.find(g.tag_order.at(static_cast<std::size_t>(e.from.value)));
     const auto b = truth.find(g.tag_order.at(static_cast<std::size_t>(e.to.value)));
-    if (a == truth.end() || b == truth.end()) continue;
-    const Vec2 error = e.measurement - R_estimate_truth * (b->second - a->second);
-    const double nees = error.dot(e.information * error);
+    if (a == truth.end() || b == truth.end()) {
+      out.emplace_back();
+    } else {
+      out.emplace_back(e.measurement - R_estimate_truth * (b->second - a->second));
+    }
+  }
+  return out;
+}
+
+std::pair<double, double> edge_consistency(const TagSlamPipelineResult& r, const Run& run) {
+  const std::vector<std::optional<Vec2>> errors = edge_errors(r, run);
+  if (errors.empty()) return {std::nan(""), std::nan("")};
+  const std::vector<graph::PointEdge>& edges = r.team.group_graphs.front().graph.point_edges();
+  double sum = 0.0;
+  std::size_t over = 0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    if (!errors[i]) continue;
+    const Vec2& error = *errors[i];
+    const double nees = error.dot(edges[i].information * error);
     sum += nees;
     over += nees > 5.991 ? 1 : 0;
     ++n;
   }
   if (n == 0) return {std::nan(""), std::nan("")};
   return {sum / double(n), double(over) / double(n)};
+}
+
+// The best any re-weighting of the same edges could do: the linear tag graph solved again with
+// each edge's covariance C replaced by C + e e^T, e = its actual error against truth (an edge
+// carrying slip the detector missed is weighted down by exactly what it carries), then the
+// trajectory corrected as usual. If this stays above the goal, no robust kernel, covariance
+// inflation or switchable edge can reach it: the information (loops) is missing. NaN when the
+// graph has no edges or an edge has no truth.
+double edge_weight_oracle_m(const TagSlamPipelineResult& r, const Run& run,
+                            const tags::TagSlamConfig& slam) {
+  const std::vector<std::optional<Vec2>> errors = edge_errors(r, run);
+  if (errors.empty()) return std::nan("");
+  const tags::TagGraph& g = r.team.group_graphs.front();
+  tags::TagGraph oracle = g;
+  oracle.graph = graph::PoseGraph();
+  for (const graph::PointVertex& v : g.graph.points()) oracle.graph.add_point(v);
+  const std::vector<graph::PointEdge>& edges = g.graph.point_edges();
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    if (!errors[i]) return std::nan("");
+    graph::PointEdge e = edges[i];
+    const Cov2 C =
+        e.information.ldlt().solve(Mat2::Identity()) + *errors[i] * errors[i]->transpose();
+    e.information = C.ldlt().solve(Mat2::Identity());
+    oracle.graph.add_edge(e);
+  }
+  if (g.tag_order.empty()) return std::nan("");
+  oracle.graph.set_fixed(g.tag_vertex.at(g.tag_order.front()));
+  if (!graph::solve_linear_positions(oracle.graph).solved) return std::nan("");
+  const RobotOutcome& robot = r.robots.front();
+  tags::TagSlamConfig linear = slam;
+  linear.variant = tags::Variant::kLinear;
+  const std::vector<tags::PoseCorrection> corrections =
+      tags::passage_corrections(oracle, robot.track.tag_passages, linear);
+  return eval::absolute_trajectory_error(tags::correct_trajectory(robot.tracked, corrections),
+                                         robot.truth)
+      .position_m.mean;
 }
 
 // Mean error of the tag map after the best similarity (Umeyama with scale) onto the true
@@ -215,6 +269,10 @@ std::map<std::string, double> fig3ab_run(const RunSpec& spec) {
   KleinerScenario scenario{.noise = noise_level(spec.params.at("noise")), .run_seed = spec.seed};
   const auto drops = spec.params.find("drops");
   if (drops != spec.params.end() && drops->second == "dense") scenario.dropper = dense_dropper();
+  // tour=return: after the search tour the robot drives back along it to the entry (not the
+  // paper's protocol; measured as a variant, docs/tags.md session 5).
+  const auto tour = spec.params.find("tour");
+  scenario.return_to_start = tour != spec.params.end() && tour->second == "return";
   const Run run = simulate_kleiner_run(cached_world(map), scenario);
   const std::vector<Run> runs{run};
   TagSlamPipelineConfig config;
@@ -247,6 +305,12 @@ std::map<std::string, double> fig3ab_run(const RunSpec& spec) {
       {"tracking_s", r.tracking_seconds},
       {"correction_s", r.slam_seconds}};
   out.merge(decomposition);
+  out["oracle_edge_weights_mean_m"] = edge_weight_oracle_m(r, run, config.slam);
+  // How well the slip detector did on this run (samples labelled slipping or stuck).
+  const tracking::ClassificationStats detection =
+      tracking::evaluate_slip(slip, tracking::slip_dataset(run, slip.window_s));
+  out["slip_recall"] = detection.recall();
+  out["slip_precision"] = detection.precision();
   // The same linear graph with a Huber kernel at the chi^2 95 % bound (2 dof): the edge NEES
   // is heavy-tailed at high noise.
   config.slam.optimizer.robust = {.type = graph::RobustKernelType::kHuber,
@@ -254,6 +318,11 @@ std::map<std::string, double> fig3ab_run(const RunSpec& spec) {
   correct_runs(runs, config, r);
   out["corrected_huber_mean_m"] = mean_error(r.robots.front().corrected_errors);
   out["tag_error_huber_m"] = mean_error(r.tag_errors_after);
+  // ... and with a redescending Cauchy kernel at the same scale.
+  config.slam.optimizer.robust = {.type = graph::RobustKernelType::kCauchy,
+                                  .delta = std::sqrt(5.991)};
+  correct_runs(runs, config, r);
+  out["corrected_cauchy_mean_m"] = mean_error(r.robots.front().corrected_errors);
   config.slam.optimizer.robust = {};
   config.slam.variant = tags::Variant::kNonlinear;
   correct_runs(runs, config, r);
@@ -442,7 +511,8 @@ Experiment kleiner_fig3ab_experiment() {
             return cartesian_cells({{"map", {"263", "589", "1240"}},
                                     {"noise", kNoiseNames},
                                     {"tracker", {"odometry", "laser"}},
-                                    {"drops", {"preset", "dense"}}});
+                                    {"drops", {"preset", "dense"}},
+                                    {"tour", {"search", "return"}}});
           },
           fig3ab_run,
           fig3ab_report};
@@ -458,7 +528,8 @@ Experiment kleiner_fig3ab_maps_experiment() {
             return cartesian_cells({{"map", maps},
                                     {"noise", kNoiseNames},
                                     {"tracker", {"odometry", "laser"}},
-                                    {"drops", {"preset", "dense"}}});
+                                    {"drops", {"preset", "dense"}},
+                                    {"tour", {"search", "return"}}});
           },
           fig3ab_run,
           fig3ab_report};
