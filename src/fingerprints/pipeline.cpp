@@ -298,6 +298,16 @@ PreparedRun prepare_fingerprints(const std::vector<Fingerprint>& raw, std::size_
 
 namespace {
 
+/// A robust kernel judges each loop edge by its residual at the current estimate. From the
+/// odometry, metres off after a long drift, every loop looks like an outlier: DCS (phi 1) on
+/// the map world's tour 5 (odometry 2.03 m) held the graph at odometry and the chi2 check then
+/// dropped 12 of 14 loops (1.79 m; 0.24 m without a kernel). So a kernel starts from the
+/// least-squares solution, as GNC does by itself.
+bool starts_from_least_squares(const graph::RobustKernel& kernel) {
+  return kernel.type != graph::RobustKernelType::kNone &&
+         kernel.type != graph::RobustKernelType::kGnc;
+}
+
 /// Builds and optimises the graph of r.loop_closures; then, while the loop edge with the
 /// largest chi2 exceeds config.loop_max_chi2, moves it to r.rejected_loop_closures and starts
 /// again from odometry (so the result does not depend on the previous solution).
@@ -315,6 +325,11 @@ void optimize_with_consistent_loops(const PreparedRun& prepared, const Fingerpri
     }
     if (!r.loop_closures.empty()) {
       if (config.graph_orientation_first) graph::initialize_orientation_first(r.graph);
+      if (starts_from_least_squares(config.optimizer.robust)) {
+        graph::OptimizerConfig plain = config.optimizer;
+        plain.robust.type = graph::RobustKernelType::kNone;
+        graph::optimize(r.graph, plain);
+      }
       r.optimization = graph::optimize(r.graph, config.optimizer);
     }
     r.estimate.clear();

@@ -101,6 +101,29 @@ TEST(FingerprintSlam, ConsistencyCheckDropsAPlantedFalseLoopClosure) {
   EXPECT_GT(mean_ate(kept.estimate, run), clean + 0.1);
 }
 
+TEST(FingerprintSlam, RobustKernelStartsFromTheLeastSquaresSolution) {
+  // Strong heading drift (odometry 2.46 m): from the odometry every loop edge looks like an
+  // outlier to DCS, which held the graph at the odometry and let the chi2 check drop all 5 true
+  // loops (measured: 2.46 m; the map world's tour 5 lost 12 of 14). Started at the
+  // least-squares solution, DCS keeps them and ends where least squares does (1.36 m).
+  const RunData run = synthetic_uhf_run(
+      SyntheticConfig{.seed = 5, .inquiries = 500, .odometry_yaw_drift_rad_per_m = 0.02});
+  const PreparedRun p = prepare_run(run, kIndexed);
+  const FingerprintSlamResult plain = estimate(p, kIndexed);
+  FingerprintConfig dcs = kIndexed;
+  dcs.optimizer.robust = {
+      .type = graph::RobustKernelType::kDcs, .delta = 1.0, .odometry_exempt = true};
+  const FingerprintSlamResult robust = estimate(p, dcs);
+  ASSERT_GE(plain.loop_closures.size(), 3u);
+  EXPECT_TRUE(plain.rejected_loop_closures.empty());
+  EXPECT_TRUE(robust.rejected_loop_closures.empty());
+  const double odo = mean_ate(plain.odometry, run);
+  EXPECT_GT(odo, 1.0) << "the scenario must drift";
+  EXPECT_EQ(robust.loop_closures.size(), plain.loop_closures.size());
+  EXPECT_LT(mean_ate(robust.estimate, run), mean_ate(plain.estimate, run) + 0.05)
+      << "odometry " << odo << " m";
+}
+
 TEST(OnlineFingerprintSlam, FinishEqualsBatchAndCorrectsOnTheWay) {
   const RunData& run = scenario_run();
   const auto odometry = odometry_at_inquiries(run);
