@@ -42,6 +42,11 @@ FingerprintConfig scalable() {
   c.index_visit_window_m = 2.0;
   c.index_stride = 1;  // stride 2 halves search cost but loop recall falls to 0.42 (docs)
   c.index_coarse_stride = 2;  // coarse-to-fine: loop recall 0.978 as at 1 (docs)
+  // Faint entries (weight / norm < 0.1: 46 % of the entries, 6 % of the squared norm) are
+  // neither posted nor looked up: a query reads ~3x fewer postings (docs, session 5).
+  c.index_min_weight = 0.1;
+  // Partners with s_ij < 1.5 are not classified (-20 % pairs; no candidate lost at 3000 or 10^5).
+  c.index_min_score = 1.5;
   c.graph_keyframe_spacing_m = 5.0;
   c.graph_orientation_first = true;  // the synthetic odometry drifts ~100 rad per 25 km
   return c;
@@ -87,6 +92,7 @@ void BM_PipelineScale(benchmark::State& state) {
                         run.truth[l.candidate.j].pose.translation()).norm();
     state.counters["false_loops"] += gap > 1.0 ? 1.0 : 0.0;  // the experiments' rule
   }
+  state.counters["rejected_loops"] = double(r.rejected_loop_closures.size());
   state.counters["candidates"] = double(r.candidates.size());
   state.counters["pairs_classified"] = double(pairs);
   state.counters["entries_per_fp"] = double(postings) / double(r.estimate.size());
@@ -104,6 +110,12 @@ void BM_PipelineScale(benchmark::State& state) {
   state.counters["candidates_cpu_s"] = r.cpu_times.candidates_s;
   state.counters["classify_cpu_s"] = r.cpu_times.classify_s;
   state.counters["optimize_cpu_s"] = r.cpu_times.optimize_s;
+  state.counters["fingerprints_wall_s"] = r.times.fingerprints_s;
+  state.counters["training_wall_s"] = r.times.training_s + r.times.model_s;
+  state.counters["candidates_wall_s"] = r.times.candidates_s;
+  state.counters["classify_wall_s"] = r.times.classify_s;
+  state.counters["screen_wall_s"] = r.times.screen_s;
+  state.counters["optimize_wall_s"] = r.times.optimize_s;
   state.counters["peak_rss_GiB"] = peak_rss_gib();
 }
 BENCHMARK(BM_PipelineScale)
@@ -161,7 +173,7 @@ double share_found(const std::vector<LoopClosure>& reference, const std::vector<
 
 /// Recall of the inverted index against the paper's exhaustive search on one run, per index
 /// setting (partners per query / postings per (tag, antenna) / visit window in dm / gate on
-/// the summed cosine x 10 / stride / coarse stride):
+/// the summed cosine x 10 / stride / coarse stride / min weight x 100):
 /// - recall: share of the exhaustive candidates (p >= theta_p, before screening) also proposed;
 /// - loop_recall: share of the exhaustive screened loop closures with an index candidate near
 ///   both nodes (near_pair);
@@ -181,11 +193,14 @@ void BM_IndexRecallVsExhaustive(benchmark::State& state) {
     double gate;
     std::size_t stride;
     std::size_t coarse;
+    double min_weight;
   };
-  // Session 3's rows (docs/benchmarks.md) and the coarse-to-fine ones of session 4.
+  // Session 3's rows (docs/benchmarks.md), the coarse-to-fine ones of session 4 and the
+  // faint-entry ones of session 5 (min weight 0.05, 0.1, 0.15).
   const std::vector<Setting> settings = {
-      {4, 1024, 2.0, 0.0, 1, 1}, {4, 1024, 2.0, 0.0, 1, 2}, {4, 512, 2.0, 0.0, 1, 2},
-      {4, 1024, 2.0, 0.0, 1, 4}, {4, 256, 2.0, 0.0, 1, 4},  {4, 1024, 2.0, 0.0, 2, 1}};
+      {4, 1024, 2.0, 0.0, 1, 1, 0.0}, {4, 512, 2.0, 0.0, 1, 2, 0.0},  {4, 1024, 2.0, 0.0, 1, 4, 0.0},
+      {4, 1024, 2.0, 0.0, 2, 1, 0.0}, {4, 512, 2.0, 0.0, 1, 2, 0.05}, {4, 512, 2.0, 0.0, 1, 2, 0.1},
+      {4, 512, 2.0, 0.0, 1, 2, 0.15}, {4, 512, 2.0, 1.5, 1, 2, 0.1}};
   for (auto _ : state) {
     const FingerprintSlamResult e = run_fingerprint_slam(run, exhaustive);
     state.counters["exhaustive_candidates"] = double(e.candidates.size());
@@ -199,6 +214,7 @@ void BM_IndexRecallVsExhaustive(benchmark::State& state) {
       indexed.index_min_score = s.gate;
       indexed.index_stride = s.stride;
       indexed.index_coarse_stride = s.coarse;
+      indexed.index_min_weight = s.min_weight;
       const PreparedRun prepared = prepare_run(run, indexed);
       const FingerprintSlamResult x = estimate(prepared, indexed);
       const std::set<LoopCandidate> found(x.candidates.begin(), x.candidates.end());
@@ -209,7 +225,8 @@ void BM_IndexRecallVsExhaustive(benchmark::State& state) {
       const std::string tag = "_" + std::to_string(s.partners) + "_" + std::to_string(s.cap) +
                               "_" + std::to_string(int(std::lround(10 * s.window_m))) +
                               "_" + std::to_string(int(std::lround(10 * s.gate))) + "_" +
-                              std::to_string(s.stride) + "_" + std::to_string(s.coarse);
+                              std::to_string(s.stride) + "_" + std::to_string(s.coarse) + "_" +
+                              std::to_string(int(std::lround(100 * s.min_weight)));
       state.counters["pairs_per_query" + tag] =
           double(prepared.pairs_classified) / double(prepared.combined.size());
       state.counters["recall" + tag] =
