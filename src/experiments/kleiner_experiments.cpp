@@ -505,7 +505,8 @@ void timing_report(const std::vector<RunResult>& results, const fs::path& out) {
 Experiment kleiner_fig3ab_experiment() {
   return {"kleiner-fig3ab",
           "Kleiner Fig. 3a/b: odometry vs RFID-corrected error (linear and non-linear), generated "
-          "263/589/1240 m^2, 5 noise levels, tracker with odometry only or with the laser",
+          "263/589/1240 m^2, 5 noise levels, tracker with odometry only or with the laser; "
+          "preset or dense drops; search tour or back to the start",
           100,
           [] {
             return cartesian_cells({{"map", {"263", "589", "1240"}},

@@ -62,7 +62,9 @@ namespace rfidslam::experiments {
 
 /// Fig. 3a/3b: position error of raw odometry, of the tracker (odometry + IMU + slip
 /// detector, no scan matching) and of the tag-corrected trajectory (linear Lu & Milios), on
-/// generated buildings of 263, 589 and 1240 m^2 at the five odometry noise levels.
+/// generated buildings of 263, 589 and 1240 m^2 at the five odometry noise levels. Further
+/// dimensions: tracker (odometry | laser), drops (preset | dense dropper) and tour (search |
+/// return: back along the tour to the start); the paper's protocol is odometry, preset, search.
 Experiment kleiner_fig3ab_experiment();
 
 /// The same on three worlds from ../shared/datasets/maps of similar size (HouseExpo 262 and
