@@ -376,7 +376,8 @@ std::string vorst_table3(const std::map<double, std::vector<std::map<std::string
                mean_over_tours(tours, "read_distance_p90_m"))
         << fmt(" %.1f | %.3f |", mean_over_tours(tours, threshold_key(threshold, "loops")),
                mean_over_tours(with_loops(tours, threshold), threshold_key(threshold, "loop_error_m")))
-        << fmt(" %.3f | %.3f |", mean_over_tours(tours, threshold_key(threshold, "candidate_precision")),
+        << fmt(" %.3f | %.3f |",
+               mean_over_tours(tours, threshold_key(threshold, "candidate_precision")),
                mean_over_tours(tours, threshold_key(threshold, "revisit_recall")))
         << fmt(" %.3f |", mean_over_tours(tours, "p1_true_distance_m"));
     bool found = false;
