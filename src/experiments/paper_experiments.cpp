@@ -123,7 +123,8 @@ void fig3c_report(const std::vector<RunResult>& results, const fs::path& out) {
     std::sort(cells.begin(), cells.end(), [](const SummaryRow* a, const SummaryRow* b) {
       return std::stoi(a->params.at("robots")) < std::stoi(b->params.at("robots"));
     });
-    viz::BarPlot plot{"Exploration score, map " + map, "explored area / distance [m]", {}, {}, {}};
+    viz::BarPlot plot{"Exploration score, map " + map, "explored area / distance [m]", {}, {}, {},
+                      "robots"};
     for (const SummaryRow* row : cells) plot.categories.push_back(row->params.at("robots"));
     for (const std::string& mode : kFig3cModes) {
       viz::BarSeries s{mode, {}, {}, {}};

@@ -274,6 +274,22 @@ void render_plot(const LinePlot& plot,
   });
 }
 
+/// The bar plot's value range grown at the top so that the legend (in the top right corner)
+/// sits above the highest bar or error bar instead of over it.
+Range with_room_for_legend(Range y, const BarPlot& plot, const PlotOptions& options) {
+  const auto named = std::count_if(plot.series.begin(), plot.series.end(),
+                                   [](const BarSeries& s) { return !s.name.empty(); });
+  if (named == 0) return y;
+  const Frame f = make_frame(options, y, y, false);
+  const double height_px = f.bottom - f.top;
+  const double legend_px = 18.0 * static_cast<double>(named) + 8.0 + 16.0;
+  if (height_px < 2.0 * legend_px) return y;  // too small a plot: keep the data's range
+  const double free_px = (f.y_hi - y.hi) / (f.y_hi - f.y_lo) * height_px;
+  if (free_px >= legend_px) return y;
+  y.extend(f.y_lo + (y.hi - f.y_lo) * height_px / (height_px - legend_px));
+  return y;
+}
+
 void render_plot(const BarPlot& plot,
                  const std::filesystem::path& path,
                  const PlotOptions& options) {
@@ -285,7 +301,8 @@ void render_plot(const BarPlot& plot,
       y.extend(s.values[i] - error_at(s.errors, i));
     }
   }
-  if (plot.y_range) y = {plot.y_range->first, plot.y_range->second};
+  y = plot.y_range ? Range{plot.y_range->first, plot.y_range->second}
+                   : with_room_for_legend(y, plot, options);
   const double n_cat = static_cast<double>(std::max<std::size_t>(plot.categories.size(), 1));
   const Frame f = make_frame(options, y, y, false);
   Frame frame = f;
@@ -295,7 +312,7 @@ void render_plot(const BarPlot& plot,
   const double bar_w = 0.8 / n_series;
   std::vector<LegendLine> legend;
   detail::draw_to_file(path, options.width_px, options.height_px, [&](cairo_t* cr) {
-    draw_axes(cr, frame, plot.title, "", plot.y_label);
+    draw_axes(cr, frame, plot.title, plot.x_label, plot.y_label);
     detail::use_font(cr, kFontPx);
     detail::set_color(cr, rgb(0, 0, 0));
     for (std::size_t c = 0; c < plot.categories.size(); ++c) {

@@ -87,7 +87,7 @@ TEST(RenderPlot, LinePlotDrawsSeriesColours) {
 
 TEST(RenderPlot, BarPlotWithErrorBarsAndDeterministicSvg) {
   const TempDir dir;
-  BarPlot bars{"Exploration score", "area / distance [m]", {"1", "2", "3"}, {}, {}};
+  BarPlot bars{"Exploration score", "area / distance [m]", {"1", "2", "3"}, {}, {}, "robots"};
   bars.series.push_back({"no comm.", {1.0, 1.2, 1.3}, {0.1, 0.1, 0.2}, rgb(200, 0, 0)});
   bars.series.push_back({"RFID", {1.0, 1.6, 1.9}, {0.1, 0.2, 0.2}, rgb(0, 0, 200)});
   render_plot(bars, dir / "bars.png");
@@ -99,12 +99,31 @@ TEST(RenderPlot, BarPlotWithErrorBarsAndDeterministicSvg) {
   EXPECT_EQ(read_file(dir / "a.svg"), read_file(dir / "b.svg"));
 }
 
+TEST(RenderPlot, TheLegendDoesNotCoverTheBars) {
+  const TempDir dir;
+  // The tallest bar is the last one, under the legend's corner.
+  BarPlot bars{"", "", {"1", "2", "3"}, {}, {}, ""};
+  bars.series.push_back({"a", {1.0, 1.5, 2.0}, {}, rgb(0, 0, 200)});
+  bars.series.push_back({"b", {1.0, 1.5, 2.4}, {0.1, 0.1, 0.1}, rgb(0, 0, 200)});
+  render_plot(bars, dir / "bars.png");
+  const PngImage image(dir / "bars.png");
+  // The legend's white box (alpha 0.85) over a bar of (0, 0, 200) shows as about (217, 217, 247).
+  std::size_t covered = 0;
+  for (int y = 0; y < image.height(); ++y) {
+    for (int x = 0; x < image.width(); ++x) {
+      const Rgb8 c = image.at(x, y);
+      covered += std::abs(c.r - 217) <= 2 && std::abs(c.g - 217) <= 2 && std::abs(c.b - 247) <= 2;
+    }
+  }
+  EXPECT_EQ(covered, 0u);
+}
+
 TEST(RenderPlot, RejectsInconsistentSeries) {
   const TempDir dir;
   LinePlot plot = noise_plot();
   plot.series[0].y.pop_back();
   EXPECT_THROW(render_plot(plot, dir / "p.png"), std::invalid_argument);
-  BarPlot bars{"", "", {"a", "b"}, {{"s", {1.0}, {}, std::nullopt}}, {}};
+  BarPlot bars{"", "", {"a", "b"}, {{"s", {1.0}, {}, std::nullopt}}, {}, ""};
   EXPECT_THROW(render_plot(bars, dir / "b.png"), std::invalid_argument);
   EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
 }

@@ -46,6 +46,7 @@ struct BarPlot {
   std::vector<std::string> categories;
   std::vector<BarSeries> series;                     ///< grouped side by side within each category
   std::optional<std::pair<double, double>> y_range;  ///< from 0 and the data when unset
+  std::string x_label;                               ///< under the category names
 };
 
 struct PlotOptions {
