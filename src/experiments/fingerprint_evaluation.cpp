@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 #include <stdexcept>
+#include <string>
 
 #include "rfidslam/core/trajectory.hpp"
 #include "rfidslam/eval/ate.hpp"
@@ -24,7 +25,10 @@ Trajectory stamped(const std::vector<double>& t_s, const std::vector<Pose2>& pos
 
 Pose2 truth_at(const Trajectory& truth, double t_s) {
   const std::optional<Pose2> p = interpolate(truth, t_s);
-  if (!p) throw std::invalid_argument("evaluate_against_truth: no ground truth at an inquiry");
+  if (!p) {
+    throw std::invalid_argument("no ground truth at an inquiry (t = " + std::to_string(t_s) +
+                                " s)");
+  }
   return *p;
 }
 
@@ -57,6 +61,14 @@ eval::ErrorStats tag_errors(const std::vector<TagEstimate>& tags, const Run& run
 }
 
 }  // namespace
+
+std::vector<Pose2> truth_at_inquiries(const Run& run) {
+  const Trajectory truth = to_trajectory(run.truth);
+  std::vector<Pose2> out;
+  out.reserve(run.uhf_inquiries.size());
+  for (const UhfInquiry& q : run.uhf_inquiries) out.push_back(truth_at(truth, q.t_s));
+  return out;
+}
 
 FingerprintMetrics evaluate_against_truth(const FingerprintSlamResult& result, const Run& run,
                                           const std::vector<TagEstimate>& tags,

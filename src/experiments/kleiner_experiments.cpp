@@ -11,13 +11,13 @@
 #include <unordered_map>
 
 #include "rfidslam/eval/alignment.hpp"
-#include "rfidslam/graph/linear_solve.hpp"
 #include "rfidslam/eval/ate.hpp"
 #include "rfidslam/experiments/datasets.hpp"
 #include "rfidslam/experiments/kleiner.hpp"
 #include "rfidslam/experiments/table.hpp"
 #include "rfidslam/experiments/tag_slam_pipeline.hpp"
 #include "rfidslam/experiments/tracking_experiments.hpp"
+#include "rfidslam/graph/linear_solve.hpp"
 #include "rfidslam/io/map_io.hpp"
 #include "rfidslam/viz/plot.hpp"
 #include "rfidslam/world/from_map.hpp"

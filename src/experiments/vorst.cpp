@@ -4,14 +4,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <optional>
 #include <cstdio>
 #include <mutex>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 
-#include "rfidslam/core/trajectory.hpp"
 #include "rfidslam/eval/error_stats.hpp"
 #include "rfidslam/experiments/fingerprint_evaluation.hpp"
 #include "rfidslam/fingerprints/pipeline.hpp"
@@ -66,19 +64,6 @@ std::pair<double, double> tags_per_inquiry(const Run& run) {
     most = std::max(most, double(ids.size()));
   }
   return {run.uhf_inquiries.empty() ? 0.0 : sum / double(run.uhf_inquiries.size()), most};
-}
-
-/// True pose at each inquiry (interpolated in run.truth).
-std::vector<Pose2> truth_at_inquiries(const Run& run) {
-  const Trajectory truth = to_trajectory(run.truth);
-  std::vector<Pose2> out;
-  out.reserve(run.uhf_inquiries.size());
-  for (const UhfInquiry& q : run.uhf_inquiries) {
-    const std::optional<Pose2> p = interpolate(truth, q.t_s);
-    if (!p) throw std::invalid_argument("vorst: no ground truth at an inquiry");
-    out.push_back(*p);
-  }
-  return out;
 }
 
 /// Median and 90th percentile of the true antenna-tag distance over all detections.

@@ -237,13 +237,10 @@ Fingerprint combine_one(const std::vector<Fingerprint>& raw, std::size_t t,
         }
       }
       if (!any) break;
-      double sum = 0.0;
-      bool started = false;
+      double sum = 0.0;  // 0 + x is x: the first term enters exactly
       for (std::size_t n = 0; n < window; ++n) {
         if (head[n] == end[n] || head[n]->tag != next) continue;
-        const double x = weight[n] * head[n]->weight;
-        sum = started ? sum + x : x;
-        started = true;
+        sum += weight[n] * head[n]->weight;
         ++head[n];
       }
       scratch.push_back({next, sum});

@@ -160,18 +160,18 @@ bool is_posted(std::size_t j, const FingerprintConfig& config) {
   return is_indexed(j, config) && j % config.index_coarse_stride == 0;
 }
 
-double summed_cosine(const Fingerprint& a, const Fingerprint& b) {
-  double s = 0.0;
-  for (std::size_t k = 0; k < std::min(a.antennas.size(), b.antennas.size()); ++k) {
-    s += cosine_similarity(a.antennas[k], b.antennas[k]);
-  }
-  return s;
-}
-
 namespace {
 
-/// summed_cosine(a, b) with a's antenna norms given (the same value, bitwise: refine_partners
-/// compares one query with up to 3 x partners neighbours, so a's norms are formed once).
+std::vector<double> antenna_norms(const Fingerprint& f) {
+  std::vector<double> out;
+  out.reserve(f.antennas.size());
+  for (const SparseCounts& a : f.antennas) out.push_back(norm(a));
+  return out;
+}
+
+/// summed_cosine(a, b) with a's antenna norms given (refine_partners compares one query with
+/// up to 3 x partners neighbours, so a's norms are formed once). The cosine of Eq. (5) per
+/// antenna, bitwise as cosine_similarity forms it.
 double summed_cosine_with(const Fingerprint& a, const std::vector<double>& a_norm,
                           const Fingerprint& b) {
   double s = 0.0;
@@ -185,13 +185,16 @@ double summed_cosine_with(const Fingerprint& a, const std::vector<double>& a_nor
 
 }  // namespace
 
+double summed_cosine(const Fingerprint& a, const Fingerprint& b) {
+  return summed_cosine_with(a, antenna_norms(a), b);
+}
+
 std::vector<std::size_t> refine_partners(const std::vector<Fingerprint>& combined, std::size_t i,
                                          std::vector<std::size_t> coarse, std::size_t horizon,
                                          const FingerprintConfig& config) {
   const std::size_t s = config.index_coarse_stride;
   if (s <= 1) return coarse;
-  std::vector<double> i_norm;
-  for (const SparseCounts& a : combined[i].antennas) i_norm.push_back(norm(a));
+  const std::vector<double> i_norm = antenna_norms(combined[i]);
   for (std::size_t& c : coarse) {
     double best = summed_cosine_with(combined[i], i_norm, combined[c]);
     const std::size_t first = c >= s - 1 ? c - (s - 1) : 0;

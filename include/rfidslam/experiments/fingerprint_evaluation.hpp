@@ -37,6 +37,10 @@ struct FingerprintMetrics {
   std::size_t tags_mapped = 0;
 };
 
+/// run.truth interpolated at each UHF inquiry's time. Throws std::invalid_argument when an
+/// inquiry lies outside the ground truth.
+std::vector<Pose2> truth_at_inquiries(const Run& run);
+
 /// Compares against run.truth (interpolated at the inquiry times). `tags` may be empty.
 /// Throws std::invalid_argument if the run has no ground truth.
 FingerprintMetrics evaluate_against_truth(const fingerprints::FingerprintSlamResult& result, const Run& run,
