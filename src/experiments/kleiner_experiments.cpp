@@ -3,13 +3,12 @@
 #include <chrono>
 #include <cstdlib>
 #include <map>
-#include <memory>
-#include <mutex>
 #include <numeric>
 #include <stdexcept>
 #include <tuple>
 #include <unordered_map>
 
+#include "build_once.hpp"
 #include "rfidslam/eval/alignment.hpp"
 #include "rfidslam/eval/ate.hpp"
 #include "rfidslam/experiments/datasets.hpp"
@@ -48,17 +47,11 @@ world::World world_from_dataset(const std::string& name) {
 
 // Worlds are built once per map and shared by the runs (read-only).
 const world::World& cached_world(const std::string& map) {
-  static std::mutex mutex;
-  static std::map<std::string, std::unique_ptr<world::World>> cache;
-  const std::lock_guard lock(mutex);
-  auto& slot = cache[map];
-  if (!slot) {
+  return build_once(map, [&] {
     const bool generated = map.find_first_not_of("0123456789.") == std::string::npos;
-    slot = std::make_unique<world::World>(
-        generated ? kleiner_world({.area_m2 = std::stod(map), .world_seed = 1})
-                  : world_from_dataset(map));
-  }
-  return *slot;
+    return generated ? kleiner_world({.area_m2 = std::stod(map), .world_seed = 1})
+                     : world_from_dataset(map);
+  });
 }
 
 sim::OdometryNoiseLevel noise_level(const std::string& name) {

@@ -5,11 +5,10 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
-#include <memory>
-#include <mutex>
 #include <stdexcept>
 #include <tuple>
 
+#include "build_once.hpp"
 #include "rfidslam/core/random.hpp"
 #include "rfidslam/experiments/datasets.hpp"
 #include "rfidslam/experiments/table.hpp"
@@ -37,37 +36,21 @@ const std::vector<std::string> kFig3cModes{"none", "rfid", "full", "radio"};
 // One world per map, shared read-only by the runs (as in the paper: runs differ only in the
 // robots' start positions).
 const world::World& fig3c_world_cached(const std::string& map) {
-  static std::mutex mutex;
-  static std::map<std::string, std::unique_ptr<world::World>> cache;
-  const std::lock_guard lock(mutex);
-  auto& slot = cache[map];
-  if (!slot) {
+  return build_once(map, [&] {
     const bool generated = !map.empty() && std::isdigit(static_cast<unsigned char>(map[0]));
-    if (generated) {
-      slot = std::make_unique<world::World>(explore::fig3c_world(std::stod(map)));
-    } else {
-      world::World w = world::world_from_occupancy(io::read_map(dataset_map_yaml(map)).grid,
-                                                   world::FromMapOptions{});
-      w.name = map;
-      slot = std::make_unique<world::World>(std::move(w));
-    }
-  }
-  return *slot;
+    if (generated) return explore::fig3c_world(std::stod(map));
+    world::World w = world::world_from_occupancy(io::read_map(dataset_map_yaml(map)).grid,
+                                                 world::FromMapOptions{});
+    w.name = map;
+    return w;
+  });
 }
 
 // The site of a map (start cells, explorable mask), made once: it is the same for every run
 // and mode (the footprint and map grid of fig3c_config(), which the utility settings keep).
 const explore::ExplorationSite& fig3c_site_cached(const std::string& map) {
-  static std::mutex mutex;
-  static std::map<std::string, std::unique_ptr<explore::ExplorationSite>> cache;
   const world::World& w = fig3c_world_cached(map);
-  const std::lock_guard lock(mutex);
-  auto& slot = cache[map];
-  if (!slot) {
-    slot = std::make_unique<explore::ExplorationSite>(
-        explore::make_exploration_site(w, explore::fig3c_config()));
-  }
-  return *slot;
+  return build_once(map, [&] { return explore::make_exploration_site(w, explore::fig3c_config()); });
 }
 
 // One run = the same start positions explored in every mode (paired: the modes' differences

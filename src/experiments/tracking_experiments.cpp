@@ -5,10 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <memory>
-#include <mutex>
 #include <sstream>
 
+#include "build_once.hpp"
 #include "files.hpp"
 #include "rfidslam/experiments/kleiner.hpp"
 #include "rfidslam/experiments/table.hpp"
@@ -238,11 +237,7 @@ void drift_report(const std::vector<RunResult>& results, const fs::path& out) {
 }  // namespace
 
 const KleinerSlipModels& kleiner_slip_models(sim::OdometryNoiseLevel level) {
-  static std::mutex mutex;
-  static std::map<sim::OdometryNoiseLevel, std::unique_ptr<KleinerSlipModels>> cache;
-  const std::lock_guard lock(mutex);
-  std::unique_ptr<KleinerSlipModels>& slot = cache[level];
-  if (!slot) {
+  return build_once(level, [&] {
     std::vector<tracking::Dataset> training;
     for (std::uint64_t i = 0; i < 8; ++i) {
       const KleinerScenario s{.area_m2 = 120.0,
@@ -253,11 +248,9 @@ const KleinerSlipModels& kleiner_slip_models(sim::OdometryNoiseLevel level) {
                               .max_tour_m = 150.0};
       training.push_back(tracking::slip_dataset(simulate_kleiner_run(kleiner_world(s), s), kWindowS));
     }
-    slot = std::make_unique<KleinerSlipModels>(
-        KleinerSlipModels{tracking::train_slip_tree(training, {.window_s = kWindowS}),
-                          tracking::train_slip_threshold(training, kWindowS)});
-  }
-  return *slot;
+    return KleinerSlipModels{tracking::train_slip_tree(training, {.window_s = kWindowS}),
+                             tracking::train_slip_threshold(training, kWindowS)};
+  });
 }
 
 tracking::MotionNoise motion_noise_of(const sim::RobotConfig& robot, double keyframe_distance_m,
