@@ -93,13 +93,13 @@ void run_experiment(const RunArgs& args) {
 
 void merge(const std::vector<std::string>& dirs, const std::string& out) {
   std::vector<std::filesystem::path> paths(dirs.begin(), dirs.end());
-  const ex::Manifest manifest = ex::read_manifest(paths.front());
-  const ex::Experiment& experiment = ex::find_experiment(manifest.experiment);
+  const ex::Experiment& experiment = ex::find_experiment(ex::read_manifest(paths.front()).experiment);
   const auto results = ex::merge_sweeps(paths, out);
-  const std::size_t missing = ex::missing_runs(results, manifest.plan_size);
+  const std::size_t plan_size = ex::read_manifest(out).plan_size();
+  const std::size_t missing = ex::missing_runs(results, plan_size);
   if (missing > 0) {
     throw std::runtime_error("merged folders still miss " + std::to_string(missing) + " of " +
-                             std::to_string(manifest.plan_size) + " runs");
+                             std::to_string(plan_size) + " runs");
   }
   experiment.report(results, out);
   std::cout << "{\"experiment\": \"" << experiment.name << "\", \"runs_done\": " << results.size()
@@ -127,8 +127,8 @@ void add_experiment_command(CLI::App& app) {
   });
   auto merge_dirs = std::make_shared<std::vector<std::string>>();
   auto merge_out = std::make_shared<std::string>();
-  CLI::App* merge_cmd = cmd->add_subcommand("merge", "Join the shards of one sweep");
-  merge_cmd->add_option("dirs", *merge_dirs, "shard output folders")->required();
+  CLI::App* merge_cmd = cmd->add_subcommand("merge", "Join the shards, or the cell selections (--only), of one sweep");
+  merge_cmd->add_option("dirs", *merge_dirs, "output folders of shards or selections")->required();
   merge_cmd->add_option("--out", *merge_out, "merged output folder")->required();
   merge_cmd->callback([merge_dirs, merge_out] { merge(*merge_dirs, *merge_out); });
 

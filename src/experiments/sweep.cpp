@@ -64,13 +64,19 @@ json manifest_json(const Manifest& m) {
   return {{"experiment", m.experiment},
           {"master_seed", m.master_seed},
           {"runs_per_cell", m.runs_per_cell},
-          {"plan_size", m.plan_size}};
+          {"plan_size", m.plan_size()},
+          {"cells", m.cells}};
 }
 
 Manifest manifest_from_json(const json& j, const fs::path& file) {
+  if (!j.contains("cells")) {
+    throw std::runtime_error(file.string() +
+                             ": no 'cells': the folder was written before run seeds came from "
+                             "their cell and repetition; run the sweep into a new folder");
+  }
   try {
     return {j.at("experiment").get<std::string>(), j.at("master_seed").get<std::uint64_t>(),
-            j.at("runs_per_cell").get<std::size_t>(), j.at("plan_size").get<std::size_t>()};
+            j.at("runs_per_cell").get<std::size_t>(), j.at("cells").get<std::vector<Params>>()};
   } catch (const json::exception& e) {
     throw std::runtime_error(file.string() + ": " + e.what());
   }
@@ -78,7 +84,13 @@ Manifest manifest_from_json(const json& j, const fs::path& file) {
 
 bool same_sweep(const Manifest& a, const Manifest& b) {
   return a.experiment == b.experiment && a.master_seed == b.master_seed &&
-         a.runs_per_cell == b.runs_per_cell && a.plan_size == b.plan_size;
+         a.runs_per_cell == b.runs_per_cell && a.cells == b.cells;
+}
+
+std::string describe(const Manifest& m) {
+  return m.experiment + ", seed " + std::to_string(m.master_seed) + ", " +
+         std::to_string(m.runs_per_cell) + " runs per cell, " + std::to_string(m.cells.size()) +
+         " cells";
 }
 
 // Writes the manifest, or checks that the folder already holds the same sweep.
@@ -87,14 +99,27 @@ void claim_folder(const fs::path& dir, const Manifest& manifest) {
   if (fs::exists(file)) {
     const Manifest existing = manifest_from_json(read_json(file), file);
     if (!same_sweep(existing, manifest)) {
-      throw std::runtime_error(dir.string() + " holds another sweep (" + existing.experiment +
-                               ", seed " + std::to_string(existing.master_seed) + ", " +
-                               std::to_string(existing.runs_per_cell) +
-                               " runs per cell): use another --out");
+      throw std::runtime_error(dir.string() + " holds another sweep (" + describe(existing) +
+                               ") than this one (" + describe(manifest) + "): use another --out");
     }
     return;
   }
   write_file_creating_folders(file, manifest_json(manifest).dump(2) + "\n");
+}
+
+// The cells of a plan, in the order of their first run.
+std::vector<Params> cells_of(const std::vector<RunSpec>& plan) {
+  std::vector<Params> cells;
+  for (const RunSpec& spec : plan) {
+    if (std::find(cells.begin(), cells.end(), spec.params) == cells.end()) {
+      cells.push_back(spec.params);
+    }
+  }
+  return cells;
+}
+
+bool same_run(const RunSpec& a, const RunSpec& b) {
+  return a.params == b.params && a.repetition == b.repetition && a.seed == b.seed;
 }
 
 std::optional<RunResult> stored_result(const fs::path& dir, std::size_t index) {
@@ -103,10 +128,18 @@ std::optional<RunResult> stored_result(const fs::path& dir, std::size_t index) {
   return result_from_json(read_json(file), file);
 }
 
-std::vector<RunResult> stored_results(const fs::path& dir, std::size_t plan_size) {
+// The plan's runs stored in dir, in plan order; a stored file that holds another run than the
+// plan's at its index is an error (a folder edited by hand or by another tool).
+std::vector<RunResult> stored_results(const fs::path& dir, const std::vector<RunSpec>& plan) {
   std::vector<RunResult> results;
-  for (std::size_t i = 0; i < plan_size; ++i) {
-    if (auto r = stored_result(dir, i)) results.push_back(std::move(*r));
+  for (const RunSpec& spec : plan) {
+    std::optional<RunResult> r = stored_result(dir, spec.index);
+    if (!r) continue;
+    if (!same_run(r->spec, spec)) {
+      throw std::runtime_error(run_file(dir, spec.index).string() +
+                               ": holds another run than the plan's (cell, repetition or seed)");
+    }
+    results.push_back(std::move(*r));
   }
   return results;
 }
@@ -150,6 +183,19 @@ std::vector<Params> select_cells(const std::vector<Params>& cells,
   return selected;
 }
 
+std::string cell_key(const Params& cell) {
+  std::string key;
+  for (const auto& [name, value] : cell) {
+    if (!key.empty()) key += ';';
+    key += name + '=' + value;
+  }
+  return key;
+}
+
+std::uint64_t run_seed(std::uint64_t master_seed, const Params& cell, std::size_t repetition) {
+  return derive_seed(derive_seed(master_seed, cell_key(cell)), std::uint64_t{repetition});
+}
+
 std::vector<RunSpec> make_plan(const std::vector<Params>& cells,
                                std::size_t runs_per_cell,
                                std::uint64_t master_seed) {
@@ -157,9 +203,7 @@ std::vector<RunSpec> make_plan(const std::vector<Params>& cells,
   plan.reserve(cells.size() * runs_per_cell);
   for (const Params& cell : cells) {
     for (std::size_t rep = 0; rep < runs_per_cell; ++rep) {
-      const std::size_t index = plan.size();
-      plan.push_back(
-          {index, cell, rep, derive_seed(master_seed, std::uint64_t{index}), master_seed});
+      plan.push_back({plan.size(), cell, rep, run_seed(master_seed, cell, rep), master_seed});
     }
   }
   return plan;
@@ -174,7 +218,7 @@ std::vector<RunResult> run_sweep(const std::string& experiment,
     throw std::invalid_argument("shard must be K/N with 0 <= K < N");
   }
   if (options.jobs == 0) throw std::invalid_argument("jobs must be at least 1");
-  claim_folder(out_dir, {experiment, options.master_seed, options.runs_per_cell, plan.size()});
+  claim_folder(out_dir, {experiment, options.master_seed, options.runs_per_cell, cells_of(plan)});
 
   std::vector<const RunSpec*> todo;
   for (const RunSpec& spec : plan) {
@@ -212,7 +256,7 @@ std::vector<RunResult> run_sweep(const std::string& experiment,
     throw std::runtime_error(std::to_string(failures) + " of " + std::to_string(todo.size()) +
                              " runs failed; first: " + first_failure);
   }
-  return stored_results(out_dir, plan.size());
+  return stored_results(out_dir, plan);
 }
 
 Manifest read_manifest(const fs::path& dir) {
@@ -223,28 +267,55 @@ Manifest read_manifest(const fs::path& dir) {
 
 std::vector<RunResult> merge_sweeps(const std::vector<fs::path>& dirs, const fs::path& out_dir) {
   if (dirs.empty()) throw std::invalid_argument("merge needs at least one folder");
-  const Manifest manifest = read_manifest(dirs.front());
-  for (const fs::path& dir : dirs) {
-    if (!same_sweep(read_manifest(dir), manifest)) {
-      throw std::runtime_error(dir.string() + " holds another sweep than " + dirs.front().string());
+  std::vector<Manifest> manifests;
+  for (const fs::path& dir : dirs) manifests.push_back(read_manifest(dir));
+  Manifest merged = manifests.front();
+  merged.cells.clear();
+  for (std::size_t d = 0; d < dirs.size(); ++d) {
+    const Manifest& m = manifests[d];
+    if (m.experiment != merged.experiment || m.master_seed != merged.master_seed ||
+        m.runs_per_cell != merged.runs_per_cell) {
+      throw std::runtime_error(dirs[d].string() + " holds another sweep (" + describe(m) +
+                               ") than " + dirs.front().string() + " (" +
+                               describe(manifests.front()) +
+                               "): merge joins shards and cell selections of one experiment, "
+                               "master seed and --runs");
+    }
+    for (const Params& cell : m.cells) {
+      if (std::find(merged.cells.begin(), merged.cells.end(), cell) == merged.cells.end()) {
+        merged.cells.push_back(cell);
+      }
     }
   }
-  claim_folder(out_dir, manifest);
-  for (std::size_t i = 0; i < manifest.plan_size; ++i) {
+  const std::vector<RunSpec> plan = make_plan(merged.cells, merged.runs_per_cell,
+                                              merged.master_seed);
+  claim_folder(out_dir, merged);
+  for (const RunSpec& spec : plan) {
     std::optional<RunResult> found;
-    for (const fs::path& dir : dirs) {
-      std::optional<RunResult> r = stored_result(dir, i);
+    for (std::size_t d = 0; d < dirs.size(); ++d) {
+      const auto& cells = manifests[d].cells;
+      const auto cell = std::find(cells.begin(), cells.end(), spec.params);
+      if (cell == cells.end()) continue;
+      const auto index = static_cast<std::size_t>(cell - cells.begin()) * merged.runs_per_cell +
+                         spec.repetition;
+      std::optional<RunResult> r = stored_result(dirs[d], index);
       if (!r) continue;
+      if (!same_run(r->spec, spec)) {
+        throw std::runtime_error(run_file(dirs[d], index).string() +
+                                 ": holds another run than its manifest's plan");
+      }
+      r->spec.index = spec.index;
       if (found && to_json(*found) != to_json(*r)) {
-        throw std::runtime_error("run " + std::to_string(i) + " differs between folders");
+        throw std::runtime_error("run " + cell_key(spec.params) + " repetition " +
+                                 std::to_string(spec.repetition) + " differs between folders");
       }
       found = std::move(r);
     }
-    if (found && !fs::exists(run_file(out_dir, i))) {
-      write_file_creating_folders(run_file(out_dir, i), to_json(*found).dump() + "\n");
+    if (found && !fs::exists(run_file(out_dir, spec.index))) {
+      write_file_creating_folders(run_file(out_dir, spec.index), to_json(*found).dump() + "\n");
     }
   }
-  return stored_results(out_dir, manifest.plan_size);
+  return stored_results(out_dir, plan);
 }
 
 std::size_t missing_runs(const std::vector<RunResult>& results, std::size_t plan_size) {

@@ -134,6 +134,28 @@ G2O
     grep -q "7" "$tmp/err" || fail "error does not name the missing vertex: $(cat "$tmp/err")"
     [[ ! -e "$tmp/out.g2o" ]] || fail "output written for a bad graph"
     ;;
+  experiment_merge)
+    # Shards and cell selections of one sweep merge into the whole sweep's runs (same seeds).
+    timing() { "$rfidslam" experiment kleiner-timing --jobs 1 "$@" > /dev/null; }
+    timing --runs 2 --only tags=50,500 --out "$tmp/all" || fail "whole sweep exited $?"
+    timing --runs 2 --only tags=500 --out "$tmp/b" || fail "selection exited $?"
+    timing --runs 2 --only tags=50 --shard 0/2 --out "$tmp/a0" || fail "shard 0 exited $?"
+    timing --runs 2 --only tags=50 --shard 1/2 --out "$tmp/a1" || fail "shard 1 exited $?"
+    "$rfidslam" experiment merge "$tmp/a0" "$tmp/a1" "$tmp/b" --out "$tmp/m" > /dev/null \
+      || fail "merge exited $?"
+    # A run without its index and values: its cell, repetition and seed.
+    runs() { cat "$1"/runs/*.json | sed -e 's/"index":[0-9]*,//' -e 's/,"values":.*//' | sort; }
+    [[ $(runs "$tmp/all" | wc -l) -eq 4 ]] || fail "whole sweep has $(runs "$tmp/all" | wc -l) runs"
+    [[ "$(runs "$tmp/all")" == "$(runs "$tmp/m")" ]] \
+      || fail "merged runs differ: $(diff <(runs "$tmp/all") <(runs "$tmp/m"))"
+    grep -q '"tags"' "$tmp/m/manifest.json" || fail "merged manifest has no cells"
+    timing --runs 3 --only tags=500 --out "$tmp/c" || fail "3-run selection exited $?"
+    "$rfidslam" experiment merge "$tmp/a0" "$tmp/c" --out "$tmp/bad" > /dev/null 2> "$tmp/err" \
+      && fail "merge of sweeps with different --runs succeeded"
+    grep -q "another sweep" "$tmp/err" || fail "merge error: $(cat "$tmp/err")"
+    timing --runs 2 --only tags=5000 --out "$tmp/b" 2> "$tmp/err" && fail "resume into another selection succeeded"
+    grep -q "another sweep" "$tmp/err" || fail "resume error: $(cat "$tmp/err")"
+    ;;
   *)
     fail "unknown case $case_name"
     ;;

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <fstream>
 #include <random>
+#include <set>
 
 #include "rfidslam/experiments/table.hpp"
 
@@ -50,18 +51,60 @@ TEST(Sweep, SelectCellsKeepsTheMatchingCellsInOrder) {
   EXPECT_THROW(select_cells(cells, {{"a", {"4"}}}), std::invalid_argument);
 }
 
-TEST(Sweep, PlanSeedsDependOnlyOnMasterSeedAndIndex) {
+TEST(Sweep, PlanSeedsDependOnlyOnMasterSeedCellAndRepetition) {
   const auto a = make_plan(two_cells(), 3, 42);
   const auto b = make_plan(two_cells(), 3, 42);
   const auto c = make_plan(two_cells(), 3, 43);
   ASSERT_EQ(a.size(), 6u);
+  std::set<std::uint64_t> seeds;
   for (std::size_t i = 0; i < a.size(); ++i) {
     EXPECT_EQ(a[i].seed, b[i].seed);
     EXPECT_NE(a[i].seed, c[i].seed);
     EXPECT_EQ(a[i].index, i);
+    seeds.insert(a[i].seed);
   }
+  EXPECT_EQ(seeds.size(), a.size());
   EXPECT_EQ(a[4].params.at("noise"), "2");
   EXPECT_EQ(a[4].repetition, 1u);
+}
+
+TEST(Sweep, SelectionsAndFewerRunsKeepEachRunsSeed) {
+  const auto full = make_plan(two_cells(), 5, 42);
+  const auto second_cell = make_plan(select_cells(two_cells(), {{"noise", {"2"}}}), 3, 42);
+  ASSERT_EQ(second_cell.size(), 3u);
+  for (const RunSpec& s : second_cell) {
+    EXPECT_EQ(s.seed, full[5 + s.repetition].seed);
+    EXPECT_EQ(s.params, full[5 + s.repetition].params);
+  }
+  EXPECT_EQ(cell_key(two_cells()[1]), "map=small;noise=2");
+}
+
+TEST(Sweep, SweepsOfDifferentCellsMergeIntoTheWholeSweep) {
+  const auto whole_plan = make_plan(two_cells(), 3, 5);
+  const fs::path whole = fresh_dir("sel_whole");
+  const auto expected = run_sweep("test", whole_plan, seeded_run, {3, 5, 1, {0, 1}, {}}, whole);
+  std::vector<fs::path> parts;
+  for (const char* noise : {"2", "1"}) {
+    parts.push_back(fresh_dir(std::string("sel_") + noise));
+    const auto plan = make_plan(select_cells(two_cells(), {{"noise", {noise}}}), 3, 5);
+    run_sweep("test", plan, seeded_run, {3, 5, 1, {0, 1}, {}}, parts.back());
+  }
+  const fs::path merged = fresh_dir("sel_merged");
+  const auto got = merge_sweeps(parts, merged);
+  ASSERT_EQ(got.size(), expected.size());
+  // The union's plan lists the cells in order of first appearance: noise 2, then 1.
+  for (const RunResult& r : got) {
+    const std::size_t at = (r.spec.params.at("noise") == "1" ? 0 : 3) + r.spec.repetition;
+    EXPECT_EQ(r.spec.seed, expected[at].spec.seed);
+    EXPECT_EQ(r.values, expected[at].values);
+  }
+  EXPECT_EQ(read_manifest(merged).plan_size(), 6u);
+
+  const fs::path other_runs = fresh_dir("sel_other_runs");
+  run_sweep("test", make_plan(two_cells(), 2, 5), seeded_run, {2, 5, 1, {0, 1}, {}}, other_runs);
+  EXPECT_THROW(merge_sweeps({whole, other_runs}, fresh_dir("sel_bad")), std::runtime_error);
+  for (const auto& d : parts) fs::remove_all(d);
+  for (const auto& d : {whole, merged, other_runs, fresh_dir("sel_bad")}) fs::remove_all(d);
 }
 
 TEST(Sweep, ShardsMergeIntoTheUnshardedResult) {
@@ -131,6 +174,24 @@ TEST(Sweep, RefusesAFolderOfAnotherSweep) {
                std::runtime_error);
   EXPECT_THROW(run_sweep("a", make_plan(two_cells(), 1, 1), seeded_run, {1, 1, 1, {2, 2}, {}}, dir),
                std::invalid_argument);
+  // Same experiment and plan size, other cells: resuming would mix two sweeps' runs.
+  const auto others = cartesian_cells({{"noise", {"1", "3"}}, {"map", {"small"}}});
+  EXPECT_THROW(run_sweep("a", make_plan(others, 1, 1), seeded_run, {1, 1, 1, {0, 1}, {}}, dir),
+               std::runtime_error);
+  fs::remove_all(dir);
+}
+
+TEST(Sweep, AFolderOfAnOlderManifestIsRefusedWithItsReason) {
+  const fs::path dir = fresh_dir("old");
+  fs::create_directories(dir);
+  std::ofstream(dir / "manifest.json")
+      << R"({"experiment": "a", "master_seed": 1, "runs_per_cell": 1, "plan_size": 2})";
+  try {
+    run_sweep("a", make_plan(two_cells(), 1, 1), seeded_run, {1, 1, 1, {0, 1}, {}}, dir);
+    FAIL() << "expected an exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("no 'cells'"), std::string::npos) << e.what();
+  }
   fs::remove_all(dir);
 }
 

@@ -2,7 +2,7 @@
 // executed in parallel, resumably and in shards, with per-run results stored as JSON files so
 // that shards run anywhere (e.g. a Slurm job array) and merge into the same tables.
 //
-// Output folder layout: manifest.json (experiment, master seed, runs per cell, plan size),
+// Output folder layout: manifest.json (experiment, master seed, runs per cell, cells),
 // runs/<index>.json (one finished run), and whatever the experiment's report writes.
 #pragma once
 
@@ -25,7 +25,7 @@ struct RunSpec {
   std::size_t index = 0;
   Params params;
   std::size_t repetition = 0;
-  std::uint64_t seed = 0;         ///< derive_seed(master_seed, index): one per run
+  std::uint64_t seed = 0;         ///< run_seed(master_seed, params, repetition)
   std::uint64_t master_seed = 0;  ///< the sweep's, for runs that pair seeds across cells
 };
 
@@ -49,8 +49,16 @@ struct SweepOptions {
   ProgressFn progress;  ///< called from worker threads, serialised
 };
 
-/// The plan of a sweep: every cell repeated runs_per_cell times, seeds derived from the master
-/// seed and the run's index in the full plan (so shards and job counts don't change results).
+/// A cell's parameters as one text, "map=589;noise=bad" (names in order).
+std::string cell_key(const Params& cell);
+
+/// A run's seed: from the master seed, its cell's parameters and its repetition only. So shards,
+/// job counts, `--only` and `--runs` never change a run: `--runs 20` is the first 20
+/// repetitions of `--runs 100`, and a selection's runs are the full sweep's runs of its cells.
+std::uint64_t run_seed(std::uint64_t master_seed, const Params& cell, std::size_t repetition);
+
+/// The plan of a sweep: every cell repeated runs_per_cell times, indexed in order (cell by cell),
+/// each run seeded by run_seed.
 std::vector<RunSpec> make_plan(const std::vector<Params>& cells,
                                std::size_t runs_per_cell,
                                std::uint64_t master_seed);
@@ -61,7 +69,7 @@ std::vector<Params> cartesian_cells(
 
 /// The cells whose value of every named parameter is one of the given values, e.g.
 /// {{"map", {"1240"}}}: `rfidslam experiment NAME --only map=1240`. A subset is a sweep of its
-/// own (its runs get the seeds of their place in the subset's plan). Throws
+/// own whose runs are those of the full sweep (same seeds, see run_seed). Throws
 /// std::invalid_argument naming a parameter no cell has, or when no cell is left.
 std::vector<Params> select_cells(const std::vector<Params>& cells,
                                  const std::map<std::string, std::vector<std::string>>& only);
@@ -77,18 +85,23 @@ std::vector<RunResult> run_sweep(const std::string& experiment,
                                  const SweepOptions& options,
                                  const std::filesystem::path& out_dir);
 
-/// Reads the stored results of several output folders of the same sweep into out_dir (which
-/// may be one of them). Throws std::runtime_error if the manifests disagree or two folders hold
-/// different results for one run. Returns all results in plan order.
+/// Joins the stored results of several output folders into out_dir: shards of one sweep (out_dir
+/// may then be one of them), or sweeps of different cell selections (`--only`) of the same
+/// experiment, master seed and runs per cell, whose union of cells becomes out_dir's plan (in
+/// order of first appearance). Throws std::runtime_error if the folders belong to different
+/// sweeps, or two folders hold different results for one run. Returns the stored results of the
+/// joined plan in plan order.
 std::vector<RunResult> merge_sweeps(const std::vector<std::filesystem::path>& dirs,
                                     const std::filesystem::path& out_dir);
 
-/// The manifest of a sweep folder.
+/// The manifest of a sweep folder: what was planned (the runs follow from it, see make_plan).
 struct Manifest {
   std::string experiment;
   std::uint64_t master_seed = 0;
   std::size_t runs_per_cell = 0;
-  std::size_t plan_size = 0;
+  std::vector<Params> cells;  ///< the selected cells, in plan order
+
+  std::size_t plan_size() const { return cells.size() * runs_per_cell; }
 };
 Manifest read_manifest(const std::filesystem::path& dir);
 
