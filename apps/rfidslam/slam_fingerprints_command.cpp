@@ -1,5 +1,5 @@
 // `rfidslam slam fingerprints RUN --out OUT [--threshold P] [--search exhaustive|index]
-// [--robust none|dcs|...] [--online]`: Vorst & Zell's trajectory estimation from UHF
+// [--robust none|dcs|...] [--min-kernel-weight W] [--online]`: Vorst & Zell's trajectory estimation from UHF
 // fingerprints on a run folder. Writes trajectory.tum, odometry.tum, graph.g2o,
 // loop_closures.csv, tags.csv, metrics.json (errors when the run has ground truth) and
 // trajectory.png, all into OUT at once.
@@ -23,6 +23,7 @@ struct FingerprintArgs {
   std::string search = "exhaustive";
   std::string robust = "none";
   double robust_delta = 1.0;
+  double min_kernel_weight = fp::FingerprintConfig{}.loop_min_kernel_weight;
   bool online = false;
 };
 
@@ -32,6 +33,7 @@ fp::FingerprintConfig make_config(const FingerprintArgs& a) {
   c.search = a.search == "index" ? fp::CandidateSearch::kInvertedIndex
                                  : fp::CandidateSearch::kExhaustive;
   c.optimizer.robust = {graph::parse_robust_kernel(a.robust), a.robust_delta, true};
+  c.loop_min_kernel_weight = a.min_kernel_weight;
   c.validate();
   return c;
 }
@@ -56,6 +58,8 @@ void add_fingerprints_command(CLI::App& slam) {
   cmd->add_option("--robust", a->robust, "kernel on loop edges: none (paper), huber, cauchy, dcs")
       ->check(CLI::IsMember({"none", "huber", "cauchy", "dcs"}));
   cmd->add_option("--robust-delta", a->robust_delta, "kernel width (DCS: phi)");
+  cmd->add_option("--min-kernel-weight", a->min_kernel_weight,
+                  "with a kernel: remove loop edges weighted below this at the optimum (0: off)");
   cmd->add_flag("--online", a->online, "also run online; report latency and batch agreement");
   cmd->callback([a] { run_fingerprints(*a); });
 }

@@ -68,6 +68,7 @@ nlohmann::json metrics_json(const fingerprints::FingerprintSlamResult& r,
                       {"candidates", r.candidates.size()},
                       {"loop_closures", r.loop_closures.size()},
                       {"rejected_loop_closures", r.rejected_loop_closures.size()},
+                      {"pruned_loop_closures", r.pruned_loop_closures.size()},
                       {"optimizer_status", graph::to_string(r.optimization.status)},
                       {"seconds", r.times.total()},
                       {"notes", p.notes}};
@@ -94,6 +95,7 @@ nlohmann::json online_json(const fingerprints::OnlineReport& o) {
                       {"latency_p95_s", at(0.95)},
                       {"latency_max_s", sorted.back()},
                       {"loop_closures_while_running", o.online_loop_closures},
+                      {"loop_closures_removed_while_running", o.online_removed_loop_closures},
                       {"final_equals_batch", o.same_loop_closures},
                       {"final_max_difference_to_batch_m", o.max_difference_to_batch_m}};
   return j;

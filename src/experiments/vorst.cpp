@@ -144,6 +144,20 @@ double mean_over_tours(const std::vector<std::map<std::string, double>>& tours,
   return tours.empty() ? 0.0 : over_tours(tours, key).mean;
 }
 
+/// Smallest and largest value of `key` over the tours; 0 without tours.
+double min_over_tours(const std::vector<std::map<std::string, double>>& tours,
+                      const std::string& key) {
+  std::vector<double> values;
+  for (const auto& t : tours) {
+    if (const auto it = t.find(key); it != t.end()) values.push_back(it->second);
+  }
+  return values.empty() ? 0.0 : *std::min_element(values.begin(), values.end());
+}
+double max_over_tours(const std::vector<std::map<std::string, double>>& tours,
+                      const std::string& key) {
+  return tours.empty() ? 0.0 : over_tours(tours, key).max;
+}
+
 /// The tours whose value of `key` is positive.
 std::vector<std::map<std::string, double>> tours_with(
     const std::vector<std::map<std::string, double>>& tours, const std::string& key) {
@@ -263,16 +277,22 @@ std::map<std::string, double> run_vorst_tour(const VorstTourSpec& spec) {
     double weight_true = 0.0;
     double weight_false = 0.0;
     double effective_false = 0.0;
+    double weight_true_min = 1.0;
+    double weight_false_max = 0.0;
     for (std::size_t l = 0; l < m.loops.size(); ++l) {
       const double chi2 = graph::edge_chi2(r.graph, r.graph.pose_edges()[first_loop + l]);
       const double w = graph::evaluate_kernel(config.optimizer.robust, chi2).weight;
       if (m.loops[l].is_false) {
         weight_false += w;
         effective_false += w >= 0.5;
+        weight_false_max = std::max(weight_false_max, w);
       } else {
         weight_true += w;
+        weight_true_min = std::min(weight_true_min, w);
       }
     }
+    v[threshold_key(p, "loop_weight_true_min")] = weight_true_min;
+    v[threshold_key(p, "loop_weight_false_max")] = weight_false_max;
     const double n_false = double(m.false_loops);
     const double n_true = double(m.loops.size()) - n_false;
     v[threshold_key(p, "loop_weight_true")] = n_true > 0 ? weight_true / n_true : 0.0;
@@ -283,6 +303,11 @@ std::map<std::string, double> run_vorst_tour(const VorstTourSpec& spec) {
     dropped.loop_closures = r.rejected_loop_closures;
     v[threshold_key(p, "rejected_loops")] = double(r.rejected_loop_closures.size());
     v[threshold_key(p, "rejected_false_loops")] =
+        double(evaluate_against_truth(dropped, run, {}, spec.false_loop_m).false_loops);
+    // The loops the kernel-weight pruning removed (config.loop_min_kernel_weight).
+    dropped.loop_closures = r.pruned_loop_closures;
+    v[threshold_key(p, "pruned_loops")] = double(r.pruned_loop_closures.size());
+    v[threshold_key(p, "pruned_false_loops")] =
         double(evaluate_against_truth(dropped, run, {}, spec.false_loop_m).false_loops);
   }
   v["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -319,9 +344,10 @@ std::string vorst_table2(const std::vector<std::map<std::string, double>>& tours
                          const std::vector<double>& thresholds) {
   std::ostringstream out;
   out << "| theta_p | constraint error [m] | [deg] | constraints per tour | false per tour | "
-         "dropped as inconsistent (false) per tour | kernel weight true / false | "
+         "dropped as inconsistent (false) per tour | pruned by kernel weight (false) per tour "
+         "| kernel weight true / false | lowest true / highest false | "
          "false with weight >= 0.5 per tour | paper: error |\n"
-      << "|---|---|---|---|---|---|---|---|---|\n";
+      << "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const double p : thresholds) {
     // The error is averaged over the tours that have constraints at this threshold.
     const std::vector<std::map<std::string, double>> looped = with_loops(tours, p);
@@ -332,14 +358,19 @@ std::string vorst_table2(const std::vector<std::map<std::string, double>>& tours
                mean_over_tours(tours, threshold_key(p, "false_loops")))
         << fmt(" %.2f (%.2f) |", mean_over_tours(tours, threshold_key(p, "rejected_loops")),
                mean_over_tours(tours, threshold_key(p, "rejected_false_loops")))
+        << fmt(" %.2f (%.2f) |", mean_over_tours(tours, threshold_key(p, "pruned_loops")),
+               mean_over_tours(tours, threshold_key(p, "pruned_false_loops")))
         << fmt(" %.2f / %.2f |", mean_over_tours(looped, threshold_key(p, "loop_weight_true")),
                mean_over_tours(tours_with(tours, threshold_key(p, "false_loops")),
                                threshold_key(p, "loop_weight_false")))
+        << fmt(" %.3f / %.3f |", min_over_tours(looped, threshold_key(p, "loop_weight_true_min")),
+               max_over_tours(tours, threshold_key(p, "loop_weight_false_max")))
         << fmt(" %.2f |", mean_over_tours(tours, threshold_key(p, "effective_false_loops")))
         << (p >= 0.8 - 1e-9 ? " < 0.6 m, < 12 deg |\n" : " - |\n");
   }
   out << "\nKernel weight: rho'(chi2) of the kept loop edges at the optimum (1 without a robust "
-         "kernel), mean over the tours that have such edges. Paper (text of Sect. V; the table's "
+         "kernel), mean over the tours that have such edges; lowest true / highest false: over "
+         "all kept edges of all tours (0 when there is none). Paper (text of Sect. V; the table's "
          "cells are not in our copy): constraint errors below 0.6 m and 12 deg for theta_p >= 0.8, "
          "falling as theta_p grows.\n";
   return out.str();

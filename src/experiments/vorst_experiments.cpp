@@ -111,12 +111,25 @@ void write_runs(const std::vector<RunResult>& results, const fs::path& out) {
   write_runs_csv(out / "runs.csv", results);
 }
 
+/// The runs per robust kernel: "" (none, the paper's) and e.g. "_dcs".
+std::map<std::string, std::vector<RunResult>> by_kernel(const std::vector<RunResult>& results) {
+  std::map<std::string, std::vector<RunResult>> out;
+  for (const RunResult& r : results) {
+    const auto robust = r.spec.params.find("robust");
+    const bool plain = robust == r.spec.params.end() || robust->second == "none";
+    out[plain ? "" : "_" + robust->second].push_back(r);
+  }
+  return out;
+}
+
 // Tables I and II come from the same cells (13 tours, full power, same seeds): each sweep
-// writes both.
+// writes both, without a kernel (table1.md, the paper's) and with DCS (table1_dcs.md).
 void table1_report(const std::vector<RunResult>& results, const fs::path& out) {
   write_runs(results, out);
-  io::write_file_atomic(out / "table1.md", vorst_table1(full_power(results), kThresholds));
-  io::write_file_atomic(out / "table2.md", vorst_table2(full_power(results), kThresholds));
+  for (const auto& [kernel, runs] : by_kernel(results)) {
+    io::write_file_atomic(out / ("table1" + kernel + ".md"), vorst_table1(full_power(runs), kThresholds));
+    io::write_file_atomic(out / ("table2" + kernel + ".md"), vorst_table2(full_power(runs), kThresholds));
+  }
 }
 
 void table3_report(const std::vector<RunResult>& results, const fs::path& out) {
@@ -128,10 +141,8 @@ void maps_report(const std::vector<RunResult>& results, const fs::path& out) {
   write_runs(results, out);
   // One set of tables per map and kernel: "aws_small_house" (no kernel) and "..._dcs".
   std::map<std::string, std::vector<RunResult>> per_map;
-  for (const RunResult& r : results) {
-    const auto robust = r.spec.params.find("robust");
-    const bool plain = robust == r.spec.params.end() || robust->second == "none";
-    per_map[r.spec.params.at("map") + (plain ? "" : "_" + robust->second)].push_back(r);
+  for (const auto& [kernel, runs] : by_kernel(results)) {
+    for (const RunResult& r : runs) per_map[r.spec.params.at("map") + kernel].push_back(r);
   }
   for (const auto& [map, runs] : per_map) {
     const TourValues full = full_power(runs);
@@ -163,20 +174,26 @@ std::vector<Params> power_cells(const std::vector<std::string>& maps,
 
 }  // namespace
 
+/// Tables I and II: 13 tours at full power, no kernel (the paper's) and DCS on the loop edges
+/// (with the pipeline's kernel-weight pruning).
+std::vector<Params> table1_cells() {
+  return cartesian_cells({{"robust", {"none", "dcs"}}, {"tour", tour_names(kTours)}});
+}
+
 Experiment vorst_table1_experiment() {
   return {"vorst-table1",
-          "Vorst Table I: residual error per threshold, 13 tours, full power",
+          "Vorst Table I: residual error per threshold, 13 tours, full power, no kernel and DCS",
           1,
-          [] { return cartesian_cells({{"tour", tour_names(kTours)}}); },
+          table1_cells,
           vorst_run,
           table1_report};
 }
 
 Experiment vorst_table2_experiment() {
   return {"vorst-table2",
-          "Vorst Table II: error and number of inferred constraints",
+          "Vorst Table II: error and number of inferred constraints, no kernel and DCS",
           1,
-          [] { return cartesian_cells({{"tour", tour_names(kTours)}}); },
+          table1_cells,
           vorst_run,
           table1_report};
 }

@@ -30,6 +30,8 @@ void FingerprintConfig::validate() const {
   require(positive(covariance_min_sigma_m), "covariance_min_sigma_m", "must be > 0", bad);
   require(positive(covariance_min_sigma_rad), "covariance_min_sigma_rad", "must be > 0", bad);
   require(non_negative(loop_max_chi2), "loop_max_chi2", "must be >= 0", bad);
+  require(non_negative(loop_min_kernel_weight) && loop_min_kernel_weight <= 1.0,
+          "loop_min_kernel_weight", "must lie in [0, 1]", bad);
   require(non_negative(support_min_offset_m) && support_min_offset_m <= support_max_offset_m,
           "support_min_offset_m", "must be in [0, support_max_offset_m]", bad);
   require(positive(support_tolerance_m), "support_tolerance_m", "must be > 0", bad);

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 namespace rfidslam::fingerprints {
@@ -38,6 +40,16 @@ OnlineFingerprintSlam::OnlineFingerprintSlam(const FingerprintConfig& config,
   if (antennas == 0) throw std::invalid_argument("OnlineFingerprintSlam: antennas must be > 0");
 }
 
+OnlineFingerprintSlam::OnlineFingerprintSlam(const FingerprintConfig& config,
+                                             std::size_t antennas, ObservationModel model)
+    : OnlineFingerprintSlam(config, antennas) {
+  if (!model.classifier) {
+    throw std::invalid_argument("OnlineFingerprintSlam: the given model has no classifier");
+  }
+  model_ = std::move(model);
+  learning_ = false;
+}
+
 OnlineStep OnlineFingerprintSlam::add(const UhfInquiry& inquiry, const OdometrySample& odometry) {
   const auto start = Clock::now();
   const std::size_t t = raw_.size();
@@ -47,11 +59,13 @@ OnlineStep OnlineFingerprintSlam::add(const UhfInquiry& inquiry, const OdometryS
   raw_.push_back(raw_fingerprint(inquiry, odometry, antennas_, t));
   combined_.push_back(combine_one(raw_, t, config_));  // Eq. (2) uses only the past
   OnlineStep step{.index = t};
-  add_training_rows(t);
-  step.training_rows = training_.size();
-  const std::size_t fitted = rows_at_fit_;
-  maybe_refit();
-  step.refitted = rows_at_fit_ != fitted;
+  if (learning_) {
+    add_training_rows(t);
+    step.training_rows = training_.size();
+    const std::size_t fitted = rows_at_fit_;
+    maybe_refit();
+    step.refitted = rows_at_fit_ != fitted;
+  }
   find_candidates(t, step);
   if (config_.search == CandidateSearch::kInvertedIndex && is_posted(t, config_)) {
     index_.add(t, combined_[t]);
@@ -96,29 +110,72 @@ void OnlineFingerprintSlam::find_candidates(std::size_t t, OnlineStep& step) {
 }
 
 void OnlineFingerprintSlam::settle_candidates(OnlineStep& step) {
-  // A candidate's screening depends only on candidates within theta_w of its outgoing node,
-  // all of which are known once the robot has travelled theta_w beyond it.
+  // A candidate's screening depends on the candidates within theta_w of its outgoing node and,
+  // with sequence support, on their support, i.e. on the candidates within a further
+  // support_max_offset_m: all known once the robot has travelled that far beyond it.
+  const double w = config_.screening_window_m;
+  const double s = config_.support_min > 0 ? config_.support_max_offset_m : 0.0;
   const double now = combined_.back().odometry.travel_m;
-  const std::size_t end = first_at_or_after(candidates_, combined_, now - config_.screening_window_m);
+  const std::size_t end = first_at_or_after(candidates_, combined_, now - w - s);
   if (end <= settled_) return;
   const double d_first = combined_[candidates_[settled_].i].odometry.travel_m;
   const double d_last = combined_[candidates_[end - 1].i].odometry.travel_m;
-  const std::size_t lo = first_at_or_after(candidates_, combined_, d_first - config_.screening_window_m);
-  const std::size_t hi = first_at_or_after(candidates_, combined_, std::nextafter(d_last + config_.screening_window_m, 1e300));
-  const std::vector<LoopCandidate> window(candidates_.begin() + std::ptrdiff_t(lo),
-                                          candidates_.begin() + std::ptrdiff_t(hi));
+  const auto at_or_after = [&](double d) { return first_at_or_after(candidates_, combined_, d); };
+  const auto after = [&](double d) { return at_or_after(std::nextafter(d, 1e300)); };
+  const std::vector<LoopCandidate> near(candidates_.begin() + std::ptrdiff_t(at_or_after(d_first - w - s)),
+                                        candidates_.begin() + std::ptrdiff_t(after(d_last + w + s)));
+  std::vector<LoopCandidate> window;  // supported, outgoing node within theta_w of the settled
+  for (const LoopCandidate& c : supported_candidates(near, combined_, config_)) {
+    const double d = combined_[c.i].odometry.travel_m;
+    if (d >= d_first - w && d <= d_last + w) window.push_back(c);
+  }
   const std::size_t i_first = candidates_[settled_].i;
   const std::size_t i_last = candidates_[end - 1].i;
   for (const LoopCandidate& c : screen_candidates(window, combined_, config_)) {
     if (c.i < i_first || c.i > i_last) continue;
     loops_.push_back({c, model_->table.lookup(c.posterior).relative.cov});
+    loop_edges_.push_back(graph_.pose_edges().size());
     graph_.add_edge(loop_edge(loops_.back()));
     ++step.new_loop_closures;
   }
   settled_ = end;
-  if (step.new_loop_closures > 0) {
-    graph::optimize(graph_, config_.optimizer);
+  if (step.new_loop_closures > 0) optimize_consistent(step);
+}
+
+void OnlineFingerprintSlam::optimize_consistent(OnlineStep& step) {
+  for (;;) {
+    optimize_loop_graph(graph_, config_);
     step.optimized = true;
+    const LoopVerdict verdict = judge_loop_edges(graph_, loop_edges_, config_);
+    if (verdict.consistent()) return;
+    std::vector<std::uint8_t> drop(loops_.size(), 0);
+    if (verdict.rejected) drop[*verdict.rejected] = 1;
+    for (const std::size_t l : verdict.pruned) drop[l] = 1;
+    // The graph has no edge removal: rebuild it at the current estimate without those edges.
+    std::vector<std::uint8_t> drop_edge(graph_.pose_edges().size(), 0);
+    for (std::size_t l = 0; l < loops_.size(); ++l) drop_edge[loop_edges_[l]] = drop[l];
+    graph::PoseGraph rebuilt;
+    for (const graph::PoseVertex& v : graph_.poses()) rebuilt.add_pose(v);
+    std::vector<std::size_t> new_index(drop_edge.size(), 0);
+    for (std::size_t e = 0; e < drop_edge.size(); ++e) {
+      if (drop_edge[e]) continue;
+      new_index[e] = rebuilt.pose_edges().size();
+      rebuilt.add_edge(graph_.pose_edges()[e]);
+    }
+    std::vector<LoopClosure> loops;
+    std::vector<std::size_t> loop_edges;
+    for (std::size_t l = 0; l < loops_.size(); ++l) {
+      if (drop[l]) {
+        removed_.push_back(loops_[l]);
+        ++step.removed_loop_closures;
+      } else {
+        loops.push_back(loops_[l]);
+        loop_edges.push_back(new_index[loop_edges_[l]]);
+      }
+    }
+    graph_ = std::move(rebuilt);
+    loops_ = std::move(loops);
+    loop_edges_ = std::move(loop_edges);
   }
 }
 
@@ -154,6 +211,7 @@ OnlineReport run_online(const Run& run, const FingerprintConfig& config,
     report.latency_s.push_back(online.add(run.uhf_inquiries[k], odometry[k]).seconds);
   }
   report.online_loop_closures = online.loop_closures().size();
+  report.online_removed_loop_closures = online.removed_loop_closures().size();
   report.online_estimate = online.estimate();
   const FingerprintSlamResult final_result = online.finish();
   if (final_result.estimate.size() != batch.estimate.size()) {

@@ -13,6 +13,7 @@
 
 #include "rfidslam/graph/edge_errors.hpp"
 #include "rfidslam/graph/initialization.hpp"
+#include "rfidslam/graph/robust_kernel.hpp"
 
 namespace rfidslam::fingerprints {
 namespace {
@@ -168,6 +169,47 @@ graph::PoseEdge keyframe_loop_edge(const std::vector<Fingerprint>& combined,
           .information = information_of(cov)};
 }
 
+std::vector<LoopClosure> thin_keyframe_loops(const std::vector<Fingerprint>& combined,
+                                             const std::vector<std::size_t>& keys,
+                                             const std::vector<LoopClosure>& loops,
+                                             const FingerprintConfig& config,
+                                             std::vector<LoopClosure>& thinned) {
+  if (config.graph_loops_per_keyframe == 0) return loops;
+  struct Mapped {
+    std::size_t a, b, loop;
+  };
+  std::vector<Mapped> mapped;
+  mapped.reserve(loops.size());
+  for (std::size_t l = 0; l < loops.size(); ++l) {
+    mapped.push_back({nearest_keyframe(combined, keys, loops[l].candidate.i),
+                      nearest_keyframe(combined, keys, loops[l].candidate.j), l});
+  }
+  // By a, then latest b first, then highest posterior, then order.
+  std::sort(mapped.begin(), mapped.end(), [&](const Mapped& x, const Mapped& y) {
+    if (x.a != y.a) return x.a < y.a;
+    if (x.b != y.b) return x.b > y.b;
+    const double px = loops[x.loop].candidate.posterior;
+    const double py = loops[y.loop].candidate.posterior;
+    if (px != py) return px > py;
+    return x.loop < y.loop;
+  });
+  std::vector<char> keep(loops.size(), 0);
+  for (std::size_t m = 0; m < mapped.size();) {
+    std::size_t kept = 0;
+    const std::size_t a = mapped[m].a;
+    for (; m < mapped.size() && mapped[m].a == a; ++m) {
+      const bool first_of_b = m == 0 || mapped[m - 1].a != a || mapped[m - 1].b != mapped[m].b;
+      if (first_of_b && kept < config.graph_loops_per_keyframe) {
+        keep[mapped[m].loop] = 1;
+        ++kept;
+      }
+    }
+  }
+  std::vector<LoopClosure> out;
+  for (std::size_t l = 0; l < loops.size(); ++l) (keep[l] ? out : thinned).push_back(loops[l]);
+  return out;
+}
+
 graph::PoseGraph build_keyframe_graph(const std::vector<Fingerprint>& combined,
                                       const std::vector<LoopClosure>& loops,
                                       const std::vector<std::size_t>& keys,
@@ -308,15 +350,62 @@ bool starts_from_least_squares(const graph::RobustKernel& kernel) {
          kernel.type != graph::RobustKernelType::kGnc;
 }
 
-/// Builds and optimises the graph of r.loop_closures; then, while the loop edge with the
-/// largest chi2 exceeds config.loop_max_chi2, moves it to r.rejected_loop_closures and starts
-/// again from odometry (so the result does not depend on the previous solution).
+}  // namespace
+
+graph::OptimizeResult optimize_loop_graph(graph::PoseGraph& graph,
+                                          const FingerprintConfig& config) {
+  if (starts_from_least_squares(config.optimizer.robust)) {
+    graph::OptimizerConfig plain = config.optimizer;
+    plain.robust.type = graph::RobustKernelType::kNone;
+    graph::optimize(graph, plain);
+  }
+  return graph::optimize(graph, config.optimizer);
+}
+
+LoopVerdict judge_loop_edges(const graph::PoseGraph& graph,
+                             const std::vector<std::size_t>& loop_edges,
+                             const FingerprintConfig& config) {
+  LoopVerdict verdict;
+  std::vector<double> chi2(loop_edges.size());
+  for (std::size_t l = 0; l < loop_edges.size(); ++l) {
+    chi2[l] = graph::edge_chi2(graph, graph.pose_edges().at(loop_edges[l]));
+  }
+  if (config.loop_max_chi2 > 0.0 && !chi2.empty()) {
+    const auto worst = std::max_element(chi2.begin(), chi2.end());
+    if (*worst > config.loop_max_chi2) {
+      verdict.rejected = static_cast<std::size_t>(worst - chi2.begin());
+      return verdict;
+    }
+  }
+  const graph::RobustKernel& kernel = config.optimizer.robust;
+  if (kernel.type == graph::RobustKernelType::kNone || config.loop_min_kernel_weight <= 0.0) {
+    return verdict;
+  }
+  for (std::size_t l = 0; l < chi2.size(); ++l) {
+    if (graph::evaluate_kernel(kernel, chi2[l]).weight < config.loop_min_kernel_weight) {
+      verdict.pruned.push_back(l);
+    }
+  }
+  return verdict;
+}
+
+namespace {
+
+/// Builds and optimises the graph of r.loop_closures; then, while judge_loop_edges finds a loop
+/// edge inconsistent (chi2 above config.loop_max_chi2: the worst, to r.rejected_loop_closures;
+/// else kernel weight below config.loop_min_kernel_weight: all such, to
+/// r.pruned_loop_closures), removes it and starts again from odometry (so the result does not
+/// depend on the previous solution).
 void optimize_with_consistent_loops(const PreparedRun& prepared, const FingerprintConfig& config,
                                     FingerprintSlamResult& r) {
   // The keyframes depend on travel only, not on the loop closures: chosen once.
   const std::vector<std::size_t> keys = config.graph_keyframe_spacing_m > 0.0
                                             ? keyframes(prepared.combined, config)
                                             : std::vector<std::size_t>{};
+  if (!keys.empty()) {
+    r.loop_closures =
+        thin_keyframe_loops(prepared.combined, keys, r.loop_closures, config, r.thinned_loop_closures);
+  }
   for (;;) {
     if (config.graph_keyframe_spacing_m > 0.0) {
       r.graph = build_keyframe_graph(prepared.combined, r.loop_closures, keys, config);
@@ -325,12 +414,7 @@ void optimize_with_consistent_loops(const PreparedRun& prepared, const Fingerpri
     }
     if (!r.loop_closures.empty()) {
       if (config.graph_orientation_first) graph::initialize_orientation_first(r.graph);
-      if (starts_from_least_squares(config.optimizer.robust)) {
-        graph::OptimizerConfig plain = config.optimizer;
-        plain.robust.type = graph::RobustKernelType::kNone;
-        graph::optimize(r.graph, plain);
-      }
-      r.optimization = graph::optimize(r.graph, config.optimizer);
+      r.optimization = optimize_loop_graph(r.graph, config);
     }
     r.estimate.clear();
     if (config.graph_keyframe_spacing_m > 0.0) {
@@ -338,22 +422,22 @@ void optimize_with_consistent_loops(const PreparedRun& prepared, const Fingerpri
     } else {
       for (const graph::PoseVertex& v : r.graph.poses()) r.estimate.push_back(v.pose);
     }
-    if (config.loop_max_chi2 <= 0.0 || r.loop_closures.empty()) return;
+    if (r.loop_closures.empty()) return;
     // Both graphs add the loop edges last, in the order of r.loop_closures.
-    const std::vector<graph::PoseEdge>& edges = r.graph.pose_edges();
-    const std::size_t first_loop = edges.size() - r.loop_closures.size();
-    std::size_t worst = 0;
-    double worst_chi2 = -1.0;
-    for (std::size_t l = 0; l < r.loop_closures.size(); ++l) {
-      const double c = graph::edge_chi2(r.graph, edges[first_loop + l]);
-      if (c > worst_chi2) {
-        worst_chi2 = c;
-        worst = l;
-      }
+    std::vector<std::size_t> loop_edges(r.loop_closures.size());
+    const std::size_t first_loop = r.graph.pose_edges().size() - loop_edges.size();
+    for (std::size_t l = 0; l < loop_edges.size(); ++l) loop_edges[l] = first_loop + l;
+    const LoopVerdict verdict = judge_loop_edges(r.graph, loop_edges, config);
+    if (verdict.consistent()) return;
+    if (verdict.rejected) {
+      r.rejected_loop_closures.push_back(r.loop_closures[*verdict.rejected]);
+      r.loop_closures.erase(r.loop_closures.begin() + std::ptrdiff_t(*verdict.rejected));
+      continue;
     }
-    if (worst_chi2 <= config.loop_max_chi2) return;
-    r.rejected_loop_closures.push_back(r.loop_closures[worst]);
-    r.loop_closures.erase(r.loop_closures.begin() + std::ptrdiff_t(worst));
+    for (const std::size_t l : verdict.pruned) r.pruned_loop_closures.push_back(r.loop_closures[l]);
+    for (auto l = verdict.pruned.rbegin(); l != verdict.pruned.rend(); ++l) {
+      r.loop_closures.erase(r.loop_closures.begin() + std::ptrdiff_t(*l));
+    }
   }
 }
 

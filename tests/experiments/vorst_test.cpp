@@ -97,14 +97,19 @@ TEST(VorstTables, TableThreeShowsPowerRowsAndTags) {
 }
 
 TEST(VorstTables, TableTwoShowsKernelWeightsOfTrueAndFalseLoops) {
-  // Weights of false loops are averaged over the tours that have false loops only.
+  // Weights of false loops are averaged over the tours that have false loops only; the lowest
+  // true and highest false weight are over all tours; pruned loops are per tour.
   const std::vector<std::map<std::string, double>> tours = {
       {{"p0.80_loops", 4.0}, {"p0.80_false_loops", 1.0}, {"p0.80_loop_weight_true", 0.9},
-       {"p0.80_loop_weight_false", 0.2}, {"p0.80_effective_false_loops", 0.0}},
+       {"p0.80_loop_weight_false", 0.2}, {"p0.80_effective_false_loops", 0.0},
+       {"p0.80_loop_weight_true_min", 0.85}, {"p0.80_loop_weight_false_max", 0.2},
+       {"p0.80_pruned_loops", 2.0}, {"p0.80_pruned_false_loops", 1.0}},
       {{"p0.80_loops", 2.0}, {"p0.80_false_loops", 0.0}, {"p0.80_loop_weight_true", 0.7},
-       {"p0.80_loop_weight_false", 0.0}, {"p0.80_effective_false_loops", 0.0}}};
+       {"p0.80_loop_weight_false", 0.0}, {"p0.80_effective_false_loops", 0.0},
+       {"p0.80_loop_weight_true_min", 0.6}, {"p0.80_loop_weight_false_max", 0.0},
+       {"p0.80_pruned_loops", 1.0}, {"p0.80_pruned_false_loops", 1.0}}};
   const std::string t = vorst_table2(tours, {0.8});
-  EXPECT_NE(t.find("| 0.80 / 0.20 | 0.00 |"), std::string::npos) << t;
+  EXPECT_NE(t.find("| 1.50 (1.00) | 0.80 / 0.20 | 0.600 / 0.200 | 0.00 |"), std::string::npos) << t;
 }
 
 TEST(VorstTour, DiagnosticsAgainstTruthOnAShortTour) {

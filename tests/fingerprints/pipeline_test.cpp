@@ -12,6 +12,8 @@
 #include "rfidslam/eval/ate.hpp"
 #include "rfidslam/fingerprints/online.hpp"
 #include "rfidslam/fingerprints/synthetic.hpp"
+#include "rfidslam/graph/edge_errors.hpp"
+#include "rfidslam/graph/robust_kernel.hpp"
 
 namespace rfidslam::fingerprints {
 namespace {
@@ -122,6 +124,114 @@ TEST(FingerprintSlam, RobustKernelStartsFromTheLeastSquaresSolution) {
   EXPECT_EQ(robust.loop_closures.size(), plain.loop_closures.size());
   EXPECT_LT(mean_ate(robust.estimate, run), mean_ate(plain.estimate, run) + 0.05)
       << "odometry " << odo << " m";
+}
+
+TEST(FingerprintSlam, KernelWeightPruningRemovesADownWeightedNearMissClosure) {
+  // A near miss (a p = 1 closure between places 1-2.5 m apart in truth, alone in its window)
+  // that the chi2 check keeps but DCS weights below loop_min_kernel_weight: without pruning it
+  // stays in the graph (the map world's 5 false edges at weight <= 0.021, session 5); with it,
+  // it is removed and the result is the clean run's.
+  const RunData& run = scenario_run();
+  PreparedRun p = prepare_run(run, kIndexed);
+  FingerprintConfig dcs = kIndexed;
+  dcs.optimizer.robust = {
+      .type = graph::RobustKernelType::kDcs, .delta = 1.0, .odometry_exempt = true};
+  FingerprintConfig unpruned = dcs;
+  unpruned.loop_min_kernel_weight = 0.0;
+  const FingerprintSlamResult clean = estimate(p, dcs);
+  ASSERT_GE(clean.loop_closures.size(), 3u);
+  EXPECT_TRUE(clean.pruned_loop_closures.empty());  // no true closure is pruned
+  const auto travel = [&](std::size_t k) { return p.combined[k].odometry.travel_m; };
+  const auto truth_gap = [&](std::size_t a, std::size_t b) {
+    return (run.truth[a].pose.translation() - run.truth[b].pose.translation()).norm();
+  };
+  const std::vector<LoopCandidate> lc_positive = p.lc_positive;
+  std::optional<LoopCandidate> planted;
+  double planted_weight = 1.0;
+  std::size_t tried = 0;
+  for (std::size_t i = p.combined.size() * 3 / 4; i > 0 && !planted && tried < 200; --i) {
+    const bool alone = std::none_of(lc_positive.begin(), lc_positive.end(), [&](const auto& c) {
+      return std::abs(travel(c.i) - travel(i)) < 2.0;
+    });
+    for (std::size_t j = 0; alone && j < i && travel(i) - travel(j) >= 20.0; j += 7) {
+      const double gap = truth_gap(i, j);
+      const double turn = std::abs(wrap_angle(run.truth[i].pose.yaw() - run.truth[j].pose.yaw()));
+      if (gap < 1.0 || gap > 2.5 || turn > deg_to_rad(30.0)) continue;
+      ++tried;
+      p.lc_positive = lc_positive;
+      p.lc_positive.push_back({i, j, 1.0});
+      const FingerprintSlamResult kept = estimate(p, unpruned);
+      const auto at = std::find_if(kept.loop_closures.begin(), kept.loop_closures.end(),
+                                   [&](const LoopClosure& l) { return l.candidate.i == i; });
+      if (at == kept.loop_closures.end()) continue;  // the chi2 check took it
+      const std::size_t first_loop = kept.graph.pose_edges().size() - kept.loop_closures.size();
+      const double chi2 = graph::edge_chi2(
+          kept.graph, kept.graph.pose_edges()[first_loop + std::size_t(at - kept.loop_closures.begin())]);
+      const double w = graph::evaluate_kernel(dcs.optimizer.robust, chi2).weight;
+      if (w < dcs.loop_min_kernel_weight) {
+        planted = LoopCandidate{i, j, 1.0};
+        planted_weight = w;
+        break;
+      }
+    }
+  }
+  ASSERT_TRUE(planted) << "no near miss the chi2 check keeps and DCS weights down";
+  p.lc_positive = lc_positive;
+  p.lc_positive.push_back(*planted);
+  const FingerprintSlamResult pruned = estimate(p, dcs);
+  ASSERT_EQ(pruned.pruned_loop_closures.size(), 1u) << "weight " << planted_weight;
+  EXPECT_EQ(pruned.pruned_loop_closures[0].candidate, *planted);
+  EXPECT_TRUE(pruned.rejected_loop_closures.empty());
+  ASSERT_EQ(pruned.loop_closures.size(), clean.loop_closures.size());
+  for (std::size_t k = 0; k < clean.estimate.size(); ++k) {
+    EXPECT_TRUE(is_near(pruned.estimate[k], clean.estimate[k], 1e-9)) << k;
+  }
+  const FingerprintSlamResult kept = estimate(p, unpruned);
+  EXPECT_EQ(kept.loop_closures.size(), clean.loop_closures.size() + 1);
+  FingerprintConfig plain = kIndexed;  // no kernel: no weights, nothing pruned
+  EXPECT_TRUE(estimate(p, plain).pruned_loop_closures.empty());
+}
+
+TEST(OnlineFingerprintSlam, WithTheBatchModelAddsTheBatchsScreenedLoopClosuresWhileRunning) {
+  // Screening on (sequence support, theta_w, chi2 check, DCS with kernel-weight pruning): with
+  // the batch's model the online mode settles exactly the batch's loop closures as it goes
+  // and ends at the batch's estimate. Before session 6 it screened without support.
+  static const RunData run = synthetic_uhf_run(SyntheticConfig{.seed = 5, .inquiries = 1000});
+  FingerprintConfig c = kIndexed;
+  c.support_min = 1;
+  c.optimizer.robust = {
+      .type = graph::RobustKernelType::kDcs, .delta = 1.0, .odometry_exempt = true};
+  PreparedRun p = prepare_run(run, c);
+  const FingerprintSlamResult batch = estimate(p, c);
+  FingerprintConfig unsupported = c;
+  unsupported.support_min = 0;
+  ASSERT_LT(batch.loop_closures.size(), estimate(p, unsupported).loop_closures.size())
+      << "support must remove some candidate here, or the test shows nothing";
+  ASSERT_GE(batch.loop_closures.size(), 3u);
+  const auto odometry = odometry_at_inquiries(run);
+  OnlineFingerprintSlam online(c, antenna_count(run), std::move(p.model));
+  for (std::size_t k = 0; k < run.uhf_inquiries.size(); ++k) {
+    online.add(run.uhf_inquiries[k], odometry[k]);
+  }
+  // Candidates settle support_max_offset_m + theta_w after their node: the last few metres'
+  // ones are the batch's too only once the run ends (finish() then is the batch).
+  std::vector<LoopCandidate> settled_batch;
+  const double end = odometry.back().travel_m - c.support_max_offset_m - c.screening_window_m;
+  for (const LoopClosure& l : batch.loop_closures) {
+    if (odometry[l.candidate.i].travel_m < end) settled_batch.push_back(l.candidate);
+  }
+  std::vector<LoopCandidate> got;
+  for (const LoopClosure& l : online.loop_closures()) got.push_back(l.candidate);
+  std::sort(got.begin(), got.end());
+  EXPECT_EQ(got, settled_batch);
+  EXPECT_EQ(online.removed_loop_closures().size(),
+            batch.rejected_loop_closures.size() + batch.pruned_loop_closures.size());
+  if (settled_batch.size() == batch.loop_closures.size()) {
+    const std::vector<Pose2> est = online.estimate();
+    for (std::size_t k = 0; k < est.size(); ++k) {
+      EXPECT_LT((est[k].translation() - batch.estimate[k].translation()).norm(), 1e-3) << k;
+    }
+  }
 }
 
 TEST(OnlineFingerprintSlam, FinishEqualsBatchAndCorrectsOnTheWay) {

@@ -59,6 +59,14 @@ struct FingerprintConfig {
   /// (the paper). 16.27 is chi2(3 dof) at 0.999: a loop the odometry and the other loops
   /// cannot agree with at 3.3 sigma.
   double loop_max_chi2 = 16.27;
+  /// Beyond the paper, with a robust kernel on the loop edges (optimizer.robust): after the
+  /// robust optimisation (and the chi2 check), every loop edge whose kernel weight rho'(chi2)
+  /// at the optimum is below this is removed (FingerprintSlamResult::pruned_loop_closures) and
+  /// the graph solved again without it, until none is; 0: off (a down-weighted edge stays in
+  /// the graph). 0.05 is DCS (phi 1) at chi2 7.94, about chi2(3 dof) at 0.95: the map world's
+  /// near-miss false closures end at weight <= 0.021 (chi2 >= 12.8), its true ones at 0.8-0.9
+  /// on average (docs/fingerprints.md, session 6). No effect without a kernel.
+  double loop_min_kernel_weight = 0.05;
   /// Beyond the paper: candidates need this many sequence-consistent neighbours
   /// (supported_candidates) before screening; 0: off (the paper). The vorst experiments use 1
   /// (docs/fingerprints.md: it removes most of the map world's near-miss false closures).
@@ -83,6 +91,12 @@ struct FingerprintConfig {
   /// best of its neighbours within the stride by the exact summed cosine (refine_partners).
   /// Unlike index_stride, every fingerprint is still queried and every one can be a partner.
   std::size_t index_coarse_stride = 1;
+  /// inverted index (scale): if > index_candidates_per_query, of the best index_earliest_of
+  /// partners the index_candidates_per_query earliest are kept, so a place's loop edges lead
+  /// to its first visits rather than to any of its tens of visits: the keyframe graph's
+  /// later visits then hang off few hubs instead of being tied to each other, which keeps
+  /// the factorisation's fill near-linear (docs/fingerprints.md, Scale); 0: off.
+  std::size_t index_earliest_of = 0;
 
   // Online mode: re-train when the training rows have grown by this factor.
   double online_refit_growth = 1.25;
@@ -106,6 +120,11 @@ struct FingerprintConfig {
   /// tree, then orientations, then positions linearly (graph::initialize_orientation_first), which
   /// survives a heading drift of many turns over a long run.
   bool graph_orientation_first = false;
+  /// Keyframe graph only (scale): loop edges kept per later keyframe a, to the latest distinct
+  /// earlier keyframes b (one edge per (a, b), the highest posterior); 0: every screened loop
+  /// closure (paper). Each place of a long run is passed tens of times and edges to all earlier
+  /// visits make the factorisation's fill grow faster than the graph (docs/fingerprints.md).
+  std::size_t graph_loops_per_keyframe = 0;
   /// The graph back end's options. Paper: no kernel; a kernel set here acts on loop edges only
   /// (odometry edges join consecutive ids, which odometry_exempt leaves plain).
   graph::OptimizerConfig optimizer{

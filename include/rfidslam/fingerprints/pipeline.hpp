@@ -69,6 +69,11 @@ struct FingerprintSlamResult {
   std::vector<LoopClosure> loop_closures; ///< after screening: the graph's loop edges
   /// screened, but dropped as inconsistent (chi2 > config.loop_max_chi2), in order of removal
   std::vector<LoopClosure> rejected_loop_closures;
+  /// passed the chi2 check, but the robust kernel weighted them below
+  /// config.loop_min_kernel_weight at the optimum: removed, and the graph solved without them
+  std::vector<LoopClosure> pruned_loop_closures;
+  /// screened, but left out of the keyframe graph by config.graph_loops_per_keyframe
+  std::vector<LoopClosure> thinned_loop_closures;
   graph::PoseGraph graph;  ///< optimised; vertex k = inquiry k (keyframe graph: keyframes only)
   graph::OptimizeResult optimization;
   std::vector<Pose2> odometry;  ///< odometric pose per inquiry
@@ -119,6 +124,16 @@ graph::PoseEdge keyframe_loop_edge(const std::vector<Fingerprint>& combined,
                                    const std::vector<std::size_t>& keys, const LoopClosure& loop,
                                    const FingerprintConfig& config);
 
+/// The loop closures the keyframe graph keeps (config.graph_loops_per_keyframe > 0), in their
+/// order; the others are moved to `thinned`. Per later keyframe a = nearest(i), the closures
+/// to the graph_loops_per_keyframe latest distinct earlier keyframes b = nearest(j); of several
+/// closures mapped to one (a, b), the highest posterior (ties: the first).
+std::vector<LoopClosure> thin_keyframe_loops(const std::vector<Fingerprint>& combined,
+                                             const std::vector<std::size_t>& keys,
+                                             const std::vector<LoopClosure>& loops,
+                                             const FingerprintConfig& config,
+                                             std::vector<LoopClosure>& thinned);
+
 /// Keyframe pose graph: vertex k (the inquiry's index) for each keyframe at its odometric pose
 /// (the first fixed), one odometry edge between successive keyframes (the composed increment;
 /// covariance the sum of the per-step motion-model covariances, which are isotropic in x, y,
@@ -135,6 +150,27 @@ graph::PoseGraph build_keyframe_graph(const std::vector<Fingerprint>& combined,
 std::vector<Pose2> interpolate_keyframes(const std::vector<Fingerprint>& combined,
                                          const graph::PoseGraph& graph,
                                          const std::vector<std::size_t>& keys);
+
+/// Optimises a pose graph with loop edges as estimate() does: with a robust kernel (other than
+/// GNC, which does so itself) least squares first, then config.optimizer. A kernel judges each
+/// loop edge by its residual at the start, and from the odometry after a long drift every loop
+/// looks like an outlier.
+graph::OptimizeResult optimize_loop_graph(graph::PoseGraph& graph, const FingerprintConfig& config);
+
+/// What the consistency pass makes of an optimised graph (positions in `loop_edges`).
+struct LoopVerdict {
+  /// the loop edge with the largest chi2, if that exceeds config.loop_max_chi2 (> 0)
+  std::optional<std::size_t> rejected;
+  /// else, with a robust kernel and config.loop_min_kernel_weight > 0: every loop edge whose
+  /// kernel weight rho'(chi2) is below it, ascending
+  std::vector<std::size_t> pruned;
+  bool consistent() const { return !rejected && pruned.empty(); }
+};
+
+/// The verdict on the loop edges graph.pose_edges()[loop_edges[l]] at the graph's estimate.
+LoopVerdict judge_loop_edges(const graph::PoseGraph& graph,
+                             const std::vector<std::size_t>& loop_edges,
+                             const FingerprintConfig& config);
 
 /// Steps 2-7 on raw fingerprints F_t (in inquiry order) of a robot with `antennas` antennas.
 PreparedRun prepare_fingerprints(const std::vector<Fingerprint>& raw, std::size_t antennas,
