@@ -5,8 +5,8 @@
 
 #include "command.hpp"
 #include "rfidslam/experiments/tag_slam_outputs.hpp"
+#include "rfidslam/experiments/tracking_outputs.hpp"
 #include "rfidslam/io/run_io.hpp"
-#include "track_common.hpp"
 
 namespace rfidslam::app {
 namespace {
@@ -25,7 +25,7 @@ void run(const Args& args) {
   experiments::TagSlamPipelineConfig config;
   config.slam.variant = args.nonlinear ? tags::Variant::kNonlinear : tags::Variant::kLinear;
   config.tracker.use_scan_matching = !args.no_scan_matching;
-  const std::optional<tracking::SlipModel> model = load_slip_model(args.slip_model);
+  const std::optional<tracking::SlipModel> model = experiments::read_slip_model(args.slip_model);
   const auto result = experiments::run_tag_slam_pipeline(runs, config, model ? &*model : nullptr);
   experiments::write_tag_slam_outputs(args.out, result, config);
   std::cout << experiments::tag_slam_metrics(result, config).dump(2) << "\n";

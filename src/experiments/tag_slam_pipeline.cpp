@@ -6,26 +6,17 @@
 #include <unordered_map>
 
 #include "rfidslam/eval/alignment.hpp"
+#include "rfidslam/tracking/track_trajectories.hpp"
 
 namespace rfidslam::experiments {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+using tracking::dead_reckoning_trajectory;
+using tracking::tracked_trajectory;
 
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-Trajectory tracked_trajectory(const tracking::TrackResult& track) {
-  Trajectory out;
-  for (const tracking::TrackedPose& p : track.poses) out.push_back({p.t_s, p.estimate.pose});
-  return out;
-}
-
-Trajectory dead_reckoning(const tracking::TrackResult& track) {
-  Trajectory out;
-  for (const tracking::TrackedPose& p : track.poses) out.push_back({p.t_s, p.dead_reckoning});
-  return out;
 }
 
 std::optional<TrajectoryErrors> errors_against(const Trajectory& estimate,
@@ -140,7 +131,7 @@ TagSlamPipelineResult track_runs(const std::vector<Run>& runs,
     robot.name = runs[r].info.robot_description.name + "_" + std::to_string(r);
     robot.track = tracking::track(runs[r], config.tracker, slip_model);
     robot.tracked = tracked_trajectory(robot.track);
-    robot.odometry = dead_reckoning(robot.track);
+    robot.odometry = dead_reckoning_trajectory(robot.track);
     robot.truth = to_trajectory(runs[r].truth);
     robot.odometry_errors = errors_against(robot.odometry, robot.truth);
     robot.tracked_errors = errors_against(robot.tracked, robot.truth);

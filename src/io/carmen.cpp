@@ -4,10 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <optional>
 
 #include "rfidslam/core/errors.hpp"
+#include "rfidslam/io/run_io.hpp"
 #include "rfidslam/io/text_reader.hpp"
 
 namespace rfidslam::io {
@@ -277,6 +279,15 @@ Run parse_scan_json(std::string_view text, const std::string& source, const Lase
   if (raw.empty()) throw IoError(source, 0, "map", "no scans");
   std::stable_sort(raw.begin(), raw.end(), [](const RawScan& a, const RawScan& b) { return a.stamp < b.stamp; });
   return make_run(raw, options, "scan json " + source);
+}
+
+Run read_any_run(const std::filesystem::path& path) {
+  if (std::filesystem::is_directory(path)) return read_run(path);
+  std::ifstream in(path);
+  char first = 0;
+  in >> first;
+  if (path.extension() == ".json" || first == '{') return read_scan_json(path);
+  return read_carmen_log(path);
 }
 
 Run read_scan_json(const std::filesystem::path& path, const LaserLogOptions& options) {

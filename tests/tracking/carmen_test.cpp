@@ -4,9 +4,14 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
 #include <functional>
 
 #include "rfidslam/core/errors.hpp"
+#include "rfidslam/io/run_io.hpp"
 #include "test_support.hpp"
 
 namespace rfidslam::io {
@@ -115,6 +120,29 @@ TEST(ClipLaserRange, MakesLongReadingsFar) {
   clip_laser_range(run, 4.0);
   EXPECT_EQ(run.scans[0].ranges_m, (std::vector<float>{1.0f, 4.0f, 4.0f}));
   EXPECT_DOUBLE_EQ(run.scans[0].range_max_m, 4.0);
+}
+
+TEST(ReadAnyRun, TellsFoldersScanJsonAndCarmenLogsApart) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("rfidslam_any_run_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir / name) << text;
+    return dir / name;
+  };
+  // A scan JSON without the extension is known by its leading '{'.
+  const auto json = write("scans", R"( {"map":{"1":{"x":0,"y":0,"theta":0,"range":[4,5]}}})");
+  EXPECT_EQ(read_any_run(json).scans.size(), 1u);
+  const auto log = write("a.log", "FLASER 2 1.0 2.0 1 2 0.5 1.1 2.1 0.6 100.0 host 100.0\n");
+  EXPECT_EQ(read_any_run(log).scans.size(), 1u);
+  rfidslam::Run run;
+  run.truth.push_back({.t_s = 0.0, .pose = {}});
+  write_run(dir / "run", run);
+  EXPECT_EQ(read_any_run(dir / "run").truth.size(), 1u);
+  // Neither: the CARMEN reader says why.
+  EXPECT_NE(error_of([&] { read_any_run(write("empty.txt", "")); }), "no error");
+  std::filesystem::remove_all(dir);
 }
 
 TEST(SharedLogs, IntelJsonAndCorrectedLogAgree) {

@@ -56,6 +56,10 @@ Run read_scan_json(const std::filesystem::path& path, const LaserLogOptions& opt
 Run parse_scan_json(std::string_view text, const std::string& source,
                     const LaserLogOptions& options = {});
 
+/// Any run the tools read: a run folder (read_run), a scan JSON (by its ".json" extension or a
+/// leading '{') or else a CARMEN log.
+Run read_any_run(const std::filesystem::path& path);
+
 /// One relation of Kümmerle et al.: the pose at t2 in the frame of the pose at t1.
 struct LogRelation {
   double t1_s = 0.0;  ///< absolute stamps as in the file
