@@ -14,7 +14,10 @@ namespace rfidslam::tracking {
 namespace {
 
 constexpr std::string_view kMagic = "rfidslam-slip-model";
+// Version 1: the encoders' four features; version 2 adds the IMU's two (wheel_odometry.hpp).
 constexpr std::string_view kFeatureNames = "dv_left dv_right dv_front dv_rear";
+constexpr std::string_view kImuFeatureNames =
+    "dv_left dv_right dv_front dv_rear side_residual turn_speed";
 
 double same_side_difference(const SlipFeatures& f) {
   return std::max(std::abs(f[0]), std::abs(f[1]));
@@ -139,16 +142,24 @@ TreeNode parse_node(ModelParser& p, long expected_index) {
   return n;
 }
 
-DecisionTree parse_tree(ModelParser& p) {
+DecisionTree parse_tree(ModelParser& p, int version) {
   const std::vector<std::string_view> f = p.line("features");
   if (f[0] != "features") p.fail("features", "expected 'features'");
   std::string names;
   for (std::size_t i = 1; i < f.size(); ++i) names += (i > 1 ? " " : "") + std::string(f[i]);
-  if (names != kFeatureNames) p.fail("features", "expected '" + std::string(kFeatureNames) + "'");
+  const std::string_view expected = version == 1 ? kFeatureNames : kImuFeatureNames;
+  if (names != expected) p.fail("features", "expected '" + std::string(expected) + "'");
   const long count = p.integer(p.keyed("nodes", 1)[1], "nodes");
   if (count < 1 || count > 1'000'000) p.fail("nodes", "must be between 1 and 1000000");
+  const int features = version == 1 ? kWheelSlipFeatureCount : kSlipFeatureCount;
   std::vector<TreeNode> nodes;
-  for (long i = 0; i < count; ++i) nodes.push_back(parse_node(p, i));
+  for (long i = 0; i < count; ++i) {
+    nodes.push_back(parse_node(p, i));
+    if (nodes.back().feature >= features) {
+      p.fail("node.feature", "out of range (version " + std::to_string(version) + " has " +
+                                 std::to_string(features) + " features)");
+    }
+  }
   try {
     return DecisionTree(std::move(nodes), kSlipFeatureCount);
   } catch (const std::invalid_argument& e) {
@@ -157,6 +168,13 @@ DecisionTree parse_tree(ModelParser& p) {
 }
 
 }  // namespace
+
+bool SlipModel::uses_imu() const {
+  if (kind != Kind::kTree) return false;
+  return std::any_of(tree.nodes().begin(), tree.nodes().end(), [](const TreeNode& n) {
+    return !n.is_leaf() && n.feature >= kWheelSlipFeatureCount;
+  });
+}
 
 bool SlipModel::is_slip(const SlipFeatures& f) const {
   if (kind == Kind::kThreshold) return same_side_difference(f) > threshold_m_s;
@@ -182,7 +200,7 @@ Dataset slip_dataset(const Run& run, double window_s) {
   if (run.wheel_ticks.size() < 2) throw std::invalid_argument("slip_dataset: run has no wheel ticks");
   if (run.truth.empty()) throw std::invalid_argument("slip_dataset: run has no ground truth");
   const std::vector<SlipFeatures> features =
-      slip_features(run.wheel_ticks, run.info.robot_description, window_s);
+      slip_features(run.wheel_ticks, run.imu, run.info.robot_description, window_s);
   Dataset data{.feature_count = kSlipFeatureCount};
   std::size_t hint = 0;
   for (std::size_t i = 0; i < features.size(); ++i) {
@@ -273,21 +291,25 @@ ClassificationStats evaluate_slip(const SlipModel& model, const Dataset& data) {
   ClassificationStats stats;
   for (std::size_t i = 0; i < data.size(); ++i) {
     const std::span<const double> r = data.row(i);
-    stats.add(model.is_slip({r[0], r[1], r[2], r[3]}), data.labels[i] != 0);
+    SlipFeatures f{};
+    std::copy_n(r.begin(), std::min<std::size_t>(r.size(), f.size()), f.begin());
+    stats.add(model.is_slip(f), data.labels[i] != 0);
   }
   return stats;
 }
 
 std::string slip_model_to_text(const SlipModel& model) {
   std::ostringstream out;
-  out << kMagic << " 1\n";
+  // A model that never looks at the IMU's features stays version 1 (readable by older code).
+  const bool imu = model.uses_imu();
+  out << kMagic << (imu ? " 2\n" : " 1\n");
   out << "kind " << (model.kind == SlipModel::Kind::kTree ? "tree" : "threshold") << '\n';
   out << "window_s " << format_double(model.window_s) << '\n';
   if (model.kind == SlipModel::Kind::kThreshold) {
     out << "threshold_m_s " << format_double(model.threshold_m_s) << '\n';
     return out.str();
   }
-  out << "features " << kFeatureNames << '\n';
+  out << "features " << (imu ? kImuFeatureNames : kFeatureNames) << '\n';
   out << "nodes " << model.tree.nodes().size() << '\n';
   for (std::size_t i = 0; i < model.tree.nodes().size(); ++i) {
     const TreeNode& n = model.tree.nodes()[i];
@@ -308,9 +330,12 @@ SlipModel slip_model_from_text(std::string_view text, const std::string& source)
   ModelParser p(text, source);
   const std::vector<std::string_view> header = p.line("header");
   if (header.size() != 2 || header[0] != kMagic) {
-    p.fail("header", "expected '" + std::string(kMagic) + " 1'");
+    p.fail("header", "expected '" + std::string(kMagic) + " 1' or '" + std::string(kMagic) + " 2'");
   }
-  if (header[1] != "1") p.fail("header.version", "unsupported version " + std::string(header[1]));
+  if (header[1] != "1" && header[1] != "2") {
+    p.fail("header.version", "unsupported version " + std::string(header[1]) + " (this build reads 1 and 2)");
+  }
+  const int version = header[1] == "1" ? 1 : 2;
   SlipModel model;
   const std::string_view kind = p.keyed("kind", 1)[1];
   if (kind != "tree" && kind != "threshold") p.fail("kind", "expected 'tree' or 'threshold'");
@@ -320,7 +345,7 @@ SlipModel slip_model_from_text(std::string_view text, const std::string& source)
   if (model.kind == SlipModel::Kind::kThreshold) {
     model.threshold_m_s = p.real(p.keyed("threshold_m_s", 1)[1], "threshold_m_s");
   } else {
-    model.tree = parse_tree(p);
+    model.tree = parse_tree(p, version);
   }
   if (!p.at_end()) {
     p.line("end");

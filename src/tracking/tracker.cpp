@@ -9,6 +9,7 @@
 
 #include "rfidslam/core/errors.hpp"
 #include "rfidslam/tracking/pose_filter.hpp"
+#include "imu_yaw.hpp"
 
 namespace rfidslam::tracking {
 namespace {
@@ -48,7 +49,14 @@ std::vector<Increment> wheel_increments(const Run& run, const TrackerConfig& con
       wheel_odometry_steps(run.wheel_ticks, robot, config.track_width_scale);
   std::vector<SlipFeatures> features;
   const bool detect = config.use_slip_detector && model != nullptr;
-  if (detect) features = slip_features(run.wheel_ticks, robot, model->window_s);
+  if (detect) {
+    if (model->uses_imu() && run.imu.size() < 2) {
+      throw std::invalid_argument(
+          "track: the slip model uses the IMU's features (model version 2), but the run has no IMU "
+          "readings; use a model trained without an IMU");
+    }
+    features = slip_features(run.wheel_ticks, run.imu, robot, model->window_s);
+  }
   std::vector<Increment> out;
   out.reserve(steps.size());
   for (std::size_t i = 0; i < steps.size(); ++i) {
@@ -68,26 +76,6 @@ std::vector<Increment> pose_increments(const std::vector<StampedPose>& odometry)
   }
   return out;
 }
-
-// Yaw of the IMU at t, interpolated along the shorter arc; clamped at the ends.
-class ImuYaw {
- public:
-  explicit ImuYaw(const std::vector<ImuReading>& imu) : imu_(imu) {}
-  double at(double t) {
-    if (t <= imu_.front().t_s) return imu_.front().yaw_rad;
-    if (t >= imu_.back().t_s) return imu_.back().yaw_rad;
-    while (hint_ > 0 && imu_[hint_].t_s > t) --hint_;
-    while (hint_ + 1 < imu_.size() && imu_[hint_ + 1].t_s <= t) ++hint_;
-    const ImuReading& a = imu_[hint_];
-    const ImuReading& b = imu_[hint_ + 1];
-    const double f = b.t_s > a.t_s ? (t - a.t_s) / (b.t_s - a.t_s) : 0.0;
-    return a.yaw_rad + f * wrap_angle(b.yaw_rad - a.yaw_rad);
-  }
-
- private:
-  const std::vector<ImuReading>& imu_;
-  std::size_t hint_ = 0;
-};
 
 bool uses_imu(const Run& run, const TrackerConfig& config) { return config.use_imu && run.imu.size() >= 2; }
 
@@ -375,7 +363,7 @@ class Tracker {
   ScanMatcher matcher_;
   Pose2 start_;
   PoseFilter filter_;
-  ImuYaw imu_;
+  detail::ImuYaw imu_;
   bool use_imu_ = false;
   Pose2 dead_reckoning_;
   PoseWithCovariance odometry_;  // pure odometry since the filter's anchor, in its frame

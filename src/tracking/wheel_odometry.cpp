@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "imu_yaw.hpp"
+
 namespace rfidslam::tracking {
 namespace {
 
@@ -30,6 +32,19 @@ void check_times(const std::vector<WheelTicks>& ticks) {
       throw std::invalid_argument("wheel ticks: record " + std::to_string(i) +
                                   ": time goes backwards (" + std::to_string(ticks[i].t_s) +
                                   " s after " + std::to_string(ticks[i - 1].t_s) + " s)");
+    }
+  }
+}
+
+void check_imu_times(const std::vector<ImuReading>& imu) {
+  for (std::size_t i = 0; i < imu.size(); ++i) {
+    if (!std::isfinite(imu[i].t_s) || !std::isfinite(imu[i].yaw_rad)) {
+      throw std::invalid_argument("imu: record " + std::to_string(i) + ": time or yaw not finite");
+    }
+    if (i > 0 && imu[i].t_s < imu[i - 1].t_s) {
+      throw std::invalid_argument("imu: record " + std::to_string(i) + ": time goes backwards (" +
+                                  std::to_string(imu[i].t_s) + " s after " +
+                                  std::to_string(imu[i - 1].t_s) + " s)");
     }
   }
 }
@@ -69,16 +84,31 @@ std::vector<OdometryStep> wheel_odometry_steps(const std::vector<WheelTicks>& ti
 }
 
 SlipFeatures slip_features_from_velocities(const std::array<double, 4>& v) {
-  return {v[kFL] - v[kRL], v[kFR] - v[kRR], v[kFL] - v[kFR], v[kRL] - v[kRR]};
+  return {v[kFL] - v[kRL], v[kFR] - v[kRR], v[kFL] - v[kFR], v[kRL] - v[kRR], 0.0, 0.0};
+}
+
+void set_imu_slip_features(SlipFeatures& f, double v_left_m_s, double v_right_m_s,
+                           double imu_turn_rate_rad_s, double track_width_m) {
+  f[4] = (v_right_m_s - v_left_m_s) - track_width_m * imu_turn_rate_rad_s;
+  f[5] = track_width_m * std::abs(imu_turn_rate_rad_s);
 }
 
 std::vector<SlipFeatures> slip_features(const std::vector<WheelTicks>& ticks,
                                         const RobotDescription& robot, double window_s) {
+  return slip_features(ticks, {}, robot, window_s);
+}
+
+std::vector<SlipFeatures> slip_features(const std::vector<WheelTicks>& ticks,
+                                        const std::vector<ImuReading>& imu,
+                                        const RobotDescription& robot, double window_s) {
   check_robot(robot);
   check_times(ticks);
+  check_imu_times(imu);
   std::vector<SlipFeatures> out;
   if (ticks.size() < 2) return out;
   out.reserve(ticks.size() - 1);
+  detail::ImuYaw yaw_start(imu);  // one per end of the window: each moves forward only
+  detail::ImuYaw yaw_end(imu);
   std::size_t start = 0;  // latest record at least window_s before the current one
   for (std::size_t i = 1; i < ticks.size(); ++i) {
     while (start + 1 < i && ticks[i].t_s - ticks[start + 1].t_s >= window_s) ++start;
@@ -88,7 +118,13 @@ std::vector<SlipFeatures> slip_features(const std::vector<WheelTicks>& ticks,
       const std::array<double, 4> d = wheel_travel(ticks[start], ticks[i], robot.ticks_per_metre);
       for (std::size_t w = 0; w < 4; ++w) v[w] = d[w] / dt;
     }
-    out.push_back(slip_features_from_velocities(v));
+    SlipFeatures f = slip_features_from_velocities(v);
+    if (imu.size() >= 2 && dt > 0.0) {
+      const double turn = wrap_angle(yaw_end.at(ticks[i].t_s) - yaw_start.at(ticks[start].t_s));
+      set_imu_slip_features(f, 0.5 * (v[kFL] + v[kRL]), 0.5 * (v[kFR] + v[kRR]), turn / dt,
+                            robot.track_width_m);
+    }
+    out.push_back(f);
   }
   return out;
 }

@@ -1,6 +1,8 @@
 // Slip detection from the four wheel encoders (Kleiner et al., IROS 2006, Sec. IV): a CART tree
-// over the wheel-velocity differences, trained on labelled drives, and a plain threshold on the
-// same-side differences as the baseline. Also the model's text form (docs/formats.md).
+// over the wheel-velocity differences and, when the run has an IMU, the side-speed difference
+// its turn does not explain (wheel_odometry.hpp), trained on labelled drives, and a plain
+// threshold on the same-side differences as the baseline. Also the model's text form
+// (docs/formats.md: version 1 without, version 2 with the IMU's features).
 #pragma once
 
 #include <string>
@@ -22,6 +24,8 @@ struct SlipModel {
   double threshold_m_s = 0.1;  ///< kThreshold: slip when max(|left|, |right|) > threshold
 
   bool is_slip(const SlipFeatures& f) const;
+  /// Whether the tree splits on an IMU feature (then tracking needs the run's IMU).
+  bool uses_imu() const;
 };
 
 /// Training settings.
@@ -36,8 +40,9 @@ struct SlipTrainingConfig {
   void validate() const;               ///< throws ConfigError
 };
 
-/// Labelled samples of one run: one per wheel-tick step that has ground truth around it; the
-/// label is "slipping or stuck" of the truth state nearest to the step's end. Throws
+/// Labelled samples of one run: one per wheel-tick step that has ground truth around it, with
+/// the IMU's features if the run has an IMU; the label is "slipping or stuck" of the truth
+/// state nearest to the step's end. Throws
 /// std::invalid_argument if the run has no wheel ticks or no ground truth.
 Dataset slip_dataset(const Run& run, double window_s);
 
@@ -53,9 +58,9 @@ SlipModel train_slip_threshold(const std::vector<Dataset>& runs, double window_s
 /// Confusion counts of a model on labelled samples.
 ClassificationStats evaluate_slip(const SlipModel& model, const Dataset& data);
 
-/// The model as text (format "rfidslam-slip-model 1", docs/formats.md).
+/// The model as text (format "rfidslam-slip-model 1", or 2 if it uses the IMU; docs/formats.md).
 std::string slip_model_to_text(const SlipModel& model);
-/// Parses slip_model_to_text output; throws IoError("source:line: field: what").
+/// Parses slip_model_to_text output (versions 1 and 2); throws IoError("source:line: field: what").
 SlipModel slip_model_from_text(std::string_view text, const std::string& source);
 
 }  // namespace rfidslam::tracking

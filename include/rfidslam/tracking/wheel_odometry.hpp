@@ -1,6 +1,7 @@
 // Four-wheel odometry of a skid-steer robot: per-interval travelled distance d and encoder
 // turn alpha from the cumulative tick counts (Kleiner's input u = (d, alpha)), and the slip
-// features, the four pairwise wheel-velocity differences (left, right, front, rear).
+// features, the four pairwise wheel-velocity differences (left, right, front, rear) and,
+// with an IMU, the side-speed difference its turn does not explain.
 #pragma once
 
 #include <array>
@@ -26,18 +27,39 @@ std::vector<OdometryStep> wheel_odometry_steps(const std::vector<WheelTicks>& ti
                                                const RobotDescription& robot,
                                                double track_width_scale = 1.0);
 
-/// The slip features: wheel-velocity differences [m/s]
-/// (v_FL - v_RL, v_FR - v_RR, v_FL - v_FR, v_RL - v_RR) = (left, right, front, rear).
-using SlipFeatures = std::array<double, 4>;
-inline constexpr int kSlipFeatureCount = 4;
+/// The slip features [m/s]: the wheel-velocity differences
+/// (v_FL - v_RL, v_FR - v_RR, v_FL - v_FR, v_RL - v_RR) = (left, right, front, rear), then two
+/// from the IMU over the same window: the side-speed difference the IMU's turn does not
+/// explain, (v_R - v_L) - B w_imu (the sides' mean wheel speeds, B the nominal track width),
+/// and the turning speed B |w_imu| it is to be read against. On slip the wheels' turn and the
+/// body's differ (each side's wheels spin and lose contact by their own share), so the
+/// residual sees a slip the four wheels' differences alone may hide in encoder noise. Without
+/// an IMU the last two are 0.
+using SlipFeatures = std::array<double, 6>;
+inline constexpr int kSlipFeatureCount = 6;
+/// The first kWheelSlipFeatureCount features are the encoders' alone.
+inline constexpr int kWheelSlipFeatureCount = 4;
 
 /// Slip features at the end of every step of wheel_odometry_steps(ticks): wheel velocities are
 /// averaged over the last window_s seconds (at least one record interval), which smooths the
 /// tick quantisation. Result has ticks.size() - 1 entries (empty for fewer than 2 records).
+/// The IMU features are 0.
 std::vector<SlipFeatures> slip_features(const std::vector<WheelTicks>& ticks,
                                         const RobotDescription& robot, double window_s);
 
-/// Slip features from four wheel velocities [m/s], indexed by Wheel.
+/// The same with the IMU features, the IMU's yaw change taken over the same window (yaw
+/// interpolated at the tick times along the shorter arc, clamped to the IMU's time span).
+/// Fewer than 2 IMU readings: as without the IMU. Throws std::invalid_argument as
+/// slip_features, and if IMU times are not finite or go backwards.
+std::vector<SlipFeatures> slip_features(const std::vector<WheelTicks>& ticks,
+                                        const std::vector<ImuReading>& imu,
+                                        const RobotDescription& robot, double window_s);
+
+/// Slip features from four wheel velocities [m/s], indexed by Wheel (the IMU features 0).
 SlipFeatures slip_features_from_velocities(const std::array<double, 4>& v);
+
+/// The two IMU features from the sides' mean wheel speeds [m/s] and the IMU's turn rate.
+void set_imu_slip_features(SlipFeatures& f, double v_left_m_s, double v_right_m_s,
+                           double imu_turn_rate_rad_s, double track_width_m);
 
 }  // namespace rfidslam::tracking

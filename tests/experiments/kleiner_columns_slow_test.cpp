@@ -1,0 +1,78 @@
+// The diagnostic columns of kleiner-fig3ab (docs/tags.md, sessions 5-6), checked against the
+// run they describe, recomputed another way: the slip detector's recall and precision from the
+// tracker's own slip intervals, and the edge-weight oracle against plain least squares.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <string>
+
+#include "rfidslam/experiments/kleiner.hpp"
+#include "rfidslam/experiments/registry.hpp"
+#include "rfidslam/experiments/tracking_experiments.hpp"
+#include "rfidslam/tracking/tracker.hpp"
+
+namespace rfidslam::experiments {
+namespace {
+
+constexpr std::uint64_t kSeed = 4;
+
+// One kleiner-fig3ab run of the paper's protocol on 263 m^2, as the sweep runs it.
+std::map<std::string, double> fig3ab_values(const std::string& noise, std::uint64_t seed = kSeed) {
+  const RunSpec spec{.params = {{"map", "263"}, {"noise", noise}, {"tracker", "odometry"},
+                                {"drops", "preset"}, {"tour", "search"}},
+                     .seed = seed};
+  return find_experiment("kleiner-fig3ab").run(spec);
+}
+
+TEST(KleinerFig3abColumns, SlipRecallAndPrecisionAreThoseOfTheTrackersSlipIntervals) {
+  const std::map<std::string, double> values = fig3ab_values("bad");
+  // The same run (fig3ab: the 263 m^2 building of world seed 1, the run seed as seed), tracked
+  // with the same detector; its slip intervals are the increments the detector flagged.
+  const sim::OdometryNoiseLevel level = sim::OdometryNoiseLevel::kBad;
+  const rfidslam::Run run = simulate_kleiner_run(kleiner_world({.area_m2 = 263.0, .world_seed = 1}),
+                                       {.noise = level, .run_seed = kSeed});
+  const tracking::TrackResult track = tracking::track(
+      run, {.use_scan_matching = false}, &kleiner_slip_models(level).tree);
+  ASSERT_FALSE(track.slips.empty());
+  std::size_t tp = 0;
+  std::size_t fp = 0;
+  std::size_t fn = 0;
+  std::size_t slip = 0;  // the interval that may hold the current step (steps in time order)
+  ASSERT_EQ(run.truth.size(), run.wheel_ticks.size());  // one truth state per tick record
+  for (std::size_t i = 1; i < run.wheel_ticks.size(); ++i) {
+    const double t0 = run.wheel_ticks[i - 1].t_s;
+    const double t1 = run.wheel_ticks[i].t_s;
+    while (slip < track.slips.size() && track.slips[slip].t_end_s < t1 - 1e-9) ++slip;
+    const bool flagged = slip < track.slips.size() && track.slips[slip].t_begin_s <= t0 + 1e-9;
+    ASSERT_DOUBLE_EQ(run.truth[i].t_s, t1);
+    const bool truth = run.truth[i].slipping || run.truth[i].stuck;
+    tp += flagged && truth ? 1 : 0;
+    fp += flagged && !truth ? 1 : 0;
+    fn += !flagged && truth ? 1 : 0;
+  }
+  ASSERT_GT(tp, 0u);
+  EXPECT_DOUBLE_EQ(values.at("slip_recall"), static_cast<double>(tp) / static_cast<double>(tp + fn));
+  EXPECT_DOUBLE_EQ(values.at("slip_precision"), static_cast<double>(tp) / static_cast<double>(tp + fp));
+}
+
+// The oracle gives each edge the covariance C + e e^T of its true error e, so it discounts
+// the edges that undetected slip left far outside their covariance. Two bad-noise runs where
+// such edges sit on loops (edge NEES 4-5): it must beat plain least squares (measured 0.267 ->
+// 0.243 m and 0.390 -> 0.372 m; with e = 0 it would equal it, with e in the wrong frame it would
+// discount the wrong directions). At clean noise the edges are within their covariance and it
+// must be about the same (0.284 / 0.284 m).
+TEST(KleinerFig3abColumns, TheEdgeWeightOracleDiscountsTheEdgesThatAreWrong) {
+  for (const std::uint64_t seed : {6u, 9u}) {
+    const std::map<std::string, double> bad = fig3ab_values("bad", seed);
+    ASSERT_GT(bad.at("edge_nees_mean"), 3.0) << "seed " << seed;
+    EXPECT_LT(bad.at("oracle_edge_weights_mean_m"), bad.at("corrected_mean_m") - 0.01)
+        << "seed " << seed << ": corrected " << bad.at("corrected_mean_m");
+  }
+  const std::map<std::string, double> clean = fig3ab_values("clean", 1);
+  EXPECT_LT(clean.at("edge_nees_mean"), 1.0);
+  EXPECT_NEAR(clean.at("oracle_edge_weights_mean_m"), clean.at("corrected_mean_m"), 0.005);
+}
+
+}  // namespace
+}  // namespace rfidslam::experiments
