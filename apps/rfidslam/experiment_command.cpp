@@ -38,11 +38,12 @@ struct RunArgs {
   std::string shard = "0/1";
   std::uint64_t seed = 1;
   std::vector<std::string> only;  ///< "key=v1,v2" filters on the cells
+  bool all = false;               ///< every variant, not only the experiment's default cells
 };
 
 // "map=589,1240" -> {"map", {"589", "1240"}}.
-std::map<std::string, std::vector<std::string>> parse_only(const std::vector<std::string>& args) {
-  std::map<std::string, std::vector<std::string>> only;
+ex::Selection parse_only(const std::vector<std::string>& args) {
+  ex::Selection only;
   for (const std::string& arg : args) {
     const auto eq = arg.find('=');
     if (eq == std::string::npos || eq == 0 || eq + 1 == arg.size()) {
@@ -60,12 +61,21 @@ std::map<std::string, std::vector<std::string>> parse_only(const std::vector<std
 }
 
 std::vector<ex::Params> planned_cells(const ex::Experiment& experiment, const RunArgs& args) {
-  if (args.only.empty()) return experiment.cells();
   try {
-    return ex::select_cells(experiment.cells(), parse_only(args.only));
+    return ex::planned_cells(experiment, parse_only(args.only), args.all);
   } catch (const std::invalid_argument& e) {
     throw UsageError(std::string("--only: ") + e.what());
   }
+}
+
+// "tracker=odometry drops=preset": the cells an experiment runs by default.
+std::string describe(const ex::Selection& selection) {
+  std::string text;
+  for (const auto& [name, values] : selection) {
+    text += (text.empty() ? "" : " ") + name + "=";
+    for (std::size_t i = 0; i < values.size(); ++i) text += (i ? "," : "") + values[i];
+  }
+  return text;
 }
 
 void run_experiment(const RunArgs& args) {
@@ -118,11 +128,15 @@ void add_experiment_command(CLI::App& app) {
   cmd->add_option("--seed", args->seed, "master seed");
   cmd->add_option("--only", args->only,
                   "run only the cells with these values, KEY=V1[,V2...] (repeatable)");
+  cmd->add_flag("--all", args->all,
+                "every variant: ignore the experiment's default cells (the paper's protocol)");
 
   CLI::App* list = cmd->add_subcommand("list", "List the experiments");
   list->callback([] {
     for (const ex::Experiment& e : ex::all_experiments()) {
-      std::cout << e.name << "\t" << e.description << "\n";
+      std::cout << e.name << "\t" << e.description;
+      if (!e.default_only.empty()) std::cout << " [default: " << describe(e.default_only) << "; --all: every variant]";
+      std::cout << "\n";
     }
   });
   auto merge_dirs = std::make_shared<std::vector<std::string>>();

@@ -495,6 +495,10 @@ void timing_report(const std::vector<RunResult>& results, const fs::path& out) {
 
 }  // namespace
 
+// The paper's Fig. 3 setting: odometry-based tracking, the robot's own drops, one search tour.
+const Selection kFig3abPaperProtocol = {
+    {"tracker", {"odometry"}}, {"drops", {"preset"}}, {"tour", {"search"}}};
+
 Experiment kleiner_fig3ab_experiment() {
   return {"kleiner-fig3ab",
           "Kleiner Fig. 3a/b: odometry vs RFID-corrected error (linear and non-linear), generated "
@@ -509,7 +513,8 @@ Experiment kleiner_fig3ab_experiment() {
                                     {"tour", {"search", "return"}}});
           },
           fig3ab_run,
-          fig3ab_report};
+          fig3ab_report,
+          kFig3abPaperProtocol};
 }
 
 Experiment kleiner_fig3ab_maps_experiment() {
@@ -526,7 +531,8 @@ Experiment kleiner_fig3ab_maps_experiment() {
                                     {"tour", {"search", "return"}}});
           },
           fig3ab_run,
-          fig3ab_report};
+          fig3ab_report,
+          kFig3abPaperProtocol};
 }
 
 Experiment kleiner_team_experiment() {

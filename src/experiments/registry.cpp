@@ -31,4 +31,14 @@ const Experiment& find_experiment(const std::string& name) {
                               "'; known: " + (known.empty() ? "none" : known));
 }
 
+std::vector<Params> planned_cells(const Experiment& experiment, const Selection& only,
+                                  bool every_variant) {
+  Selection selection = only;
+  if (!every_variant) {
+    for (const auto& [name, values] : experiment.default_only) selection.try_emplace(name, values);
+  }
+  if (selection.empty()) return experiment.cells();
+  return select_cells(experiment.cells(), selection);
+}
+
 }  // namespace rfidslam::experiments

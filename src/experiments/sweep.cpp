@@ -163,8 +163,7 @@ std::vector<Params> cartesian_cells(
   return cells;
 }
 
-std::vector<Params> select_cells(const std::vector<Params>& cells,
-                                 const std::map<std::string, std::vector<std::string>>& only) {
+std::vector<Params> select_cells(const std::vector<Params>& cells, const Selection& only) {
   for (const auto& [name, values] : only) {
     const bool known = std::any_of(cells.begin(), cells.end(),
                                    [&](const Params& c) { return c.contains(name); });

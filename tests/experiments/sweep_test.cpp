@@ -9,6 +9,7 @@
 #include <random>
 #include <set>
 
+#include "rfidslam/experiments/registry.hpp"
 #include "rfidslam/experiments/table.hpp"
 
 namespace rfidslam::experiments {
@@ -193,6 +194,24 @@ TEST(Sweep, AFolderOfAnOlderManifestIsRefusedWithItsReason) {
     EXPECT_NE(std::string(e.what()).find("no 'cells'"), std::string::npos) << e.what();
   }
   fs::remove_all(dir);
+}
+
+TEST(Registry, DefaultCellsAreThePapersProtocolUnlessSelectedOtherwise) {
+  const Experiment& fig3ab = find_experiment("kleiner-fig3ab");
+  const auto paper = planned_cells(fig3ab, {}, false);
+  ASSERT_EQ(paper.size(), 15u);  // 3 maps x 5 noise levels
+  for (const Params& cell : paper) {
+    EXPECT_EQ(cell.at("tracker"), "odometry");
+    EXPECT_EQ(cell.at("tour"), "search");
+  }
+  // --only names a variant's key: that key's default gives way, the others stay.
+  const auto laser = planned_cells(fig3ab, {{"tracker", {"laser"}}, {"map", {"263"}}}, false);
+  ASSERT_EQ(laser.size(), 5u);
+  for (const Params& cell : laser) EXPECT_EQ(cell.at("drops"), "preset");
+  EXPECT_EQ(planned_cells(fig3ab, {}, true).size(), fig3ab.cells().size());
+  EXPECT_EQ(planned_cells(find_experiment("vorst-table3"), {}, false).size(),
+            find_experiment("vorst-table3").cells().size());
+  EXPECT_THROW(planned_cells(fig3ab, {{"robots", {"1"}}}, false), std::invalid_argument);
 }
 
 TEST(Table, SummarizeMatchesHandComputedValues) {

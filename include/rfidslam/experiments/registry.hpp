@@ -21,7 +21,16 @@ struct Experiment {
   RunFunction run;
   /// Writes tables and figures from all results into the output folder.
   std::function<void(const std::vector<RunResult>&, const std::filesystem::path&)> report;
+  /// The cells run unless the user selects otherwise: for a sweep with variants beyond the
+  /// paper, the paper's protocol (e.g. {{"tracker", {"odometry"}}}); empty: every cell.
+  Selection default_only = {};
 };
+
+/// The cells a sweep runs: those of `only` (`--only`), and for every parameter `only` does not
+/// name, the experiment's default_only, unless every_variant (`--all`). Throws
+/// std::invalid_argument as select_cells does.
+std::vector<Params> planned_cells(const Experiment& experiment, const Selection& only,
+                                  bool every_variant);
 
 /// Every experiment, in the order of registry.cpp's list (one factory per experiment file).
 const std::vector<Experiment>& all_experiments();

@@ -20,6 +20,9 @@ namespace rfidslam::experiments {
 /// Parameters of one cell of a sweep, e.g. {"map": "589", "noise": "3"}; ordered by name.
 using Params = std::map<std::string, std::string>;
 
+/// Allowed values per parameter, e.g. {{"map", {"589", "1240"}}} (`--only map=589,1240`).
+using Selection = std::map<std::string, std::vector<std::string>>;
+
 /// One run of a sweep: its place in the full plan, its cell and its seed.
 struct RunSpec {
   std::size_t index = 0;
@@ -71,8 +74,7 @@ std::vector<Params> cartesian_cells(
 /// {{"map", {"1240"}}}: `rfidslam experiment NAME --only map=1240`. A subset is a sweep of its
 /// own whose runs are those of the full sweep (same seeds, see run_seed). Throws
 /// std::invalid_argument naming a parameter no cell has, or when no cell is left.
-std::vector<Params> select_cells(const std::vector<Params>& cells,
-                                 const std::map<std::string, std::vector<std::string>>& only);
+std::vector<Params> select_cells(const std::vector<Params>& cells, const Selection& only);
 
 using RunFunction = std::function<std::map<std::string, double>(const RunSpec&)>;
 
