@@ -169,47 +169,6 @@ graph::PoseEdge keyframe_loop_edge(const std::vector<Fingerprint>& combined,
           .information = information_of(cov)};
 }
 
-std::vector<LoopClosure> thin_keyframe_loops(const std::vector<Fingerprint>& combined,
-                                             const std::vector<std::size_t>& keys,
-                                             const std::vector<LoopClosure>& loops,
-                                             const FingerprintConfig& config,
-                                             std::vector<LoopClosure>& thinned) {
-  if (config.graph_loops_per_keyframe == 0) return loops;
-  struct Mapped {
-    std::size_t a, b, loop;
-  };
-  std::vector<Mapped> mapped;
-  mapped.reserve(loops.size());
-  for (std::size_t l = 0; l < loops.size(); ++l) {
-    mapped.push_back({nearest_keyframe(combined, keys, loops[l].candidate.i),
-                      nearest_keyframe(combined, keys, loops[l].candidate.j), l});
-  }
-  // By a, then latest b first, then highest posterior, then order.
-  std::sort(mapped.begin(), mapped.end(), [&](const Mapped& x, const Mapped& y) {
-    if (x.a != y.a) return x.a < y.a;
-    if (x.b != y.b) return x.b > y.b;
-    const double px = loops[x.loop].candidate.posterior;
-    const double py = loops[y.loop].candidate.posterior;
-    if (px != py) return px > py;
-    return x.loop < y.loop;
-  });
-  std::vector<char> keep(loops.size(), 0);
-  for (std::size_t m = 0; m < mapped.size();) {
-    std::size_t kept = 0;
-    const std::size_t a = mapped[m].a;
-    for (; m < mapped.size() && mapped[m].a == a; ++m) {
-      const bool first_of_b = m == 0 || mapped[m - 1].a != a || mapped[m - 1].b != mapped[m].b;
-      if (first_of_b && kept < config.graph_loops_per_keyframe) {
-        keep[mapped[m].loop] = 1;
-        ++kept;
-      }
-    }
-  }
-  std::vector<LoopClosure> out;
-  for (std::size_t l = 0; l < loops.size(); ++l) (keep[l] ? out : thinned).push_back(loops[l]);
-  return out;
-}
-
 graph::PoseGraph build_keyframe_graph(const std::vector<Fingerprint>& combined,
                                       const std::vector<LoopClosure>& loops,
                                       const std::vector<std::size_t>& keys,
@@ -402,10 +361,6 @@ void optimize_with_consistent_loops(const PreparedRun& prepared, const Fingerpri
   const std::vector<std::size_t> keys = config.graph_keyframe_spacing_m > 0.0
                                             ? keyframes(prepared.combined, config)
                                             : std::vector<std::size_t>{};
-  if (!keys.empty()) {
-    r.loop_closures =
-        thin_keyframe_loops(prepared.combined, keys, r.loop_closures, config, r.thinned_loop_closures);
-  }
   for (;;) {
     if (config.graph_keyframe_spacing_m > 0.0) {
       r.graph = build_keyframe_graph(prepared.combined, r.loop_closures, keys, config);

@@ -91,12 +91,6 @@ struct FingerprintConfig {
   /// best of its neighbours within the stride by the exact summed cosine (refine_partners).
   /// Unlike index_stride, every fingerprint is still queried and every one can be a partner.
   std::size_t index_coarse_stride = 1;
-  /// inverted index (scale): if > index_candidates_per_query, of the best index_earliest_of
-  /// partners the index_candidates_per_query earliest are kept, so a place's loop edges lead
-  /// to its first visits rather than to any of its tens of visits: the keyframe graph's
-  /// later visits then hang off few hubs instead of being tied to each other, which keeps
-  /// the factorisation's fill near-linear (docs/fingerprints.md, Scale); 0: off.
-  std::size_t index_earliest_of = 0;
 
   // Online mode: re-train when the training rows have grown by this factor.
   double online_refit_growth = 1.25;
@@ -120,11 +114,6 @@ struct FingerprintConfig {
   /// tree, then orientations, then positions linearly (graph::initialize_orientation_first), which
   /// survives a heading drift of many turns over a long run.
   bool graph_orientation_first = false;
-  /// Keyframe graph only (scale): loop edges kept per later keyframe a, to the latest distinct
-  /// earlier keyframes b (one edge per (a, b), the highest posterior); 0: every screened loop
-  /// closure (paper). Each place of a long run is passed tens of times and edges to all earlier
-  /// visits make the factorisation's fill grow faster than the graph (docs/fingerprints.md).
-  std::size_t graph_loops_per_keyframe = 0;
   /// The graph back end's options. Paper: no kernel; a kernel set here acts on loop edges only
   /// (odometry edges join consecutive ids, which odometry_exempt leaves plain).
   graph::OptimizerConfig optimizer{

@@ -72,8 +72,6 @@ struct FingerprintSlamResult {
   /// passed the chi2 check, but the robust kernel weighted them below
   /// config.loop_min_kernel_weight at the optimum: removed, and the graph solved without them
   std::vector<LoopClosure> pruned_loop_closures;
-  /// screened, but left out of the keyframe graph by config.graph_loops_per_keyframe
-  std::vector<LoopClosure> thinned_loop_closures;
   graph::PoseGraph graph;  ///< optimised; vertex k = inquiry k (keyframe graph: keyframes only)
   graph::OptimizeResult optimization;
   std::vector<Pose2> odometry;  ///< odometric pose per inquiry
@@ -123,16 +121,6 @@ std::size_t nearest_keyframe(const std::vector<Fingerprint>& combined,
 graph::PoseEdge keyframe_loop_edge(const std::vector<Fingerprint>& combined,
                                    const std::vector<std::size_t>& keys, const LoopClosure& loop,
                                    const FingerprintConfig& config);
-
-/// The loop closures the keyframe graph keeps (config.graph_loops_per_keyframe > 0), in their
-/// order; the others are moved to `thinned`. Per later keyframe a = nearest(i), the closures
-/// to the graph_loops_per_keyframe latest distinct earlier keyframes b = nearest(j); of several
-/// closures mapped to one (a, b), the highest posterior (ties: the first).
-std::vector<LoopClosure> thin_keyframe_loops(const std::vector<Fingerprint>& combined,
-                                             const std::vector<std::size_t>& keys,
-                                             const std::vector<LoopClosure>& loops,
-                                             const FingerprintConfig& config,
-                                             std::vector<LoopClosure>& thinned);
 
 /// Keyframe pose graph: vertex k (the inquiry's index) for each keyframe at its odometric pose
 /// (the first fixed), one odometry edge between successive keyframes (the composed increment;
