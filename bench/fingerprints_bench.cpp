@@ -6,10 +6,15 @@
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
+#include <Eigen/OrderingMethods>
+#include <Eigen/SparseCholesky>
+
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <set>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "rfidslam/eval/ate.hpp"
@@ -45,10 +50,16 @@ FingerprintConfig scalable() {
   // Faint entries (weight / norm < 0.1: 46 % of the entries, 6 % of the squared norm) are
   // neither posted nor looked up: a query reads ~3x fewer postings (docs, session 5).
   c.index_min_weight = 0.1;
-  // Partners with s_ij < 1.5 are not classified (-20 % pairs; no candidate lost at 3000 or 10^5).
-  c.index_min_score = 1.5;
-  c.graph_keyframe_spacing_m = 5.0;
+  // Partners with s_ij < 2.5 (of at most 4) are not classified: session 5's 1.5 took -20 %
+  // pairs, 2.5 another -11 %; no candidate lost at 3000, the same loops at 10^5 (docs).
+  c.index_min_score = 2.5;
+  // A vertex per 10 m of travel: factor flops x0.6 of 5 m's at 10^5, error 0.51 against
+  // 0.52 m (docs, session 6).
+  c.graph_keyframe_spacing_m = 10.0;
   c.graph_orientation_first = true;  // the synthetic odometry drifts ~100 rad per 25 km
+  // From the orientation-first start dog-leg's third step changes chi2 by < 1e-4 relative: stop
+  // there (3 factorisations instead of 4, the same chi2 and error at 10^4 and 10^5).
+  c.optimizer.function_tolerance = 1e-4;
   return c;
 }
 
@@ -153,6 +164,94 @@ BENCHMARK(BM_KeyframeVsFullGraph)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();
 
+/// Flops of a Cholesky factorisation of the graph's vertex adjacency (one scalar per vertex;
+/// a 3 x 3 block solver does ~27 times as many) in Eigen's AMD order: sum over the factor's
+/// columns of their squared non-zero counts. A measure of the fill that, unlike a timing, does
+/// not depend on the machine's load.
+double factor_flops(const graph::PoseGraph& g) {
+  std::unordered_map<std::int64_t, int> index;
+  for (const graph::PoseVertex& v : g.poses()) index.emplace(v.id.value, int(index.size()));
+  const int n = int(index.size());
+  std::vector<Eigen::Triplet<double>> entries;
+  std::vector<double> degree(std::size_t(n), 1.0);
+  for (const graph::PoseEdge& e : g.pose_edges()) {
+    const int a = index.at(e.from.value);
+    const int b = index.at(e.to.value);
+    entries.emplace_back(std::max(a, b), std::min(a, b), -1e-3);
+    degree[std::size_t(a)] += 1.0;
+    degree[std::size_t(b)] += 1.0;
+  }
+  for (int k = 0; k < n; ++k) entries.emplace_back(k, k, degree[std::size_t(k)]);
+  Eigen::SparseMatrix<double> m(n, n);
+  m.setFromTriplets(entries.begin(), entries.end());
+  Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> llt(m);
+  const Eigen::SparseMatrix<double> l = llt.matrixL();
+  double flops = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const double c = double(l.outerIndexPtr()[k + 1] - l.outerIndexPtr()[k]);
+    flops += c * c;
+  }
+  return flops;
+}
+
+/// Settings of the graph and the gate on the same run (keyframe spacing in m / the
+/// optimiser's function tolerance exponent / index_min_score x 10; the first row is session 5's
+/// scale setting, the last this session's scalable()): loops, false loops, pairs classified,
+/// mean error, final chi2, iterations, optimisation CPU, the native back end's factorisation
+/// seconds and factor_flops. The run is prepared again only when the gate changes.
+void BM_KeyframeGraphOptions(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const Run run = synthetic_uhf_run(warehouse(n));
+  struct Setting {
+    double spacing_m;
+    int tolerance_exp;
+    double gate;
+  };
+  const std::vector<Setting> settings = {{5.0, -7, 1.5},  {10.0, -7, 1.5}, {5.0, -4, 1.5},
+                                         {5.0, -7, 2.5},  {10.0, -4, 2.5}};
+  for (auto _ : state) {
+    std::optional<double> prepared_for;
+    PreparedRun prepared;
+    for (const Setting& s : settings) {
+      FingerprintConfig c = scalable();
+      c.index_min_score = s.gate;
+      if (prepared_for != s.gate) {
+        prepared = prepare_run(run, c);
+        prepared_for = s.gate;
+      }
+      c.graph_keyframe_spacing_m = s.spacing_m;
+      c.optimizer.function_tolerance = std::pow(10.0, s.tolerance_exp);
+      const FingerprintSlamResult r = estimate(prepared, c);
+      const std::string tag = "_" + std::to_string(int(s.spacing_m)) + "_" +
+                              std::to_string(-s.tolerance_exp) + "_" +
+                              std::to_string(int(std::lround(10 * s.gate)));
+      std::size_t false_loops = 0;
+      for (const LoopClosure& l : r.loop_closures) {
+        false_loops += (run.truth[l.candidate.i].pose.translation() -
+                        run.truth[l.candidate.j].pose.translation()).norm() > 1.0;
+      }
+      state.counters["loops" + tag] = double(r.loop_closures.size());
+      state.counters["false" + tag] = double(false_loops);
+      state.counters["pairs" + tag] = double(prepared.pairs_classified);
+      state.counters["error_m" + tag] = mean_error_m(r.estimate, run);
+      state.counters["chi2" + tag] = r.optimization.final_chi2;
+      state.counters["iterations" + tag] = double(r.optimization.iterations);
+      state.counters["optimize_cpu_s" + tag] = r.cpu_times.optimize_s - prepared.cpu_times.optimize_s;
+      state.counters["factorize_s" + tag] = r.optimization.phases.factorize;
+      state.counters["factor_flops" + tag] = factor_flops(r.graph);
+      state.counters["candidates_cpu_s" + tag] = prepared.cpu_times.candidates_s;
+      state.counters["classify_cpu_s" + tag] = prepared.cpu_times.classify_s;
+    }
+  }
+}
+BENCHMARK(BM_KeyframeGraphOptions)
+    ->Arg(10000)
+    ->Arg(100000)
+    ->Arg(300000)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+
 /// True if the candidate pairs the same places as the loop closure: both nodes within 4
 /// inquiries (1 m at 0.25 m spacing, one screening window).
 bool near_pair(const LoopCandidate& c, const LoopCandidate& l) {
@@ -196,11 +295,12 @@ void BM_IndexRecallVsExhaustive(benchmark::State& state) {
     double min_weight;
   };
   // Session 3's rows (docs/benchmarks.md), the coarse-to-fine ones of session 4 and the
-  // faint-entry ones of session 5 (min weight 0.05, 0.1, 0.15).
+  // faint-entry ones of session 5 (min weight 0.05, 0.1, 0.15), gates 2.0 and 2.5 (session 6).
   const std::vector<Setting> settings = {
       {4, 1024, 2.0, 0.0, 1, 1, 0.0}, {4, 512, 2.0, 0.0, 1, 2, 0.0},  {4, 1024, 2.0, 0.0, 1, 4, 0.0},
       {4, 1024, 2.0, 0.0, 2, 1, 0.0}, {4, 512, 2.0, 0.0, 1, 2, 0.05}, {4, 512, 2.0, 0.0, 1, 2, 0.1},
-      {4, 512, 2.0, 0.0, 1, 2, 0.15}, {4, 512, 2.0, 1.5, 1, 2, 0.1}};
+      {4, 512, 2.0, 0.0, 1, 2, 0.15}, {4, 512, 2.0, 1.5, 1, 2, 0.1}, {4, 512, 2.0, 2.0, 1, 2, 0.1},
+      {4, 512, 2.0, 2.5, 1, 2, 0.1}};
   for (auto _ : state) {
     const FingerprintSlamResult e = run_fingerprint_slam(run, exhaustive);
     state.counters["exhaustive_candidates"] = double(e.candidates.size());
