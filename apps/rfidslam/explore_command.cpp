@@ -70,6 +70,8 @@ void add_explore_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--open-ignores-past", args->config.utility.open_ignores_past,
                 "frontiers others reported open: only their planned visits count in U(f)");
+  cmd->add_flag("--unseen-only", args->config.utility.unseen_only,
+                "only others' visits where this robot has not mapped count in U(f)");
   cmd->add_option("--inflated-cost", args->config.inflated_cost,
                   "planner cost multiplier beside a wall; inf: hard inflation (session 2)")
       ->capture_default_str();

@@ -140,14 +140,16 @@ void fig3c_report(const std::vector<RunResult>& results, const fs::path& out) {
 const std::vector<std::string> kUtilitySettings{
     "none",        "full",          "rfid",       "rfid_g0.3", "rfid_g3", "rfid_r2.5",
     "rfid_g3_r2.5", "rfid_s4",      "rfid_s1",    "rfid_sat",  "rfid_g3_sat", "rfid_m0.5",
-    "rfid_m1",     "rfid_open"};
+    "rfid_m1",     "rfid_open",     "rfid_unseen", "rfid_los"};
 // The cells where session 3 could not tell rfid from none, and two where it could; the two
 // teams of two on the large maps, where the magazine runs out, and two cells session 4 left
-// undecided (session 5).
+// undecided (session 5); the default sweep's three undecided cells and the largest team on
+// 1240 m^2 (session 6).
 const std::vector<std::pair<std::string, std::string>> kUtilityCells{
     {"263", "3"},  {"263", "5"},  {"houseexpo_15ded3a1", "5"}, {"houseexpo_1eb932a2", "3"},
     {"589", "2"},  {"1240", "3"}, {"navtut_willow-full", "3"}, {"1240", "2"},
-    {"navtut_willow-full", "2"}, {"589", "5"}, {"houseexpo_1eb932a2", "4"}};
+    {"navtut_willow-full", "2"}, {"589", "5"}, {"houseexpo_1eb932a2", "4"},
+    {"263", "4"},  {"houseexpo_1eb932a2", "5"}, {"1240", "5"}};
 
 explore::ExploreConfig utility_setting(const std::string& setting) {
   explore::ExploreConfig c = explore::fig3c_config();
@@ -164,6 +166,10 @@ explore::ExploreConfig utility_setting(const std::string& setting) {
       c.utility.saturate = true;
     } else if (token == "open") {
       c.utility.open_ignores_past = true;
+    } else if (token == "unseen") {
+      c.utility.unseen_only = true;
+    } else if (token == "los") {
+      c.utility.line_of_sight = true;
     } else if (token.size() > 1 && token[0] == 'g') {
       c.utility.gamma = std::stod(token.substr(1));
     } else if (token.size() > 1 && token[0] == 'r') {

@@ -253,7 +253,7 @@ std::optional<Plan> RobotExplorer::search(const CellIndex& start, double t_s) co
     if (frontiers_.contains(a) && !is_blacklisted(a)) {
       const std::size_t k = cost_.data()[i] > 1.0f ? 1 : 0;
       const Vec2 f_m = limits.center_of(a);
-      const double u = frontier_utility(f_m, t_s, memory_, config_.utility);
+      const double u = frontier_utility(f_m, t_s, memory_, config_.utility, &map_);
       ++candidates;
       const double score = u - config_.beta * d;
       // Settled in order of d, so an equal score later is never cheaper; equal d: row-major.

@@ -23,16 +23,43 @@ double visited_weight(double distance_m, double age_s, double epsilon_m, double 
   return (1.0 - distance_m / epsilon_m) * std::exp(-std::max(age_s, 0.0) / tau_s);
 }
 
+namespace {
+
+/// True when the line from a to b crosses no occupied cell of `map` other than a's own cell
+/// (a bucket centre may fall on a wall cell); sampled every half cell.
+bool in_sight(const mapping::OccupancyGrid& map, const Vec2& a, const Vec2& b) {
+  const MapLimits& limits = map.limits();
+  const CellIndex first = limits.cell_of(a);
+  const double length = (b - a).norm();
+  const int n = static_cast<int>(std::ceil(length / (0.5 * limits.resolution_m())));
+  CellIndex previous = first;
+  for (int i = 1; i <= n; ++i) {
+    const CellIndex c = limits.cell_of(a + (b - a) * (static_cast<double>(i) / n));
+    if (c == previous) continue;
+    previous = c;
+    if (map.state(c) == mapping::CellState::kOccupied) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 double frontier_utility(const Vec2& f, double t_s, const RobotMemory& memory,
-                        const UtilityConfig& config) {
+                        const UtilityConfig& config, const mapping::OccupancyGrid* own_map) {
   const double k = memory.near_other_frontier(f, config.k_radius_m) ? 1.0 : 0.0;  // Eq. 8
   if (config.gamma == 0.0) return k;
   const double eps = memory.config().epsilon_m;
   const double radius = config.visit_radius_m > 0.0 ? std::min(config.visit_radius_m, eps) : eps;
   const bool only_planned = config.open_ignores_past && k > 0.0;
+  const mapping::OccupancyGrid* unseen_in = config.unseen_only ? own_map : nullptr;
+  const mapping::OccupancyGrid* sight_in = config.line_of_sight ? own_map : nullptr;
   double penalty = 0.0;
   memory.for_each_other_visited(f, radius, [&](const VisitedLocation& l) {
     if (only_planned && l.t_s <= t_s) return;
+    if (unseen_in != nullptr && unseen_in->is_known(unseen_in->limits().cell_of(l.position))) {
+      return;
+    }
+    if (sight_in != nullptr && !in_sight(*sight_in, l.position, f)) return;
     penalty += visited_weight((l.position - f).norm(), t_s - l.t_s, radius, config.tau_s);
   });
   if (config.saturate) penalty = 1.0 - std::exp(-penalty);

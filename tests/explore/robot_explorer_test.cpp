@@ -233,6 +233,30 @@ TEST(Utility, VisitRadiusAndSaturationChangeOnlyThePenalty) {
   EXPECT_THROW(u.validate(), ConfigError);
 }
 
+// The two rejected variants of session 6 (docs/exploration.md): with line_of_sight a visit
+// behind a wall of the robot's map does not count; with unseen_only a visit counts only while
+// its map cell is unknown to the robot; without the robot's map both count every visit.
+TEST(Utility, LineOfSightAndUnseenOnlyAskTheRobotsMap) {
+  RobotMemory memory(RobotId{0}, MapLimits(0.5, Vec2(0.0, 0.0), 20, 20), TagMemoryConfig{});
+  mapping::OccupancyGrid map(MapLimits(0.2, Vec2(0.0, 0.0), 50, 50), {});
+  const Vec2 f(5.25, 5.25);
+  const Vec2 visit = f + Vec2(3.0, 0.0);
+  memory.add_visited(visit, 10.0, RobotId{1});
+  UtilityConfig u;
+  u.k_radius_m = 0.0;
+  u.line_of_sight = true;
+  EXPECT_NEAR(frontier_utility(f, 10.0, memory, u, &map), -0.4, 1e-9);  // nothing in between
+  for (int y = 0; y < 50; ++y) map.set_log_odds({32, y}, 3.0f);           // a wall at x = 6.5 m
+  ASSERT_EQ(map.state({32, 26}), mapping::CellState::kOccupied);
+  EXPECT_NEAR(frontier_utility(f, 10.0, memory, u, &map), 0.0, 1e-9);
+  EXPECT_NEAR(frontier_utility(f, 10.0, memory, u), -0.4, 1e-9);  // no map: every visit
+  u.line_of_sight = false;
+  u.unseen_only = true;
+  EXPECT_NEAR(frontier_utility(f, 10.0, memory, u, &map), -0.4, 1e-9);  // unknown to robot 0
+  map.set_log_odds(map.limits().cell_of(visit), -3.0f);
+  EXPECT_NEAR(frontier_utility(f, 10.0, memory, u, &map), 0.0, 1e-9);
+}
+
 TEST(RobotExplorer, BumpedCellsAreNeverPlannedThroughAndBlacklistHidesTargets) {
   ExploreConfig config;
   RobotExplorer ex = mapped_room(config);

@@ -11,6 +11,7 @@
 
 #include "rfidslam/core/types.hpp"
 #include "rfidslam/explore/tag_memory.hpp"
+#include "rfidslam/mapping/occupancy_grid.hpp"
 
 namespace rfidslam::explore {
 
@@ -23,14 +24,26 @@ struct UtilityConfig {
   /// When k(f) = 1 (another robot reported a frontier cell near f still open after its visits
   /// there), only planned (future) visits count in the sum: the past ones did not explore f.
   bool open_ignores_past = false;
+  /// Only others' visits at places this robot has not mapped itself count in the sum (the map
+  /// cell at the visit is unknown to it): where it has been or seen, another robot's visit tells
+  /// it nothing about what lies beyond its frontier, so a corridor that others drove many times
+  /// does not price the door of an unexplored room beside it out of reach; a room that others
+  /// explored (visits beyond the frontier, in space this robot has not seen) still does.
+  bool unseen_only = false;
+  /// Only others' visits from which f is in sight count in the sum: the straight line from the
+  /// visit to f crosses no cell that this robot's map shows occupied. A robot behind a wall
+  /// did not see f (other rooms, the corridor beside a room whose door it passed at an angle).
+  bool line_of_sight = false;
   void validate() const;   ///< throws ConfigError naming the bad fields
 };
 
 /// w(d, a) above; 0 for d >= eps.
 double visited_weight(double distance_m, double age_s, double epsilon_m, double tau_s);
 
-/// U(f) at time t_s from the robot's memory (its V_r and F_o).
+/// U(f) at time t_s from the robot's memory (its V_r and F_o); `own_map` (the robot's map) is
+/// needed by unseen_only and line_of_sight and ignored otherwise (nullptr: every visit counts).
 double frontier_utility(const Vec2& f, double t_s, const RobotMemory& memory,
-                        const UtilityConfig& config);
+                        const UtilityConfig& config,
+                        const mapping::OccupancyGrid* own_map = nullptr);
 
 }  // namespace rfidslam::explore
