@@ -1,8 +1,8 @@
 // `rfidslam slam fingerprints RUN --out OUT [--threshold P] [--search exhaustive|index]
-// [--robust none|dcs|...] [--min-kernel-weight W] [--online]`: Vorst & Zell's trajectory estimation from UHF
-// fingerprints on a run folder. Writes trajectory.tum, odometry.tum, graph.g2o,
-// loop_closures.csv, tags.csv, metrics.json (errors when the run has ground truth) and
-// trajectory.png, all into OUT at once.
+// [--robust none|dcs|...] [--min-kernel-weight W] [--support N] [--online]`: Vorst & Zell's
+// trajectory estimation from UHF fingerprints on a run folder. Writes trajectory.tum,
+// odometry.tum, graph.g2o, loop_closures.csv, tags.csv, metrics.json (errors when the run has
+// ground truth) and trajectory.png, all into OUT at once.
 #include <iostream>
 #include <memory>
 
@@ -24,6 +24,7 @@ struct FingerprintArgs {
   std::string robust = "none";
   double robust_delta = 1.0;
   double min_kernel_weight = fp::FingerprintConfig{}.loop_min_kernel_weight;
+  std::size_t support = 0;
   bool online = false;
 };
 
@@ -34,6 +35,7 @@ fp::FingerprintConfig make_config(const FingerprintArgs& a) {
                                  : fp::CandidateSearch::kExhaustive;
   c.optimizer.robust = {graph::parse_robust_kernel(a.robust), a.robust_delta, true};
   c.loop_min_kernel_weight = a.min_kernel_weight;
+  c.support_min = a.support;
   c.validate();
   return c;
 }
@@ -60,6 +62,9 @@ void add_fingerprints_command(CLI::App& slam) {
   cmd->add_option("--robust-delta", a->robust_delta, "kernel width (DCS: phi)");
   cmd->add_option("--min-kernel-weight", a->min_kernel_weight,
                   "with a kernel: remove loop edges weighted below this at the optimum (0: off)");
+  cmd->add_option("--support", a->support,
+                  "sequence support: candidates need this many consistent neighbours (0: off, "
+                  "the paper; the vorst experiments use 1)");
   cmd->add_flag("--online", a->online, "also run online; report latency and batch agreement");
   cmd->callback([a] { run_fingerprints(*a); });
 }

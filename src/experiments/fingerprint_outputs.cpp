@@ -96,6 +96,7 @@ nlohmann::json online_json(const fingerprints::OnlineReport& o) {
                       {"latency_max_s", sorted.back()},
                       {"loop_closures_while_running", o.online_loop_closures},
                       {"loop_closures_removed_while_running", o.online_removed_loop_closures},
+                      {"loop_closures_while_running_in_batch", o.online_in_batch},
                       {"final_equals_batch", o.same_loop_closures},
                       {"final_max_difference_to_batch_m", o.max_difference_to_batch_m}};
   return j;

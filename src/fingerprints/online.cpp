@@ -212,6 +212,10 @@ OnlineReport run_online(const Run& run, const FingerprintConfig& config,
   }
   report.online_loop_closures = online.loop_closures().size();
   report.online_removed_loop_closures = online.removed_loop_closures().size();
+  for (const LoopClosure& l : online.loop_closures()) {
+    report.online_in_batch += std::any_of(batch.loop_closures.begin(), batch.loop_closures.end(),
+                                          [&](const LoopClosure& b) { return b.candidate == l.candidate; });
+  }
   report.online_estimate = online.estimate();
   const FingerprintSlamResult final_result = online.finish();
   if (final_result.estimate.size() != batch.estimate.size()) {

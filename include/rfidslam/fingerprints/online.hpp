@@ -87,6 +87,7 @@ struct OnlineReport {
   std::vector<double> latency_s;        ///< per inquiry
   std::size_t online_loop_closures = 0; ///< in the online graph at the end
   std::size_t online_removed_loop_closures = 0;  ///< removed while running (chi2, kernel weight)
+  std::size_t online_in_batch = 0;  ///< of the online graph's loop closures, also the batch's
   std::vector<Pose2> online_estimate;   ///< before finish()
   double max_difference_to_batch_m = 0.0;  ///< finish() vs batch, largest position difference
   bool same_loop_closures = false;         ///< finish() and batch chose the same edges
