@@ -14,10 +14,12 @@ namespace rfidslam::tracking {
 namespace {
 
 constexpr std::string_view kMagic = "rfidslam-slip-model";
-// Version 1: the encoders' four features; version 2 adds the IMU's two (wheel_odometry.hpp).
+// Version 1: the encoders' four features; version 2 adds the IMU's two and all six over the
+// long window (wheel_odometry.hpp).
 constexpr std::string_view kFeatureNames = "dv_left dv_right dv_front dv_rear";
 constexpr std::string_view kImuFeatureNames =
-    "dv_left dv_right dv_front dv_rear side_residual turn_speed";
+    "dv_left dv_right dv_front dv_rear side_residual turn_speed dv_left_long dv_right_long "
+    "dv_front_long dv_rear_long side_residual_long turn_speed_long";
 
 double same_side_difference(const SlipFeatures& f) {
   return std::max(std::abs(f[0]), std::abs(f[1]));
@@ -36,6 +38,17 @@ Dataset pool(const std::vector<Dataset>& runs, std::size_t begin, std::size_t en
   Dataset all{.feature_count = kSlipFeatureCount};
   for (std::size_t i = begin; i < end; ++i) all.append(runs[i]);
   return all;
+}
+
+// The samples with the long window's features set to 0 (a tree never splits on them then).
+Dataset short_window_only(const Dataset& data) {
+  Dataset out = data;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    for (int f = kSlipFeaturesPerWindow; f < out.feature_count; ++f) {
+      out.features[i * static_cast<std::size_t>(out.feature_count) + static_cast<std::size_t>(f)] = 0.0;
+    }
+  }
+  return out;
 }
 
 double tree_f1(const DecisionTree& tree, const Dataset& data) {
@@ -172,6 +185,13 @@ DecisionTree parse_tree(ModelParser& p, int version) {
 bool SlipModel::uses_imu() const {
   if (kind != Kind::kTree) return false;
   return std::any_of(tree.nodes().begin(), tree.nodes().end(), [](const TreeNode& n) {
+    return !n.is_leaf() && is_imu_slip_feature(n.feature);
+  });
+}
+
+bool SlipModel::needs_version_2() const {
+  if (kind != Kind::kTree) return false;
+  return std::any_of(tree.nodes().begin(), tree.nodes().end(), [](const TreeNode& n) {
     return !n.is_leaf() && n.feature >= kWheelSlipFeatureCount;
   });
 }
@@ -221,6 +241,7 @@ SlipModel train_slip_tree(const std::vector<Dataset>& runs, const SlipTrainingCo
   grow.ccp_alpha = 0.0;
   double alpha = config.tree.ccp_alpha;
   double chosen_weight = config.tree.positive_weight;
+  bool long_window = true;  // without validation runs: every feature
   if (runs.size() >= 2) {
     // Choose the weight and pruning strength on held-out runs (not samples: samples of one
     // run are strongly correlated in time).
@@ -232,17 +253,23 @@ SlipModel train_slip_tree(const std::vector<Dataset>& runs, const SlipTrainingCo
     if (weights.empty()) weights.push_back(config.tree.positive_weight);
     if (fit.size() > 0 && validation.size() > 0) {
       double best_f1 = -1.0;
-      for (const double weight : weights) {
-        grow.positive_weight = weight;
-        const DecisionTree full = DecisionTree::train(fit, grow);
-        for (double a : full.pruning_alphas()) {
-          const double f1 = tree_f1(full.pruned(a), validation);
-          // Ties within one weight go to the larger alpha (the smaller tree), across weights
-          // to the first.
-          if (f1 > best_f1 || (f1 == best_f1 && weight == chosen_weight)) {
-            best_f1 = f1;
-            alpha = a;
-            chosen_weight = weight;
+      // The long window's features too, or the short window's alone: more features fit the
+      // training runs better but may choose worse splits on few runs; ties go to the short.
+      for (const bool with_long : {false, true}) {
+        const Dataset fit_set = with_long ? fit : short_window_only(fit);
+        for (const double weight : weights) {
+          grow.positive_weight = weight;
+          const DecisionTree full = DecisionTree::train(fit_set, grow);
+          for (double a : full.pruning_alphas()) {
+            const double f1 = tree_f1(full.pruned(a), validation);
+            // Ties within one weight go to the larger alpha (the smaller tree), across weights
+            // to the first.
+            if (f1 > best_f1 || (f1 == best_f1 && weight == chosen_weight && with_long == long_window)) {
+              best_f1 = f1;
+              alpha = a;
+              chosen_weight = weight;
+              long_window = with_long;
+            }
           }
         }
       }
@@ -250,7 +277,8 @@ SlipModel train_slip_tree(const std::vector<Dataset>& runs, const SlipTrainingCo
   }
   grow.positive_weight = chosen_weight;
   grow.ccp_alpha = alpha;
-  model.tree = DecisionTree::train(pool(runs, 0, runs.size()), grow);
+  const Dataset all = pool(runs, 0, runs.size());
+  model.tree = DecisionTree::train(long_window ? all : short_window_only(all), grow);
   return model;
 }
 
@@ -300,16 +328,17 @@ ClassificationStats evaluate_slip(const SlipModel& model, const Dataset& data) {
 
 std::string slip_model_to_text(const SlipModel& model) {
   std::ostringstream out;
-  // A model that never looks at the IMU's features stays version 1 (readable by older code).
-  const bool imu = model.uses_imu();
-  out << kMagic << (imu ? " 2\n" : " 1\n");
+  // A model that looks at the short window's wheel features alone stays version 1 (readable
+  // by older code).
+  const bool v2 = model.needs_version_2();
+  out << kMagic << (v2 ? " 2\n" : " 1\n");
   out << "kind " << (model.kind == SlipModel::Kind::kTree ? "tree" : "threshold") << '\n';
   out << "window_s " << format_double(model.window_s) << '\n';
   if (model.kind == SlipModel::Kind::kThreshold) {
     out << "threshold_m_s " << format_double(model.threshold_m_s) << '\n';
     return out.str();
   }
-  out << "features " << (imu ? kImuFeatureNames : kFeatureNames) << '\n';
+  out << "features " << (v2 ? kImuFeatureNames : kFeatureNames) << '\n';
   out << "nodes " << model.tree.nodes().size() << '\n';
   for (std::size_t i = 0; i < model.tree.nodes().size(); ++i) {
     const TreeNode& n = model.tree.nodes()[i];

@@ -1,5 +1,6 @@
 #include "rfidslam/tracking/wheel_odometry.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -84,7 +85,7 @@ std::vector<OdometryStep> wheel_odometry_steps(const std::vector<WheelTicks>& ti
 }
 
 SlipFeatures slip_features_from_velocities(const std::array<double, 4>& v) {
-  return {v[kFL] - v[kRL], v[kFR] - v[kRR], v[kFL] - v[kFR], v[kRL] - v[kRR], 0.0, 0.0};
+  return {v[kFL] - v[kRL], v[kFR] - v[kRR], v[kFL] - v[kFR], v[kRL] - v[kRR]};
 }
 
 void set_imu_slip_features(SlipFeatures& f, double v_left_m_s, double v_right_m_s,
@@ -107,22 +108,29 @@ std::vector<SlipFeatures> slip_features(const std::vector<WheelTicks>& ticks,
   std::vector<SlipFeatures> out;
   if (ticks.size() < 2) return out;
   out.reserve(ticks.size() - 1);
-  detail::ImuYaw yaw_start(imu);  // one per end of the window: each moves forward only
-  detail::ImuYaw yaw_end(imu);
-  std::size_t start = 0;  // latest record at least window_s before the current one
+  detail::ImuYaw yaw_end(imu);  // one per end of a window: each moves forward only
+  // The short window (window_s) and the long one (kLongSlipWindows times it).
+  std::array<std::size_t, 2> start{};  // latest record at least the window before the current one
+  std::array<detail::ImuYaw, 2> yaw_start{detail::ImuYaw(imu), detail::ImuYaw(imu)};
+  const std::array<double, 2> window{window_s, kLongSlipWindows * window_s};
   for (std::size_t i = 1; i < ticks.size(); ++i) {
-    while (start + 1 < i && ticks[i].t_s - ticks[start + 1].t_s >= window_s) ++start;
-    const double dt = ticks[i].t_s - ticks[start].t_s;
-    std::array<double, 4> v{};
-    if (dt > 0.0) {
-      const std::array<double, 4> d = wheel_travel(ticks[start], ticks[i], robot.ticks_per_metre);
-      for (std::size_t w = 0; w < 4; ++w) v[w] = d[w] / dt;
-    }
-    SlipFeatures f = slip_features_from_velocities(v);
-    if (imu.size() >= 2 && dt > 0.0) {
-      const double turn = wrap_angle(yaw_end.at(ticks[i].t_s) - yaw_start.at(ticks[start].t_s));
-      set_imu_slip_features(f, 0.5 * (v[kFL] + v[kRL]), 0.5 * (v[kFR] + v[kRR]), turn / dt,
-                            robot.track_width_m);
+    SlipFeatures f{};
+    for (std::size_t k = 0; k < 2; ++k) {
+      std::size_t& s = start[k];
+      while (s + 1 < i && ticks[i].t_s - ticks[s + 1].t_s >= window[k]) ++s;
+      const double dt = ticks[i].t_s - ticks[s].t_s;
+      std::array<double, 4> v{};
+      if (dt > 0.0) {
+        const std::array<double, 4> d = wheel_travel(ticks[s], ticks[i], robot.ticks_per_metre);
+        for (std::size_t w = 0; w < 4; ++w) v[w] = d[w] / dt;
+      }
+      SlipFeatures g = slip_features_from_velocities(v);
+      if (imu.size() >= 2 && dt > 0.0) {
+        const double turn = wrap_angle(yaw_end.at(ticks[i].t_s) - yaw_start[k].at(ticks[s].t_s));
+        set_imu_slip_features(g, 0.5 * (v[kFL] + v[kRL]), 0.5 * (v[kFR] + v[kRR]), turn / dt,
+                              robot.track_width_m);
+      }
+      std::copy_n(g.begin(), kSlipFeaturesPerWindow, f.begin() + k * kSlipFeaturesPerWindow);
     }
     out.push_back(f);
   }

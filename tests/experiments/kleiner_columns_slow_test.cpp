@@ -58,10 +58,10 @@ TEST(KleinerFig3abColumns, SlipRecallAndPrecisionAreThoseOfTheTrackersSlipInterv
 
 // The oracle gives each edge the covariance C + e e^T of its true error e, so it discounts
 // the edges that undetected slip left far outside their covariance. Two bad-noise runs where
-// such edges sit on loops (edge NEES 4-5): it must beat plain least squares (measured 0.267 ->
-// 0.243 m and 0.390 -> 0.372 m; with e = 0 it would equal it, with e in the wrong frame it would
-// discount the wrong directions). At clean noise the edges are within their covariance and it
-// must be about the same (0.284 / 0.284 m).
+// such edges sit on loops (edge NEES > 3): it must beat plain least squares by > 1 cm (with
+// the wheel-only detector of session 5 by 1.8 and 2.4 cm; with e = 0 it would equal it, with e
+// in the wrong frame it would discount the wrong directions). At clean noise the edges are
+// within their covariance and it must be about the same (0.284 / 0.284 m).
 TEST(KleinerFig3abColumns, TheEdgeWeightOracleDiscountsTheEdgesThatAreWrong) {
   for (const std::uint64_t seed : {6u, 9u}) {
     const std::map<std::string, double> bad = fig3ab_values("bad", seed);

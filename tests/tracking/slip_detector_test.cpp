@@ -69,6 +69,10 @@ TEST(SlipFeatures, TheImuResidualIsTheSideSpeedDifferenceItsTurnDoesNotExplain) 
   EXPECT_NEAR(fs.back()[4], 0.2 - 0.4 * 0.2, 1e-9);
   EXPECT_NEAR(fs.back()[5], 0.4 * 0.2, 1e-9);
   EXPECT_NEAR(fs.back()[2], -0.2, 1e-9);  // the wheel features are those without the IMU
+  // Constant speeds: the long window (0.3 s) says what the short one says.
+  for (int k = 0; k < kSlipFeaturesPerWindow; ++k) {
+    EXPECT_NEAR(fs.back()[static_cast<std::size_t>(kSlipFeaturesPerWindow + k)], fs.back()[static_cast<std::size_t>(k)], 1e-9) << k;
+  }
   const std::vector<SlipFeatures> wheels_only = slip_features(ticks, robot, 0.1);
   for (std::size_t i = 0; i < fs.size(); ++i) {
     EXPECT_TRUE(std::equal(fs[i].begin(), fs[i].begin() + kWheelSlipFeatureCount, wheels_only[i].begin()));
@@ -174,7 +178,8 @@ TEST(SlipModel, ATreeOnTheImuResidualIsVersion2AndNeedsTheImu) {
   // The same nodes under a version 1 header: an IMU feature is out of range there.
   std::string v1 = text;
   v1.replace(0, std::string("rfidslam-slip-model 2").size(), "rfidslam-slip-model 1");
-  v1.replace(v1.find(" side_residual turn_speed"), std::string(" side_residual turn_speed").size(), "");
+  const std::size_t names = v1.find("features ");
+  v1.replace(names, v1.find('\n', names) - names, "features dv_left dv_right dv_front dv_rear");
   try {
     slip_model_from_text(v1, "m1.txt");
     FAIL() << "a version 1 model split on an IMU feature";

@@ -26,6 +26,9 @@ struct SlipModel {
   bool is_slip(const SlipFeatures& f) const;
   /// Whether the tree splits on an IMU feature (then tracking needs the run's IMU).
   bool uses_imu() const;
+  /// Whether the tree splits on a feature beyond the short window's four wheel features (its
+  /// text is then version 2).
+  bool needs_version_2() const;
 };
 
 /// Training settings.
@@ -47,9 +50,10 @@ struct SlipTrainingConfig {
 Dataset slip_dataset(const Run& run, double window_s);
 
 /// Trains a tree on `runs` (datasets of slip_dataset, one per run): grows it on the first
-/// runs (once per candidate positive weight) and chooses the weight and cost-complexity alpha
-/// with the best F1 on the last validation_fraction of them, then regrows on all runs with
-/// that weight and prunes with that alpha.
+/// runs (once per candidate positive weight, with the short window's features alone and with
+/// the long window's too) and chooses the weight, the feature set and the cost-complexity
+/// alpha with the best F1 on the last validation_fraction of them, then regrows on all runs
+/// with those and prunes with that alpha. A single run: every feature, no pruning search.
 SlipModel train_slip_tree(const std::vector<Dataset>& runs, const SlipTrainingConfig& config);
 
 /// The threshold baseline with the best F1 on the pooled training samples.
@@ -58,7 +62,7 @@ SlipModel train_slip_threshold(const std::vector<Dataset>& runs, double window_s
 /// Confusion counts of a model on labelled samples.
 ClassificationStats evaluate_slip(const SlipModel& model, const Dataset& data);
 
-/// The model as text (format "rfidslam-slip-model 1", or 2 if it uses the IMU; docs/formats.md).
+/// The model as text (format "rfidslam-slip-model 1", or 2 if needs_version_2(); docs/formats.md).
 std::string slip_model_to_text(const SlipModel& model);
 /// Parses slip_model_to_text output (versions 1 and 2); throws IoError("source:line: field: what").
 SlipModel slip_model_from_text(std::string_view text, const std::string& source);

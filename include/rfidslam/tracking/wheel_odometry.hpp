@@ -34,11 +34,18 @@ std::vector<OdometryStep> wheel_odometry_steps(const std::vector<WheelTicks>& ti
 /// and the turning speed B |w_imu| it is to be read against. On slip the wheels' turn and the
 /// body's differ (each side's wheels spin and lose contact by their own share), so the
 /// residual sees a slip the four wheels' differences alone may hide in encoder noise. Without
-/// an IMU the last two are 0.
-using SlipFeatures = std::array<double, 6>;
-inline constexpr int kSlipFeatureCount = 6;
-/// The first kWheelSlipFeatureCount features are the encoders' alone.
+/// an IMU the IMU features are 0. Features 0-5 are over the feature window, 6-11 the same over
+/// kLongSlipWindows windows (less encoder noise, the slip episode's mean).
+using SlipFeatures = std::array<double, 12>;
+inline constexpr int kSlipFeatureCount = 12;
+/// The first kWheelSlipFeatureCount features are the encoders' alone over the short window
+/// (version 1 slip models use only these).
 inline constexpr int kWheelSlipFeatureCount = 4;
+inline constexpr int kSlipFeaturesPerWindow = 6;
+inline constexpr double kLongSlipWindows = 3.0;
+
+/// Whether feature i comes from the IMU.
+constexpr bool is_imu_slip_feature(int i) { return i % kSlipFeaturesPerWindow >= kWheelSlipFeatureCount; }
 
 /// Slip features at the end of every step of wheel_odometry_steps(ticks): wheel velocities are
 /// averaged over the last window_s seconds (at least one record interval), which smooths the
@@ -55,7 +62,8 @@ std::vector<SlipFeatures> slip_features(const std::vector<WheelTicks>& ticks,
                                         const std::vector<ImuReading>& imu,
                                         const RobotDescription& robot, double window_s);
 
-/// Slip features from four wheel velocities [m/s], indexed by Wheel (the IMU features 0).
+/// The short window's wheel features from four wheel velocities [m/s], indexed by Wheel (all
+/// others 0).
 SlipFeatures slip_features_from_velocities(const std::array<double, 4>& v);
 
 /// The two IMU features from the sides' mean wheel speeds [m/s] and the IMU's turn rate.
