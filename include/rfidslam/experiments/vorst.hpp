@@ -45,7 +45,9 @@ Run simulate_vorst_tour(const VorstTourSpec& spec);
 /// "candidates", "candidate_precision" (share in the LC+ label region in truth),
 /// "revisit_recall" (share of true revisits with a candidate < false_loop_m away),
 /// "loop_weight_true", "loop_weight_false" (the robust kernel's rho'(chi2) of the kept loop
-/// edges at the optimum; 1 without a kernel), "effective_false_loops" (weight >= 0.5);
+/// edges at the optimum; 1 without a kernel), "loop_weight_true_min", "loop_weight_false_max"
+/// (lowest true / highest false of them), "effective_false_loops" (weight >= 0.5),
+/// "pruned_loops", "pruned_false_loops" (removed by config.loop_min_kernel_weight);
 /// "seconds".
 std::map<std::string, double> run_vorst_tour(const VorstTourSpec& spec);
 
