@@ -135,8 +135,9 @@ void fig3c_report(const std::vector<RunResult>& results, const fs::path& out) {
 // kleiner-fig3c-utility: the utility's form and the tag spacing, swept on the same starts.
 // A setting is "none", "full", or "rfid" with modifiers separated by '_': g<gamma>, r<visit
 // radius [m]>, s<tag spacing [m]>, m<magazine reserve> (ExploreConfig::magazine_reserve; the
-// default here is fig3c_config()'s 0, a fixed spacing until the magazine is empty), sat (saturating penalty), open (UtilityConfig::open_ignores_past); "rfid" alone is
-// the default.
+// default here is fig3c_config()'s 0, a fixed spacing until the magazine is empty), sat
+// (saturating penalty), open (UtilityConfig::open_ignores_past), unseen (unseen_only), los
+// (line_of_sight); "rfid" alone is the default.
 const std::vector<std::string> kUtilitySettings{
     "none",        "full",          "rfid",       "rfid_g0.3", "rfid_g3", "rfid_r2.5",
     "rfid_g3_r2.5", "rfid_s4",      "rfid_s1",    "rfid_sat",  "rfid_g3_sat", "rfid_m0.5",
