@@ -51,17 +51,21 @@ double frontier_utility(const Vec2& f, double t_s, const RobotMemory& memory,
   const double eps = memory.config().epsilon_m;
   const double radius = config.visit_radius_m > 0.0 ? std::min(config.visit_radius_m, eps) : eps;
   const bool only_planned = config.open_ignores_past && k > 0.0;
-  const mapping::OccupancyGrid* unseen_in = config.unseen_only ? own_map : nullptr;
-  const mapping::OccupancyGrid* sight_in = config.line_of_sight ? own_map : nullptr;
   double penalty = 0.0;
-  memory.for_each_other_visited(f, radius, [&](const VisitedLocation& l) {
+  const auto add = [&](const VisitedLocation& l) {
     if (only_planned && l.t_s <= t_s) return;
-    if (unseen_in != nullptr && unseen_in->is_known(unseen_in->limits().cell_of(l.position))) {
-      return;
-    }
-    if (sight_in != nullptr && !in_sight(*sight_in, l.position, f)) return;
     penalty += visited_weight((l.position - f).norm(), t_s - l.t_s, radius, config.tau_s);
-  });
+  };
+  const bool ask_map = own_map != nullptr && (config.unseen_only || config.line_of_sight);
+  if (!ask_map) {
+    memory.for_each_other_visited(f, radius, add);  // the default: no map lookups per entry
+  } else {
+    memory.for_each_other_visited(f, radius, [&](const VisitedLocation& l) {
+      if (config.unseen_only && own_map->is_known(own_map->limits().cell_of(l.position))) return;
+      if (config.line_of_sight && !in_sight(*own_map, l.position, f)) return;
+      add(l);
+    });
+  }
   if (config.saturate) penalty = 1.0 - std::exp(-penalty);
   return k - config.gamma * penalty;  // Eq. 7
 }
