@@ -18,6 +18,7 @@ constexpr double kRightPx = 20.0;
 constexpr double kTopPx = 36.0;
 constexpr double kBottomPx = 50.0;
 constexpr double kFontPx = 12.0;
+constexpr double kCapPx = 4.0;  // half width of an error bar's cap
 
 struct Range {
   double lo = std::numeric_limits<double>::infinity();
@@ -130,40 +131,104 @@ struct LegendLine {
   bool box = false;
 };
 
-void draw_plot_legend(cairo_t* cr, const Frame& f, const std::vector<LegendLine>& lines) {
+std::vector<LegendLine> named_lines(const std::vector<LegendLine>& lines) {
   std::vector<LegendLine> named;
   for (const LegendLine& l : lines) {
     if (!l.name.empty()) named.push_back(l);
   }
-  if (named.empty()) return;
+  return named;
+}
+
+/// The legend's box in pixels: where it starts and how large it is.
+struct LegendBox {
+  double x0 = 0.0, y0 = 0.0, w = 0.0, h = 0.0;
+  bool contains(double x, double y) const { return x >= x0 && x <= x0 + w && y >= y0 && y <= y0 + h; }
+};
+
+enum class Corner { kTopRight, kTopLeft, kBottomRight, kBottomLeft };
+
+LegendBox legend_box(cairo_t* cr, const Frame& f, const std::vector<LegendLine>& named,
+                     Corner corner) {
   detail::use_font(cr, kFontPx);
   double text_w = 0.0;
   for (const LegendLine& l : named) text_w = std::max(text_w, detail::text_width(cr, l.name));
-  const double w = text_w + 40.0;
-  const double h = 18.0 * static_cast<double>(named.size()) + 8.0;
-  const double x0 = f.right - w - 8.0;
-  const double y0 = f.top + 8.0;
-  cairo_rectangle(cr, x0, y0, w, h);
+  LegendBox b{.w = text_w + 40.0, .h = 18.0 * static_cast<double>(named.size()) + 8.0};
+  const bool right = corner == Corner::kTopRight || corner == Corner::kBottomRight;
+  const bool top = corner == Corner::kTopRight || corner == Corner::kTopLeft;
+  b.x0 = right ? f.right - b.w - 8.0 : f.left + 8.0;
+  b.y0 = top ? f.top + 8.0 : f.bottom - b.h - 8.0;
+  return b;
+}
+
+void draw_plot_legend(cairo_t* cr, const Frame& f, const std::vector<LegendLine>& lines,
+                      Corner corner = Corner::kTopRight) {
+  const std::vector<LegendLine> named = named_lines(lines);
+  if (named.empty()) return;
+  const LegendBox b = legend_box(cr, f, named, corner);
+  cairo_rectangle(cr, b.x0, b.y0, b.w, b.h);
   detail::set_color(cr, rgb(255, 255, 255, 0.85));
   cairo_fill_preserve(cr);
   detail::set_color(cr, rgb(150, 150, 150));
   cairo_set_line_width(cr, 1.0);
   cairo_stroke(cr);
   for (std::size_t i = 0; i < named.size(); ++i) {
-    const double y = y0 + 16.0 + 18.0 * static_cast<double>(i);
+    const double y = b.y0 + 16.0 + 18.0 * static_cast<double>(i);
     detail::set_color(cr, named[i].color);
     if (named[i].box) {
-      cairo_rectangle(cr, x0 + 6.0, y - 9.0, 20.0, 10.0);
+      cairo_rectangle(cr, b.x0 + 6.0, y - 9.0, 20.0, 10.0);
       cairo_fill(cr);
     } else {
       cairo_set_line_width(cr, 2.0);
-      cairo_move_to(cr, x0 + 6.0, y - 4.0);
-      cairo_line_to(cr, x0 + 26.0, y - 4.0);
+      cairo_move_to(cr, b.x0 + 6.0, y - 4.0);
+      cairo_line_to(cr, b.x0 + 26.0, y - 4.0);
       cairo_stroke(cr);
     }
     detail::set_color(cr, rgb(0, 0, 0));
-    detail::draw_text(cr, named[i].name, x0 + 32.0, y, Align::kLeft);
+    detail::draw_text(cr, named[i].name, b.x0 + 32.0, y, Align::kLeft);
   }
+}
+
+double error_at(const std::vector<double>& errors, std::size_t i) {
+  return errors.empty() ? 0.0 : std::abs(errors[i]);
+}
+
+/// How much of the line plot's data would lie under the legend in that corner: points sampled
+/// every few pixels along each series' segments and error bars.
+std::size_t data_under(const LegendBox& b, const Frame& f, const std::vector<Series>& series) {
+  std::size_t count = 0;
+  const auto sample = [&](double x0, double y0, double x1, double y1) {
+    const int steps = 1 + static_cast<int>(std::hypot(x1 - x0, y1 - y0) / 3.0);
+    for (int k = 0; k <= steps; ++k) {
+      const double t = static_cast<double>(k) / steps;
+      count += b.contains(x0 + t * (x1 - x0), y0 + t * (y1 - y0));
+    }
+  };
+  for (const Series& s : series) {
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+      const double x = f.px(s.x[i]);
+      sample(x, f.py(s.y[i] - error_at(s.y_error, i)), x, f.py(s.y[i] + error_at(s.y_error, i)));
+      if (i > 0) sample(f.px(s.x[i - 1]), f.py(s.y[i - 1]), x, f.py(s.y[i]));
+    }
+  }
+  return count;
+}
+
+/// The corner whose legend covers the least data; the top right on a tie.
+Corner legend_corner(cairo_t* cr, const Frame& f, const std::vector<LegendLine>& lines,
+                     const std::vector<Series>& series) {
+  const std::vector<LegendLine> named = named_lines(lines);
+  if (named.empty()) return Corner::kTopRight;
+  Corner best = Corner::kTopRight;
+  std::size_t best_count = std::numeric_limits<std::size_t>::max();
+  for (const Corner c :
+       {Corner::kTopRight, Corner::kTopLeft, Corner::kBottomRight, Corner::kBottomLeft}) {
+    const std::size_t n = data_under(legend_box(cr, f, named, c), f, series);
+    if (n < best_count) {
+      best = c;
+      best_count = n;
+    }
+  }
+  return best;
 }
 
 void check_series(const Series& s) {
@@ -182,16 +247,12 @@ void check_bars(const BarPlot& plot) {
   }
 }
 
-double error_at(const std::vector<double>& errors, std::size_t i) {
-  return errors.empty() ? 0.0 : std::abs(errors[i]);
-}
-
 void draw_series(cairo_t* cr, const Frame& f, const Series& s, const Color& color) {
   detail::set_color(cr, color);
   cairo_set_line_width(cr, 1.2);
   for (std::size_t i = 0; i < s.y_error.size(); ++i) {
     draw_error_bar(cr, f.px(s.x[i]), f.py(s.y[i] - error_at(s.y_error, i)),
-                   f.py(s.y[i] + error_at(s.y_error, i)), 4.0);
+                   f.py(s.y[i] + error_at(s.y_error, i)), kCapPx);
   }
   if (s.line && !s.x.empty()) {
     cairo_set_line_width(cr, 2.0);
@@ -262,7 +323,9 @@ void render_plot(const LinePlot& plot,
   detail::draw_to_file(path, options.width_px, options.height_px, [&](cairo_t* cr) {
     draw_axes(cr, f, plot.title, plot.x_label, plot.y_label);
     cairo_save(cr);
-    cairo_rectangle(cr, f.left, f.top, f.right - f.left, f.bottom - f.top);
+    // Clipped to the plot area, widened by an error bar's cap so that the caps of the first
+    // and last points are whole.
+    cairo_rectangle(cr, f.left - kCapPx, f.top, f.right - f.left + 2.0 * kCapPx, f.bottom - f.top);
     cairo_clip(cr);
     for (std::size_t k = 0; k < plot.series.size(); ++k) {
       const Color color = plot.series[k].color.value_or(palette_color(k));
@@ -270,7 +333,7 @@ void render_plot(const LinePlot& plot,
       legend.push_back({plot.series[k].name, color});
     }
     cairo_restore(cr);
-    draw_plot_legend(cr, f, legend);
+    draw_plot_legend(cr, f, legend, legend_corner(cr, f, legend, plot.series));
   });
 }
 

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -116,6 +118,39 @@ TEST(RenderPlot, TheLegendDoesNotCoverTheBars) {
     }
   }
   EXPECT_EQ(covered, 0u);
+}
+
+// Pixels of exactly (0, 0, 200) in one quarter of the image.
+std::size_t blue_pixels(const PngImage& image, bool left, bool top) {
+  std::size_t n = 0;
+  const int w = image.width() / 2, h = image.height() / 2;
+  for (int y = top ? 0 : h; y < (top ? h : image.height()); ++y) {
+    for (int x = left ? 0 : w; x < (left ? w : image.width()); ++x) {
+      const Rgb8 c = image.at(x, y);
+      n += c.r == 0 && c.g == 0 && c.b == 200;
+    }
+  }
+  return n;
+}
+
+TEST(RenderPlot, TheLineLegendMovesToTheCornerWithoutData) {
+  const TempDir dir;
+  // A band of (0, 0, 200) lines rising into the top right corner, where the legend used to
+  // sit: the top left quarter holds no data, so the (0, 0, 200) found there is the legend's
+  // line sample.
+  LinePlot plot{"", "", "", {}, {}, {}};
+  for (int k = 0; k < 8; ++k) {
+    const double down = 0.02 * k;
+    plot.series.push_back({k == 0 ? "rising" : "", {0, 1, 2, 3, 4},
+                           {0.0, 0.5 - down, 1.0 - down, 2.5 - down, 4.0 - down}, {}, rgb(0, 0, 200)});
+  }
+  plot.y_range = {{0.0, 4.0}};
+  render_plot(plot, dir / "p.png");
+  EXPECT_GT(blue_pixels(PngImage(dir / "p.png"), true, true), 20u);
+  // Falling: the legend stays in the empty top right.
+  for (Series& s : plot.series) std::reverse(s.y.begin(), s.y.end());
+  render_plot(plot, dir / "q.png");
+  EXPECT_GT(blue_pixels(PngImage(dir / "q.png"), false, true), 20u);
 }
 
 TEST(RenderPlot, RejectsInconsistentSeries) {
