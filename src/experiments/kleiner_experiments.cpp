@@ -370,24 +370,42 @@ void fig3ab_report(const std::vector<RunResult>& results, const fs::path& out) {
   }
 }
 
-// Position errors of a team's corrected trajectories in their group's frame, under ONE rigid
-// alignment for all of them (a merged map is only as good as the robots agree): NaN when the
-// robots are not all in one group.
-double team_error_m(const TagSlamPipelineResult& r) {
+// Mean position error of one group's corrected trajectories under ONE rigid alignment: a
+// merged map is only as good as its robots agree.
+double group_error_m(const TagSlamPipelineResult& r, const std::vector<std::size_t>& group) {
   std::vector<eval::PosePair> pairs;
-  for (const RobotOutcome& robot : r.robots) {
+  for (const std::size_t k : group) {
+    const RobotOutcome& robot = r.robots[k];
     if (robot.truth.empty()) return std::nan("");
     const eval::Association a = eval::associate(robot.corrected, robot.truth);
     pairs.insert(pairs.end(), a.pairs.begin(), a.pairs.end());
   }
-  if (r.team.groups.size() != 1 || pairs.size() < 2) return std::nan("");
+  if (pairs.size() < 2) return std::nan("");
   return eval::absolute_trajectory_error(pairs).position_m.mean;
+}
+
+// The team's error when every robot joined one map; NaN when the runs split into groups.
+double team_error_m(const TagSlamPipelineResult& r) {
+  if (r.team.groups.size() != 1) return std::nan("");
+  return group_error_m(r, r.team.groups.front());
+}
+
+// The mean over the groups of a split team of each group's own error: each part of a split
+// map is only as good as its robots agree.
+double groups_error_m(const TagSlamPipelineResult& r) {
+  double sum = 0.0;
+  for (const std::vector<std::size_t>& group : r.team.groups) sum += group_error_m(r, group);
+  return sum / static_cast<double>(r.team.groups.size());
 }
 
 std::map<std::string, double> team_run(const RunSpec& spec) {
   const std::string& map = spec.params.at("map");
   const std::size_t robots = std::stoul(spec.params.at("robots"));
-  const KleinerScenario scenario{.noise = sim::OdometryNoiseLevel::kMedium, .run_seed = spec.seed};
+  KleinerScenario scenario{.noise = sim::OdometryNoiseLevel::kMedium, .run_seed = spec.seed};
+  // tour=cover: the search tour shared out, which covers most of the building; a number: each
+  // robot drives that many metres from its random start, so robots share few tags or none.
+  const std::string& tour = spec.params.at("tour");
+  if (tour != "cover") scenario.max_tour_m = std::stod(tour) * double(robots);
   const std::vector<Run> runs = simulate_kleiner_team(cached_world(map), scenario, robots);
   TagSlamPipelineConfig config;
   config.tracker.use_scan_matching = false;
@@ -410,6 +428,7 @@ std::map<std::string, double> team_run(const RunSpec& spec) {
   return {{"groups", static_cast<double>(r.team.groups.size())},
           {"merged", r.team.groups.size() == 1 ? 1.0 : 0.0},
           {"team_error_m", team_error_m(r)},
+          {"groups_error_m", groups_error_m(r)},
           {"robot_error_m", each_robot / static_cast<double>(robots)},
           {"tag_error_m", r.tag_errors_after ? r.tag_errors_after->position_m.mean : std::nan("")},
           {"tags", static_cast<double>(r.team.group_tags.front().size())},
@@ -538,10 +557,13 @@ Experiment kleiner_fig3ab_maps_experiment() {
 Experiment kleiner_team_experiment() {
   return {"kleiner-team",
           "Kleiner Sec. IV: 1-3 robots starting at unknown places and times, merged through "
-          "shared tags: team vs single-robot error",
+          "shared tags: team vs single-robot error; tours sharing out the search tour or of "
+          "100 / 50 m each (few shared tags, maps that split)",
           20,
           [] {
-            return cartesian_cells({{"map", {"589", "1240"}}, {"robots", {"1", "2", "3"}}});
+            return cartesian_cells({{"map", {"589", "1240"}},
+                                    {"robots", {"1", "2", "3"}},
+                                    {"tour", {"cover", "100", "50"}}});
           },
           team_run,
           team_report};
