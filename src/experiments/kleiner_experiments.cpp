@@ -253,13 +253,71 @@ std::map<std::string, double> error_decomposition(const TagSlamPipelineResult& r
   return out;
 }
 
+// Squared Mahalanobis distance of an estimate of a relative pose from the true one (3 dof:
+// 3 when the covariance is right).
+double relative_nees(const PoseWithCovariance& estimate, const Pose2& truth) {
+  Vec3 e = estimate.pose.vector() - truth.vector();
+  e.z() = wrap_angle(e.z());
+  return e.dot(estimate.cov.ldlt().solve(e));
+}
+
+// How the scan matcher did on this run, against the truth: every scan match the tracker made
+// (fused or rejected by its odometry gate) is relative to its keyframe, as is the pure odometry
+// since that keyframe it was checked against; both are scored against the true motion between
+// the two instants. Shares of scans matched and gated; the mean NEES (3 dof) of the matches,
+// of the odometry and of their fusion (what a keyframe step carries into the edges); and for
+// the gated matches the share where the match was nearer the true translation than the
+// odometry (a gate that rejects good matches throws away the laser's evidence of slip).
+std::map<std::string, double> laser_diagnostics(const RobotOutcome& robot) {
+  double match = 0.0, odometry = 0.0, fused = 0.0, gated_better = 0.0;
+  std::size_t scored = 0, gated = 0, matched = 0;
+  for (const tracking::ScanLogEntry& s : robot.track.scans) {
+    if (s.status == tracking::ScanStatus::kMatched) ++matched;
+    if (s.status != tracking::ScanStatus::kMatched && !s.gated) continue;
+    const auto from = interpolate(robot.truth, s.keyframe_t_s);
+    const auto to = interpolate(robot.truth, s.t_s);
+    if (!from || !to) continue;
+    const Pose2 truth = from->between(*to);
+    match += relative_nees(s.match_relative, truth);
+    odometry += relative_nees(s.odometry_relative, truth);
+    fused += relative_nees(fuse(s.odometry_relative, s.match_relative), truth);
+    ++scored;
+    if (!s.gated) continue;
+    ++gated;
+    const auto distance = [&](const PoseWithCovariance& e) {
+      return (e.pose.translation() - truth.translation()).norm();
+    };
+    gated_better += distance(s.match_relative) < distance(s.odometry_relative) ? 1.0 : 0.0;
+  }
+  const double scans = static_cast<double>(robot.track.scans.size());
+  const auto mean = [](double sum, std::size_t n) { return n ? sum / double(n) : std::nan(""); };
+  return {{"laser_matched_share", scans > 0 ? double(matched) / scans : std::nan("")},
+          {"laser_gated_share", scans > 0 ? double(gated) / scans : std::nan("")},
+          {"laser_match_nees", mean(match, scored)},
+          {"laser_odometry_nees", mean(odometry, scored)},
+          {"laser_fused_nees", mean(fused, scored)},
+          {"laser_gated_match_better_share", mean(gated_better, gated)}};
+}
+
+// The seed of a run's simulation: that of the same repetition of the cell with the odometry
+// tracker, so that a laser cell tracks exactly the simulations of its odometry twin and the
+// two trackers compare paired (the tracker does not enter the simulation).
+std::uint64_t simulation_seed(const RunSpec& spec) {
+  Params simulated = spec.params;
+  const auto tracker = simulated.find("tracker");
+  if (tracker == simulated.end() || tracker->second == "odometry") return spec.seed;
+  tracker->second = "odometry";
+  return run_seed(spec.master_seed, simulated, spec.repetition);
+}
+
 // One simulated run, tracked as the cell's "tracker" says (odometry: the four encoders, the
 // IMU and the slip detector, the paper's Fig. 3 setting of correcting odometry-based
 // trajectories; laser: the same plus scan matching, as the paper's robot had a laser), then
 // corrected with the linear and with the non-linear variant.
 std::map<std::string, double> fig3ab_run(const RunSpec& spec) {
   const std::string& map = spec.params.at("map");
-  KleinerScenario scenario{.noise = noise_level(spec.params.at("noise")), .run_seed = spec.seed};
+  KleinerScenario scenario{.noise = noise_level(spec.params.at("noise")),
+                           .run_seed = simulation_seed(spec)};
   const auto drops = spec.params.find("drops");
   if (drops != spec.params.end() && drops->second == "dense") scenario.dropper = dense_dropper();
   // tour=return: after the search tour the robot drives back along it to the entry (not the
@@ -298,6 +356,7 @@ std::map<std::string, double> fig3ab_run(const RunSpec& spec) {
       {"tracking_s", r.tracking_seconds},
       {"correction_s", r.slam_seconds}};
   out.merge(decomposition);
+  if (config.tracker.use_scan_matching) out.merge(laser_diagnostics(robot));
   out["oracle_edge_weights_mean_m"] = edge_weight_oracle_m(r, run, config.slam);
   // How well the slip detector did on this run (samples labelled slipping or stuck).
   const tracking::ClassificationStats detection =

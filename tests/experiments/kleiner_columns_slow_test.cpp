@@ -74,5 +74,29 @@ TEST(KleinerFig3abColumns, TheEdgeWeightOracleDiscountsTheEdgesThatAreWrong) {
   EXPECT_NEAR(clean.at("oracle_edge_weights_mean_m"), clean.at("corrected_mean_m"), 0.005);
 }
 
+// A laser cell tracks the simulation of its odometry twin (same repetition), so the two
+// trackers compare paired. On 263 m^2 at bad noise, repetition 2 of the sweep (master seed 1):
+// the odometry tracker's corrected error misses 0.25 m (0.311 m, missed slip lengthens the
+// edges), scan matching brings it to 0.177 m (docs/tags.md, session 7). Without the pairing the
+// laser run would simulate another drive (another odometry error).
+TEST(KleinerFig3abColumns, TheLaserTrackerCorrectsTheOdometryTwinsDriveBetterAtBadNoise) {
+  std::map<std::string, std::map<std::string, double>> by_tracker;
+  for (const std::string tracker : {"odometry", "laser"}) {
+    const Params cell{{"map", "263"}, {"noise", "bad"}, {"tracker", tracker},
+                      {"drops", "preset"}, {"tour", "search"}};
+    const RunSpec spec{.params = cell, .repetition = 2, .seed = run_seed(1, cell, 2),
+                       .master_seed = 1};
+    by_tracker[tracker] = find_experiment("kleiner-fig3ab").run(spec);
+  }
+  const auto& odometry = by_tracker.at("odometry");
+  const auto& laser = by_tracker.at("laser");
+  EXPECT_DOUBLE_EQ(laser.at("odometry_mean_m"), odometry.at("odometry_mean_m"));
+  EXPECT_GT(odometry.at("corrected_mean_m"), 0.25);
+  EXPECT_LT(laser.at("corrected_mean_m"), 0.25);
+  EXPECT_LT(laser.at("corrected_mean_m"), odometry.at("corrected_mean_m") - 0.05);
+  EXPECT_FALSE(odometry.contains("laser_match_nees"));
+  EXPECT_GT(laser.at("laser_matched_share"), 0.5);
+}
+
 }  // namespace
 }  // namespace rfidslam::experiments
