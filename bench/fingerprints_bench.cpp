@@ -19,6 +19,7 @@
 
 #include "rfidslam/eval/ate.hpp"
 #include "rfidslam/fingerprints/pipeline.hpp"
+#include "rfidslam/fingerprints/reduced_graph.hpp"
 #include "rfidslam/fingerprints/synthetic.hpp"
 
 namespace rfidslam::fingerprints {
@@ -60,6 +61,10 @@ FingerprintConfig scalable() {
   // From the orientation-first start dog-leg's third step changes chi2 by < 1e-4 relative: stop
   // there (3 factorisations instead of 4, the same chi2 and error at 10^4 and 10^5).
   c.optimizer.function_tolerance = 1e-4;
+  // Reduced pose graph (session 7): revisits join the places of earlier keyframes, so the
+  // graph solved follows the area; then 50 Gauss-Seidel sweeps on the keyframe graph (at 10^5
+  // error 0.507 m against the keyframe graph's 0.509, factor flops x1/64; docs, session 7).
+  c.graph_reduced = true;
   return c;
 }
 
@@ -71,6 +76,16 @@ double mean_error_m(const std::vector<Pose2>& poses, const Run& run) {
     pairs.push_back({run.truth[k].t_s, poses[k], run.truth[k].pose});
   }
   return eval::absolute_trajectory_error(pairs).position_m.mean;
+}
+
+/// Loop closures whose two nodes lie more than 1 m apart in truth (the experiments' rule).
+double false_loops(const FingerprintSlamResult& r, const Run& run) {
+  std::size_t n = 0;
+  for (const LoopClosure& l : r.loop_closures) {
+    n += (run.truth[l.candidate.i].pose.translation() -
+          run.truth[l.candidate.j].pose.translation()).norm() > 1.0;
+  }
+  return double(n);
 }
 
 double peak_rss_gib() {
@@ -97,17 +112,13 @@ void BM_PipelineScale(benchmark::State& state) {
   }
   state.counters["tags"] = double(run.tag_truth.size());
   state.counters["loops"] = double(r.loop_closures.size());
-  state.counters["false_loops"] = 0.0;
-  for (const LoopClosure& l : r.loop_closures) {
-    const double gap = (run.truth[l.candidate.i].pose.translation() -
-                        run.truth[l.candidate.j].pose.translation()).norm();
-    state.counters["false_loops"] += gap > 1.0 ? 1.0 : 0.0;  // the experiments' rule
-  }
+  state.counters["false_loops"] = false_loops(r, run);
   state.counters["rejected_loops"] = double(r.rejected_loop_closures.size());
   state.counters["candidates"] = double(r.candidates.size());
   state.counters["pairs_classified"] = double(pairs);
   state.counters["entries_per_fp"] = double(postings) / double(r.estimate.size());
   state.counters["graph_vertices"] = double(r.graph.poses().size());
+  state.counters["graph_places"] = double(r.graph_places);
   state.counters["iterations"] = double(r.optimization.iterations);
   state.counters["error_m"] = mean_error_m(r.estimate, run);
   state.counters["odometry_error_m"] = mean_error_m(r.odometry, run);
@@ -144,6 +155,7 @@ void BM_KeyframeVsFullGraph(benchmark::State& state) {
   const FingerprintConfig keyed = scalable();
   FingerprintConfig full = keyed;
   full.graph_keyframe_spacing_m = 0.0;
+  full.graph_reduced = false;
   for (auto _ : state) {
     const PreparedRun prepared = prepare_run(run, keyed);
     const FingerprintSlamResult k = estimate(prepared, keyed);
@@ -214,6 +226,7 @@ void BM_KeyframeGraphOptions(benchmark::State& state) {
     PreparedRun prepared;
     for (const Setting& s : settings) {
       FingerprintConfig c = scalable();
+      c.graph_reduced = false;  // session 6's keyframe graph (BM_ReducedGraph compares)
       c.index_min_score = s.gate;
       if (prepared_for != s.gate) {
         prepared = prepare_run(run, c);
@@ -225,13 +238,8 @@ void BM_KeyframeGraphOptions(benchmark::State& state) {
       const std::string tag = "_" + std::to_string(int(s.spacing_m)) + "_" +
                               std::to_string(-s.tolerance_exp) + "_" +
                               std::to_string(int(std::lround(10 * s.gate)));
-      std::size_t false_loops = 0;
-      for (const LoopClosure& l : r.loop_closures) {
-        false_loops += (run.truth[l.candidate.i].pose.translation() -
-                        run.truth[l.candidate.j].pose.translation()).norm() > 1.0;
-      }
       state.counters["loops" + tag] = double(r.loop_closures.size());
-      state.counters["false" + tag] = double(false_loops);
+      state.counters["false" + tag] = false_loops(r, run);
       state.counters["pairs" + tag] = double(prepared.pairs_classified);
       state.counters["error_m" + tag] = mean_error_m(r.estimate, run);
       state.counters["chi2" + tag] = r.optimization.final_chi2;
@@ -248,6 +256,50 @@ BENCHMARK(BM_KeyframeGraphOptions)
     ->Arg(10000)
     ->Arg(100000)
     ->Arg(300000)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+
+/// The reduced pose graph against the keyframe graph on the same prepared run, by relaxation
+/// sweeps (0, 5, 20, 50; "full": every keyframe a vertex): loops, false loops (> 1 m apart in
+/// truth), loops rejected by chi2, vertices solved, mean error, optimisation CPU seconds and
+/// factor_flops of the graph solved.
+void BM_ReducedGraph(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const Run run = synthetic_uhf_run(warehouse(n));
+  struct Setting {
+    std::string name;
+    bool reduced;
+    std::size_t sweeps;
+  };
+  const std::vector<Setting> settings = {
+      {"full", false, 0}, {"reduced0", true, 0}, {"reduced5", true, 5},
+      {"reduced20", true, 20}, {"reduced50", true, 50}};
+  for (auto _ : state) {
+    const PreparedRun prepared = prepare_run(run, scalable());
+    for (const Setting& s : settings) {
+      FingerprintConfig c = scalable();
+      c.graph_reduced = s.reduced;
+      c.graph_relax_sweeps = s.sweeps;
+      const FingerprintSlamResult r = estimate(prepared, c);
+      graph::PoseGraph solved = r.graph;
+      if (s.reduced && !r.loop_closures.empty()) {
+        solved = build_reduced_graph(r.graph, assign_places(r.graph, r.loop_closures.size()));
+      }
+      const std::string tag = "_" + s.name;
+      state.counters["loops" + tag] = double(r.loop_closures.size());
+      state.counters["false" + tag] = false_loops(r, run);
+      state.counters["rejected" + tag] = double(r.rejected_loop_closures.size());
+      state.counters["vertices" + tag] = double(r.graph_places);
+      state.counters["error_m" + tag] = mean_error_m(r.estimate, run);
+      state.counters["optimize_cpu_s" + tag] = r.cpu_times.optimize_s - prepared.cpu_times.optimize_s;
+      state.counters["factor_flops" + tag] = factor_flops(solved);
+    }
+  }
+}
+BENCHMARK(BM_ReducedGraph)
+    ->Arg(10000)
+    ->Arg(100000)
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();

@@ -58,6 +58,8 @@ void FingerprintConfig::validate() const {
   require(non_negative(tag_boresight_range_m), "tag_boresight_range_m", "must be >= 0", bad);
   require(non_negative(graph_keyframe_spacing_m), "graph_keyframe_spacing_m", "must be >= 0",
           bad);
+  require(!graph_reduced || graph_keyframe_spacing_m > 0.0, "graph_reduced",
+          "needs graph_keyframe_spacing_m > 0", bad);
   require(positive(odometry_min_sigma_xy_m), "odometry_min_sigma_xy_m", "must be > 0", bad);
   require(positive(odometry_min_sigma_yaw_rad), "odometry_min_sigma_yaw_rad", "must be > 0",
           bad);

@@ -11,6 +11,7 @@
 
 #include <Eigen/Cholesky>
 
+#include "rfidslam/fingerprints/reduced_graph.hpp"
 #include "rfidslam/graph/edge_errors.hpp"
 #include "rfidslam/graph/initialization.hpp"
 #include "rfidslam/graph/robust_kernel.hpp"
@@ -55,12 +56,12 @@ std::vector<LoopClosure> to_loop_closures(const std::vector<LoopCandidate>& scre
   return out;
 }
 
-Info3 information_of(const Cov3& cov) {
-  Info3 info = cov.ldlt().solve(Mat3::Identity());
-  return 0.5 * (info + info.transpose());
-}
-
 }  // namespace
+
+Mat3 symmetric_inverse(const Mat3& m) {
+  const Mat3 inverse = m.ldlt().solve(Mat3::Identity());
+  return 0.5 * (inverse + inverse.transpose());
+}
 
 double StepTimes::total() const {
   return fingerprints_s + training_s + model_s + candidates_s + classify_s + screen_s +
@@ -166,7 +167,7 @@ graph::PoseEdge keyframe_loop_edge(const std::vector<Fingerprint>& combined,
   return {.from = VertexId{std::int64_t(b)},
           .to = VertexId{std::int64_t(a)},
           .measurement = o_j * o_i.inverse(),
-          .information = information_of(cov)};
+          .information = symmetric_inverse(cov)};
 }
 
 graph::PoseGraph build_keyframe_graph(const std::vector<Fingerprint>& combined,
@@ -184,7 +185,7 @@ graph::PoseGraph build_keyframe_graph(const std::vector<Fingerprint>& combined,
                 .to = VertexId{std::int64_t(keys[n + 1])},
                 .measurement = combined[keys[n]].odometry.pose.between(
                     combined[keys[n + 1]].odometry.pose),
-                .information = information_of(
+                .information = symmetric_inverse(
                     composed_odometry_covariance(combined, keys[n], keys[n + 1], config))});
   }
   for (const LoopClosure& loop : loops) g.add_edge(keyframe_loop_edge(combined, keys, loop, config));
@@ -223,14 +224,14 @@ graph::PoseEdge odometry_edge(std::size_t k, const Pose2& delta, const Fingerpri
   return {.from = VertexId{std::int64_t(k)},
           .to = VertexId{std::int64_t(k + 1)},
           .measurement = delta,
-          .information = information_of(odometry_covariance(delta, config))};
+          .information = symmetric_inverse(odometry_covariance(delta, config))};
 }
 
 graph::PoseEdge loop_edge(const LoopClosure& loop) {  // Sect. IV-C.3: expected relative pose 0
   return {.from = VertexId{std::int64_t(loop.candidate.j)},
           .to = VertexId{std::int64_t(loop.candidate.i)},
           .measurement = Pose2::identity(),
-          .information = information_of(loop.covariance)};
+          .information = symmetric_inverse(loop.covariance)};
 }
 
 namespace {
@@ -350,6 +351,23 @@ LoopVerdict judge_loop_edges(const graph::PoseGraph& graph,
 
 namespace {
 
+/// Optimises a graph with loop edges (first orientation_first when set).
+graph::OptimizeResult solve(graph::PoseGraph& graph, const FingerprintConfig& config) {
+  if (config.graph_orientation_first) graph::initialize_orientation_first(graph);
+  return optimize_loop_graph(graph, config);
+}
+
+/// r.graph (a keyframe graph with r.loop_closures' edges last) solved through its reduced graph:
+/// the places optimised, every keyframe placed from them, then the whole graph relaxed.
+void solve_reduced(const FingerprintConfig& config, FingerprintSlamResult& r) {
+  const std::vector<KeyframePlace> places = assign_places(r.graph, r.loop_closures.size());
+  graph::PoseGraph reduced = build_reduced_graph(r.graph, places);
+  r.graph_places = reduced.poses().size();
+  r.optimization = solve(reduced, config);
+  place_keyframes(reduced, places, r.graph);
+  relax_keyframes(r.graph, config.graph_relax_sweeps);
+}
+
 /// Builds and optimises the graph of r.loop_closures; then, while judge_loop_edges finds a loop
 /// edge inconsistent (chi2 above config.loop_max_chi2: the worst, to r.rejected_loop_closures;
 /// else kernel weight below config.loop_min_kernel_weight: all such, to
@@ -367,9 +385,11 @@ void optimize_with_consistent_loops(const PreparedRun& prepared, const Fingerpri
     } else {
       r.graph = build_pose_graph(prepared.combined, r.loop_closures, config);
     }
-    if (!r.loop_closures.empty()) {
-      if (config.graph_orientation_first) graph::initialize_orientation_first(r.graph);
-      r.optimization = optimize_loop_graph(r.graph, config);
+    r.graph_places = r.graph.poses().size();
+    if (!r.loop_closures.empty() && config.graph_reduced) {
+      solve_reduced(config, r);
+    } else if (!r.loop_closures.empty()) {
+      r.optimization = solve(r.graph, config);
     }
     r.estimate.clear();
     if (config.graph_keyframe_spacing_m > 0.0) {

@@ -68,12 +68,9 @@ TEST(FingerprintSlam, SelfSupervisedLabelsAgreeWithGroundTruth) {
   EXPECT_GT(double(agree) / double(t.size()), 0.97);
 }
 
-TEST(FingerprintSlam, ConsistencyCheckDropsAPlantedFalseLoopClosure) {
-  const RunData& run = scenario_run();
-  PreparedRun p = prepare_run(run, kIndexed);
-  const double clean = mean_ate(estimate(p, kIndexed).estimate, run);
-  // A certain (p = 1) candidate between two places > 5 m apart in truth, at an i with no other
-  // candidate within 2 m of travel (so screening keeps it) and >= 20 m of travel after j.
+/// A certain (p = 1) candidate between two places > 5 m apart in truth, at an i with no other
+/// candidate within 2 m of travel (so screening keeps it) and >= 20 m of travel after j.
+std::optional<LoopCandidate> false_closure(const PreparedRun& p, const RunData& run) {
   const auto travel = [&](std::size_t k) { return p.combined[k].odometry.travel_m; };
   const auto truth_gap = [&](std::size_t a, std::size_t b) {
     return (run.truth[a].pose.translation() - run.truth[b].pose.translation()).norm();
@@ -90,17 +87,42 @@ TEST(FingerprintSlam, ConsistencyCheckDropsAPlantedFalseLoopClosure) {
       }
     }
   }
-  ASSERT_TRUE(planted);
-  p.lc_positive.push_back(*planted);
-  const FingerprintSlamResult checked = estimate(p, kIndexed);
-  ASSERT_EQ(checked.rejected_loop_closures.size(), 1u);
-  EXPECT_EQ(checked.rejected_loop_closures[0].candidate, *planted);
-  EXPECT_NEAR(mean_ate(checked.estimate, run), clean, 1e-9);
+  return planted;
+}
+
+/// The scenario prepared under a config, with false_closure planted among its candidates, and
+/// the clean run's error.
+struct PlantedRun {
+  PreparedRun prepared;
+  double clean_error = 0.0;
+};
+
+/// Plants false_closure and expects config's consistency check to drop exactly it, the result
+/// then the clean run's.
+PlantedRun expect_planted_closure_rejected(const FingerprintConfig& config) {
+  const RunData& run = scenario_run();
+  PlantedRun out{.prepared = prepare_run(run, config)};
+  out.clean_error = mean_ate(estimate(out.prepared, config).estimate, run);
+  const std::optional<LoopCandidate> planted = false_closure(out.prepared, run);
+  EXPECT_TRUE(planted);
+  if (!planted) return out;
+  out.prepared.lc_positive.push_back(*planted);
+  const FingerprintSlamResult checked = estimate(out.prepared, config);
+  EXPECT_EQ(checked.rejected_loop_closures.size(), 1u);
+  if (!checked.rejected_loop_closures.empty()) {
+    EXPECT_EQ(checked.rejected_loop_closures[0].candidate, *planted);
+  }
+  EXPECT_NEAR(mean_ate(checked.estimate, run), out.clean_error, 1e-9);
+  return out;
+}
+
+TEST(FingerprintSlam, ConsistencyCheckDropsAPlantedFalseLoopClosure) {
+  const PlantedRun planted = expect_planted_closure_rejected(kIndexed);
   FingerprintConfig unchecked = kIndexed;
   unchecked.loop_max_chi2 = 0.0;  // the paper: every screened candidate is an edge
-  const FingerprintSlamResult kept = estimate(p, unchecked);
+  const FingerprintSlamResult kept = estimate(planted.prepared, unchecked);
   EXPECT_TRUE(kept.rejected_loop_closures.empty());
-  EXPECT_GT(mean_ate(kept.estimate, run), clean + 0.1);
+  EXPECT_GT(mean_ate(kept.estimate, scenario_run()), planted.clean_error + 0.1);
 }
 
 TEST(FingerprintSlam, RobustKernelStartsFromTheLeastSquaresSolution) {
@@ -344,6 +366,40 @@ TEST(KeyframeGraph, GivesAboutTheFullGraphsErrorOnAFixedSeedRun) {
   const double e_full = mean_ate(full.estimate, run);
   const double e_key = mean_ate(r.estimate, run);
   EXPECT_LT(std::abs(e_key - e_full), 0.05) << "full " << e_full << " keyframes " << e_key;
+}
+
+FingerprintConfig reduced_config() {
+  FingerprintConfig c = kIndexed;
+  c.graph_keyframe_spacing_m = 5.0;
+  c.graph_orientation_first = true;
+  c.graph_reduced = true;
+  return c;
+}
+
+TEST(ReducedGraph, GivesAboutTheKeyframeGraphsErrorOnAFixedSeedRun) {
+  const RunData& run = scenario_run();
+  const FingerprintConfig reduced = reduced_config();
+  FingerprintConfig keyed = reduced;
+  keyed.graph_reduced = false;
+  const PreparedRun p = prepare_run(run, reduced);
+  const FingerprintSlamResult k = estimate(p, keyed);
+  const FingerprintSlamResult r = estimate(p, reduced);
+  ASSERT_GE(k.loop_closures.size(), 3u);
+  EXPECT_EQ(r.loop_closures.size(), k.loop_closures.size());
+  EXPECT_TRUE(r.rejected_loop_closures.empty());
+  EXPECT_EQ(r.graph.poses().size(), k.graph.poses().size());  // every keyframe is output
+  EXPECT_LT(r.graph_places, k.graph_places);
+  const double e_key = mean_ate(k.estimate, run);
+  const double e_reduced = mean_ate(r.estimate, run);
+  EXPECT_LT(e_reduced, e_key + 0.05) << "keyframes " << e_key;
+  EXPECT_LT(e_reduced, 0.6 * mean_ate(r.odometry, run));
+}
+
+TEST(ReducedGraph, ConsistencyCheckStillDropsAPlantedFalseLoopClosure) {
+  // Merged rigidly, the false closure's keyframe sits at its wrong place; the sweeps over the
+  // whole keyframe graph let its odometry pull it back, so its chi2 shows (with 2 sweeps over
+  // the merged keyframes alone it stayed at 8.4, below the limit 16.27: measured).
+  expect_planted_closure_rejected(reduced_config());
 }
 
 TEST(FingerprintSlam, UnknownAntennaAndEmptyRunAreClearErrors) {

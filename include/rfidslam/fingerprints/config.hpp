@@ -110,6 +110,13 @@ struct FingerprintConfig {
   /// the last, every loop-closure node and the first inquiry past each further spacing of
   /// travel [m]; odometry composed between them; the other inquiries' poses interpolated.
   double graph_keyframe_spacing_m = 0.0;
+  /// Keyframe graph only. false: every keyframe is a vertex. true (scale): a reduced pose graph
+  /// (reduced_graph.hpp, cf. Johannsson et al. ICRA 2013): a keyframe closing a loop to an
+  /// earlier one joins that one's place, so the graph solved grows with the area, not the
+  /// time; every keyframe is then placed from its place, the whole keyframe graph relaxed by
+  /// graph_relax_sweeps Gauss-Seidel sweeps, and the loops judged in it.
+  bool graph_reduced = false;
+  std::size_t graph_relax_sweeps = 50;  ///< reduced graph: Gauss-Seidel sweeps afterwards
   /// Initial estimate of the optimiser. false: the odometry (paper). true (scale): spanning
   /// tree, then orientations, then positions linearly (graph::initialize_orientation_first), which
   /// survives a heading drift of many turns over a long run.

@@ -73,13 +73,19 @@ struct FingerprintSlamResult {
   /// config.loop_min_kernel_weight at the optimum: removed, and the graph solved without them
   std::vector<LoopClosure> pruned_loop_closures;
   graph::PoseGraph graph;  ///< optimised; vertex k = inquiry k (keyframe graph: keyframes only)
+  /// of the graph solved (config.graph_reduced: the reduced graph's, whose vertices are
+  /// `graph_places`; `graph` then holds every keyframe, placed and relaxed)
   graph::OptimizeResult optimization;
+  std::size_t graph_places = 0;  ///< vertices solved: graph's, or the reduced graph's places
   std::vector<Pose2> odometry;  ///< odometric pose per inquiry
   std::vector<Pose2> estimate;  ///< optimised pose per inquiry
   std::vector<double> times_s;  ///< inquiry times
   StepTimes times;
   StepTimes cpu_times;  ///< process CPU time (all threads) of each step
 };
+
+/// Inverse of a 3x3 covariance or information matrix, symmetrised.
+Mat3 symmetric_inverse(const Mat3& m);
 
 /// Motion-model covariance of the odometry increment `delta` (tangent order x, y, yaw).
 Cov3 odometry_covariance(const Pose2& delta, const FingerprintConfig& config);
