@@ -137,11 +137,13 @@ void fig3c_report(const std::vector<RunResult>& results, const fs::path& out) {
 // radius [m]>, s<tag spacing [m]>, m<magazine reserve> (ExploreConfig::magazine_reserve; the
 // default here is fig3c_config()'s 0, a fixed spacing until the magazine is empty), sat
 // (saturating penalty), open (UtilityConfig::open_ignores_past), unseen (unseen_only), los
-// (line_of_sight); "rfid" alone is the default.
+// (line_of_sight), once (count_place_once), own (skip_own_places), k<k(f) radius [m]>
+// (k0: no k(f)), d<tag drop stop [s]>; "rfid" alone is the default.
 const std::vector<std::string> kUtilitySettings{
     "none",        "full",          "rfid",       "rfid_g0.3", "rfid_g3", "rfid_r2.5",
     "rfid_g3_r2.5", "rfid_s4",      "rfid_s1",    "rfid_sat",  "rfid_g3_sat", "rfid_m0.5",
-    "rfid_m1",     "rfid_open",     "rfid_unseen", "rfid_los"};
+    "rfid_m1",     "rfid_open",     "rfid_unseen", "rfid_los", "rfid_once", "rfid_own",
+    "rfid_k0",     "rfid_d0"};
 // The cells where session 3 could not tell rfid from none, and two where it could; the two
 // teams of two on the large maps, where the magazine runs out, and two cells session 4 left
 // undecided (session 5); the default sweep's three undecided cells and the largest team on
@@ -171,6 +173,14 @@ explore::ExploreConfig utility_setting(const std::string& setting) {
       c.utility.unseen_only = true;
     } else if (token == "los") {
       c.utility.line_of_sight = true;
+    } else if (token == "once") {
+      c.utility.count_place_once = true;
+    } else if (token == "own") {
+      c.utility.skip_own_places = true;
+    } else if (token.size() > 1 && token[0] == 'k') {
+      c.utility.k_radius_m = std::stod(token.substr(1));
+    } else if (token.size() > 1 && token[0] == 'd') {
+      c.tag_drop_s = std::stod(token.substr(1));
     } else if (token.size() > 1 && token[0] == 'g') {
       c.utility.gamma = std::stod(token.substr(1));
     } else if (token.size() > 1 && token[0] == 'r') {

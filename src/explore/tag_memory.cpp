@@ -68,6 +68,14 @@ void RobotMemory::remove_other_frontiers_if(const std::function<bool(const Vec2&
   });
 }
 
+bool RobotMemory::self_visited(const Vec2& position, double t_s) const {
+  const CellIndex b = visited_.limits().cell_of(position);
+  if (!visited_.limits().contains(b)) return false;
+  const std::vector<Stamp>& stamps = visited_.at(b);
+  return std::any_of(stamps.begin(), stamps.end(),
+                     [&](const Stamp& s) { return s.robot == self_ && s.t_s <= t_s; });
+}
+
 std::vector<VisitedLocation> RobotMemory::visited_within(const Vec2& center, double radius) const {
   std::vector<VisitedLocation> out;
   for_each_bucket(center, radius, [&](const CellIndex& b, const Vec2& c) {

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "rfidslam/core/errors.hpp"
@@ -52,9 +53,23 @@ double frontier_utility(const Vec2& f, double t_s, const RobotMemory& memory,
   const double radius = config.visit_radius_m > 0.0 ? std::min(config.visit_radius_m, eps) : eps;
   const bool only_planned = config.open_ignores_past && k > 0.0;
   double penalty = 0.0;
+  // count_place_once: the entries of one bucket come one after another (same centre); the
+  // heaviest of them is added when the next bucket begins (and after the last).
+  Vec2 bucket = Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
+  double heaviest = 0.0;
   const auto add = [&](const VisitedLocation& l) {
     if (only_planned && l.t_s <= t_s) return;
-    penalty += visited_weight((l.position - f).norm(), t_s - l.t_s, radius, config.tau_s);
+    if (config.skip_own_places && memory.self_visited(l.position, t_s)) return;
+    const double w = visited_weight((l.position - f).norm(), t_s - l.t_s, radius, config.tau_s);
+    if (!config.count_place_once) {
+      penalty += w;
+    } else if (l.position == bucket) {
+      heaviest = std::max(heaviest, w);
+    } else {
+      penalty += heaviest;
+      bucket = l.position;
+      heaviest = w;
+    }
   };
   const bool ask_map = own_map != nullptr && (config.unseen_only || config.line_of_sight);
   if (!ask_map) {
@@ -66,6 +81,7 @@ double frontier_utility(const Vec2& f, double t_s, const RobotMemory& memory,
       add(l);
     });
   }
+  penalty += heaviest;  // the last bucket of count_place_once (0 otherwise)
   if (config.saturate) penalty = 1.0 - std::exp(-penalty);
   return k - config.gamma * penalty;  // Eq. 7
 }

@@ -257,6 +257,33 @@ TEST(Utility, LineOfSightAndUnseenOnlyAskTheRobotsMap) {
   EXPECT_NEAR(frontier_utility(f, 10.0, memory, u, &map), 0.0, 1e-9);
 }
 
+// Session 7's variants (docs/exploration.md): with count_place_once a bucket that two other
+// robots visited counts once; with skip_own_places others' visits where this robot has been
+// itself do not count (its planned, not yet driven places do).
+TEST(Utility, CountPlaceOnceAndSkipOwnPlacesChangeOnlyThePenalty) {
+  RobotMemory memory(RobotId{0}, MapLimits(0.5, Vec2(0.0, 0.0), 40, 40), TagMemoryConfig{});
+  const Vec2 f(5.25, 5.25);
+  const Vec2 corridor = f + Vec2(3.0, 0.0);  // weight 1 - 3/5 per visit
+  const Vec2 room = f + Vec2(0.0, 2.0);      // weight 1 - 2/5
+  memory.add_visited(corridor, 10.0, RobotId{1});
+  memory.add_visited(corridor, 10.0, RobotId{2});
+  memory.add_visited(room, 10.0, RobotId{1});
+  UtilityConfig u;
+  u.k_radius_m = 0.0;
+  EXPECT_NEAR(frontier_utility(f, 10.0, memory, u), -(0.4 + 0.4 + 0.6), 1e-9);
+  u.count_place_once = true;
+  EXPECT_NEAR(frontier_utility(f, 10.0, memory, u), -(0.4 + 0.6), 1e-9);
+  u.count_place_once = false;
+  u.skip_own_places = true;
+  EXPECT_NEAR(frontier_utility(f, 10.0, memory, u), -(0.4 + 0.4 + 0.6), 1e-9);
+  memory.add_visited(corridor, 5.0, RobotId{0});  // robot 0 drove the corridor too
+  memory.add_visited(room, 50.0, RobotId{0});     // and plans to get into the room
+  EXPECT_NEAR(frontier_utility(f, 10.0, memory, u), -0.6, 1e-9);
+  EXPECT_TRUE(memory.self_visited(corridor, 10.0));
+  EXPECT_FALSE(memory.self_visited(room, 10.0));
+  EXPECT_TRUE(memory.self_visited(room, 50.0));
+}
+
 TEST(RobotExplorer, BumpedCellsAreNeverPlannedThroughAndBlacklistHidesTargets) {
   ExploreConfig config;
   RobotExplorer ex = mapped_room(config);

@@ -87,6 +87,11 @@ class RobotMemory {
     });
   }
 
+  /// True when this robot itself was in the bucket of `position` at or before t_s (its own
+  /// V_r entry there; per bucket only the latest stamp is kept, so a later planned pass hides
+  /// an earlier visit).
+  bool self_visited(const Vec2& position, double t_s) const;
+
   /// The memory bucket of a position (one tag entry per bucket).
   CellIndex bucket_of(const Vec2& position) const { return visited_.limits().cell_of(position); }
 

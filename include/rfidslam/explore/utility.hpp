@@ -34,6 +34,17 @@ struct UtilityConfig {
   /// visit to f crosses no cell that this robot's map shows occupied. A robot behind a wall
   /// did not see f (other rooms, the corridor beside a room whose door it passed at an angle).
   bool line_of_sight = false;
+  /// A place counts once however many other robots visited it: per memory bucket only the
+  /// heaviest (newest) of the other robots' entries is summed. A corridor that three robots
+  /// drove tells no more about what lies beyond a frontier beside it than one robot's pass;
+  /// summed per robot, busy corridors and junctions price their side rooms out for everyone.
+  bool count_place_once = false;
+  /// Others' visits at places this robot has been itself (its own V_r bucket) do not count:
+  /// from there it saw what they saw, and its own map already says what lies beyond f. A
+  /// corridor that everyone drove, this robot included, no longer prices the door of a room
+  /// beside it; others' visits where this robot has not been (a corridor it saw only from
+  /// afar, rooms behind f) count as before.
+  bool skip_own_places = false;
   void validate() const;   ///< throws ConfigError naming the bad fields
 };
 
