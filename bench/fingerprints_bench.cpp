@@ -62,9 +62,11 @@ FingerprintConfig scalable() {
   // there (3 factorisations instead of 4, the same chi2 and error at 10^4 and 10^5).
   c.optimizer.function_tolerance = 1e-4;
   // Reduced pose graph (session 7): revisits join the places of earlier keyframes, so the
-  // graph solved follows the area; then 50 Gauss-Seidel sweeps on the keyframe graph (at 10^5
-  // error 0.507 m against the keyframe graph's 0.509, factor flops x1/64; docs, session 7).
+  // graph solved follows the area; then 50 Gauss-Seidel sweeps on the keyframe graph and two
+  // dog-leg iterations on it from there: at 3 x 10^5 the keyframe graph's error (0.862 m) in
+  // 0.76x its optimisation CPU; without the two, 1.007 m (docs, session 7).
   c.graph_reduced = true;
+  c.graph_polish_iterations = 2;
   return c;
 }
 
@@ -261,7 +263,8 @@ BENCHMARK(BM_KeyframeGraphOptions)
     ->UseRealTime();
 
 /// The reduced pose graph against the keyframe graph on the same prepared run, by relaxation
-/// sweeps (0, 5, 20, 50; "full": every keyframe a vertex): loops, false loops (> 1 m apart in
+/// sweeps (0 to 200) and polishing dog-leg iterations on the keyframe graph after them
+/// ("polish"; "full": every keyframe a vertex): loops, false loops (> 1 m apart in
 /// truth), loops rejected by chi2, vertices solved, mean error, optimisation CPU seconds and
 /// factor_flops of the graph solved.
 void BM_ReducedGraph(benchmark::State& state) {
@@ -271,16 +274,18 @@ void BM_ReducedGraph(benchmark::State& state) {
     std::string name;
     bool reduced;
     std::size_t sweeps;
+    int polish;
   };
   const std::vector<Setting> settings = {
-      {"full", false, 0}, {"reduced0", true, 0}, {"reduced5", true, 5},
-      {"reduced20", true, 20}, {"reduced50", true, 50}};
+      {"full", false, 0, 0},        {"reduced0", true, 0, 0},    {"reduced50", true, 50, 0},
+      {"reduced200", true, 200, 0}, {"polish1", true, 50, 1},    {"polish2", true, 50, 2}};
   for (auto _ : state) {
     const PreparedRun prepared = prepare_run(run, scalable());
     for (const Setting& s : settings) {
       FingerprintConfig c = scalable();
       c.graph_reduced = s.reduced;
       c.graph_relax_sweeps = s.sweeps;
+      c.graph_polish_iterations = s.polish;
       const FingerprintSlamResult r = estimate(prepared, c);
       graph::PoseGraph solved = r.graph;
       if (s.reduced && !r.loop_closures.empty()) {
@@ -300,6 +305,7 @@ void BM_ReducedGraph(benchmark::State& state) {
 BENCHMARK(BM_ReducedGraph)
     ->Arg(10000)
     ->Arg(100000)
+    ->Arg(300000)
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();

@@ -60,6 +60,7 @@ void FingerprintConfig::validate() const {
           bad);
   require(!graph_reduced || graph_keyframe_spacing_m > 0.0, "graph_reduced",
           "needs graph_keyframe_spacing_m > 0", bad);
+  require(graph_polish_iterations >= 0, "graph_polish_iterations", "must be >= 0", bad);
   require(positive(odometry_min_sigma_xy_m), "odometry_min_sigma_xy_m", "must be > 0", bad);
   require(positive(odometry_min_sigma_yaw_rad), "odometry_min_sigma_yaw_rad", "must be > 0",
           bad);

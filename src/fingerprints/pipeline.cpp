@@ -366,6 +366,11 @@ void solve_reduced(const FingerprintConfig& config, FingerprintSlamResult& r) {
   r.optimization = solve(reduced, config);
   place_keyframes(reduced, places, r.graph);
   relax_keyframes(r.graph, config.graph_relax_sweeps);
+  if (config.graph_polish_iterations > 0) {
+    FingerprintConfig polish = config;
+    polish.optimizer.max_iterations = config.graph_polish_iterations;
+    optimize_loop_graph(r.graph, polish);
+  }
 }
 
 /// Builds and optimises the graph of r.loop_closures; then, while judge_loop_edges finds a loop

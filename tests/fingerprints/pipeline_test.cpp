@@ -393,6 +393,12 @@ TEST(ReducedGraph, GivesAboutTheKeyframeGraphsErrorOnAFixedSeedRun) {
   const double e_reduced = mean_ate(r.estimate, run);
   EXPECT_LT(e_reduced, e_key + 0.05) << "keyframes " << e_key;
   EXPECT_LT(e_reduced, 0.6 * mean_ate(r.odometry, run));
+  // Two dog-leg iterations on the keyframe graph from the relaxed poses end at its optimum.
+  FingerprintConfig polished = reduced;
+  polished.graph_polish_iterations = 2;
+  const FingerprintSlamResult q = estimate(p, polished);
+  EXPECT_NEAR(graph::chi2(q.graph), graph::chi2(k.graph), 1e-3 * graph::chi2(k.graph));
+  EXPECT_NEAR(mean_ate(q.estimate, run), e_key, 0.005);
 }
 
 TEST(ReducedGraph, ConsistencyCheckStillDropsAPlantedFalseLoopClosure) {

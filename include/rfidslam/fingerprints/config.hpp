@@ -117,6 +117,9 @@ struct FingerprintConfig {
   /// graph_relax_sweeps Gauss-Seidel sweeps, and the loops judged in it.
   bool graph_reduced = false;
   std::size_t graph_relax_sweeps = 50;  ///< reduced graph: Gauss-Seidel sweeps afterwards
+  /// reduced graph: then at most this many dog-leg iterations on the whole keyframe graph from
+  /// the relaxed poses (0: none; each is one factorisation of the keyframe graph)
+  int graph_polish_iterations = 0;
   /// Initial estimate of the optimiser. false: the odometry (paper). true (scale): spanning
   /// tree, then orientations, then positions linearly (graph::initialize_orientation_first), which
   /// survives a heading drift of many turns over a long run.
