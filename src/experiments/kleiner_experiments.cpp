@@ -457,6 +457,14 @@ double groups_error_m(const TagSlamPipelineResult& r) {
   return sum / static_cast<double>(r.team.groups.size());
 }
 
+// Tags in the team's maps, all groups together (a tag belongs to one group: groups are the
+// robots tied by shared tags).
+std::size_t mapped_tags(const TagSlamPipelineResult& r) {
+  std::size_t n = 0;
+  for (const std::vector<tags::TagEstimate>& group : r.team.group_tags) n += group.size();
+  return n;
+}
+
 std::map<std::string, double> team_run(const RunSpec& spec) {
   const std::string& map = spec.params.at("map");
   const std::size_t robots = std::stoul(spec.params.at("robots"));
@@ -490,7 +498,7 @@ std::map<std::string, double> team_run(const RunSpec& spec) {
           {"groups_error_m", groups_error_m(r)},
           {"robot_error_m", each_robot / static_cast<double>(robots)},
           {"tag_error_m", r.tag_errors_after ? r.tag_errors_after->position_m.mean : std::nan("")},
-          {"tags", static_cast<double>(r.team.group_tags.front().size())},
+          {"tags", static_cast<double>(mapped_tags(r))},
           {"shared_tags", static_cast<double>(shared)}};
 }
 

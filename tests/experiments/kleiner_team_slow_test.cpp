@@ -37,6 +37,9 @@ TEST(KleinerTeam, ASplitMapReportsEachGroupsError) {
     EXPECT_TRUE(std::isnan(v.at("team_error_m"))) << "no one alignment for a split map";
     ASSERT_TRUE(std::isfinite(v.at("groups_error_m"))) << "each group has its own error";
     EXPECT_LT(v.at("groups_error_m"), 0.5);
+    // Every group's tags are counted, and robots of different groups share none.
+    EXPECT_GE(v.at("tags"), v.at("groups"));
+    EXPECT_EQ(v.at("shared_tags") == 0.0, v.at("groups") == 3.0) << "3 robots, no tag shared";
   }
   EXPECT_TRUE(split_seen) << "50 m tours from random starts in 589 m^2 should split a map";
 }
