@@ -254,7 +254,10 @@ std::map<std::string, double> error_decomposition(const TagSlamPipelineResult& r
 }
 
 // Squared Mahalanobis distance of an estimate of a relative pose from the true one (3 dof:
-// 3 when the covariance is right).
+// 3 when the covariance is right). Not eval::nees, which throws on a covariance that is not
+// positive definite: the tracker restarts the odometry since a keyframe from a zero covariance
+// and grows it by (distance, turn) steps, which add translation variance along the heading
+// only, so right after a keyframe it can be singular; one such scan must not end a sweep's run.
 double relative_nees(const PoseWithCovariance& estimate, const Pose2& truth) {
   Vec3 e = estimate.pose.vector() - truth.vector();
   e.z() = wrap_angle(e.z());
