@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 namespace rfidslam::fingerprints {
@@ -16,21 +17,36 @@ double squared_norm(const SparseCounts& a) {
 
 }  // namespace
 
-double sparse_dot(const SparseCounts& a, const SparseCounts& b) {
+namespace {
+
+/// Dot product and number of common tags of two sorted sparse vectors, in one merge.
+struct Overlap {
   double dot = 0.0;
+  std::size_t common = 0;
+};
+
+/// One pass over both vectors in tag order. Branch-free steps (session 8: the tags of two
+/// fingerprints interleave unpredictably); the dot adds the common tags' products in tag order
+/// and 0.0 for the others, which leaves a sum of positive terms bitwise unchanged.
+Overlap overlap(const SparseCounts& a, const SparseCounts& b) {
+  Overlap o;
   std::size_t i = 0;
   std::size_t j = 0;
   while (i < a.size() && j < b.size()) {
-    if (a[i].tag < b[j].tag) {
-      ++i;
-    } else if (b[j].tag < a[i].tag) {
-      ++j;
-    } else {
-      dot += a[i++].weight * b[j++].weight;
-    }
+    const std::uint64_t x = a[i].tag.value;
+    const std::uint64_t y = b[j].tag.value;
+    const bool same = x == y;
+    o.dot += same ? a[i].weight * b[j].weight : 0.0;
+    o.common += same;
+    i += x <= y;
+    j += y <= x;
   }
-  return dot;
+  return o;
 }
+
+}  // namespace
+
+double sparse_dot(const SparseCounts& a, const SparseCounts& b) { return overlap(a, b).dot; }
 
 double norm(const SparseCounts& a) { return std::sqrt(squared_norm(a)); }
 
@@ -40,21 +56,7 @@ double cosine_similarity(const SparseCounts& a, const SparseCounts& b) {
 }
 
 std::size_t union_size(const SparseCounts& a, const SparseCounts& b) {
-  std::size_t common = 0;
-  std::size_t i = 0;
-  std::size_t j = 0;
-  while (i < a.size() && j < b.size()) {
-    if (a[i].tag < b[j].tag) {
-      ++i;
-    } else if (b[j].tag < a[i].tag) {
-      ++j;
-    } else {
-      ++common;
-      ++i;
-      ++j;
-    }
-  }
-  return a.size() + b.size() - common;
+  return a.size() + b.size() - overlap(a, b).common;
 }
 
 void pair_features(const Fingerprint& a, const Fingerprint& b, std::span<double> out) {
@@ -62,9 +64,12 @@ void pair_features(const Fingerprint& a, const Fingerprint& b, std::span<double>
   if (b.antennas.size() != antennas || out.size() != 2 * antennas) {
     throw std::invalid_argument("pair_features: antenna counts or output size differ");
   }
-  for (std::size_t k = 0; k < antennas; ++k) {  // Eq. (4)
-    out[2 * k] = cosine_similarity(a.antennas[k], b.antennas[k]);
-    out[2 * k + 1] = std::log(double(union_size(a.antennas[k], b.antennas[k])) + 1.0);
+  for (std::size_t k = 0; k < antennas; ++k) {  // Eq. (4); cosine_similarity and union_size
+    const SparseCounts& x = a.antennas[k];      // from one merge
+    const SparseCounts& y = b.antennas[k];
+    const Overlap o = overlap(x, y);
+    out[2 * k] = x.empty() || y.empty() ? 0.0 : o.dot / (norm(x) * norm(y));
+    out[2 * k + 1] = std::log(double(x.size() + y.size() - o.common) + 1.0);
   }
 }
 

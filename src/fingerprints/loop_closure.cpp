@@ -79,8 +79,11 @@ std::vector<std::size_t> TagIndex::query(const Fingerprint& f, std::size_t horiz
                                          const IndexQuery& q, Scratch& scratch) const {
   std::vector<float>& score = scratch.score;
   std::vector<std::uint32_t>& touched = scratch.touched;
+  // Each added fingerprint enters `touched` at most once: sized once, filled by a count
+  // (session 8: branch-free, as most postings hit a score already touched).
   if (score.size() < fingerprint_.size()) score.resize(fingerprint_.size(), 0.0f);
-  touched.clear();
+  if (touched.size() < fingerprint_.size()) touched.resize(fingerprint_.size());
+  std::size_t count = 0;
   // Added fingerprints below the horizon: a prefix of the order of addition.
   const auto below = std::uint32_t(
       std::lower_bound(fingerprint_.begin(), fingerprint_.end(), horizon) - fingerprint_.begin());
@@ -102,7 +105,8 @@ std::vector<std::size_t> TagIndex::query(const Fingerprint& f, std::size_t horiz
       const auto w = float(w_ia);
       for (auto p = begin; p != end; ++p) {
         float& s = score[p->added];
-        if (s == 0.0f) touched.push_back(p->added);
+        touched[count] = p->added;
+        count += s == 0.0f;
         s += std::max(w * p->weight, kTiny);
       }
     }
@@ -111,28 +115,31 @@ std::vector<std::size_t> TagIndex::query(const Fingerprint& f, std::size_t horiz
   const auto better = [&](std::uint32_t x, std::uint32_t y) {
     return score[x] != score[y] ? score[x] > score[y] : x < y;
   };
+  // Only scores >= q.min_score can be taken (the greedy pass below stops at the first lower
+  // one), so the others are set aside before sorting: the same partners from a shorter sort.
+  const auto first = touched.begin();
+  const auto last = touched.begin() + std::ptrdiff_t(count);
+  const auto passing = std::partition(first, last, [&](std::uint32_t j) {
+    return double(score[j]) >= q.min_score;
+  });
+  const auto eligible = std::size_t(passing - first);
   // Greedy over the best m (doubled until q.count partners are taken or all are seen).
   std::vector<std::size_t> taken;  // added order
-  std::size_t m = std::min(touched.size(), std::max<std::size_t>(8 * q.count, 64));
+  std::size_t m = std::min(eligible, std::max<std::size_t>(8 * q.count, 64));
   for (;;) {
-    std::partial_sort(touched.begin(), touched.begin() + std::ptrdiff_t(m), touched.end(), better);
+    std::partial_sort(first, first + std::ptrdiff_t(m), passing, better);
     taken.clear();
-    bool gated = false;
     for (std::size_t k = 0; k < m && taken.size() < q.count; ++k) {
-      if (double(score[touched[k]]) < q.min_score) {
-        gated = true;  // sorted: every later one scores lower too
-        break;
-      }
       const double d = travel_[touched[k]];
       const bool apart = std::all_of(taken.begin(), taken.end(), [&](std::size_t o) {
         return std::abs(travel_[o] - d) >= q.visit_window_m;
       });
       if (apart) taken.push_back(touched[k]);
     }
-    if (gated || taken.size() == q.count || m == touched.size()) break;
-    m = std::min(touched.size(), 2 * m);
+    if (taken.size() == q.count || m == eligible) break;
+    m = std::min(eligible, 2 * m);
   }
-  for (const std::uint32_t j : touched) score[j] = 0.0f;
+  for (auto j = first; j != last; ++j) score[*j] = 0.0f;
   std::vector<std::size_t> out;
   out.reserve(taken.size());
   for (const std::size_t k : taken) out.push_back(fingerprint_[k]);

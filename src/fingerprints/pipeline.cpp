@@ -10,6 +10,7 @@
 #include <utility>
 
 #include <Eigen/Cholesky>
+#include <tbb/parallel_for.h>
 
 #include "rfidslam/fingerprints/reduced_graph.hpp"
 #include "rfidslam/graph/edge_errors.hpp"
@@ -39,9 +40,12 @@ class Stopwatch {
   std::clock_t cpu_ = std::clock();
 };
 
+/// Fingerprints with no tag on any antenna (distinct_tags 0, without forming the tag set:
+/// session 8, this serial pass sorted every fingerprint's ids).
 std::size_t count_empty(const std::vector<Fingerprint>& raw) {
   return static_cast<std::size_t>(std::count_if(raw.begin(), raw.end(), [](const Fingerprint& f) {
-    return distinct_tags(f) == 0;
+    return std::all_of(f.antennas.begin(), f.antennas.end(),
+                       [](const SparseCounts& a) { return a.empty(); });
   }));
 }
 
@@ -276,11 +280,12 @@ PreparedRun prepare_run(const Run& run, const FingerprintConfig& config) {
   PreparedRun p;
   p.antennas = antenna_count(run);
   {
-    // The raw fingerprints are freed once combined (at scale they are a third of the memory).
-    const std::vector<Fingerprint> raw =
-        make_fingerprints(run, p.antennas, odometry_at_inquiries(run));
+    // The raw fingerprints are freed once combined (at scale they are a third of the memory),
+    // in parallel (session 8: their 1 + A blocks per inquiry were freed serially).
+    std::vector<Fingerprint> raw = make_fingerprints(run, p.antennas, odometry_at_inquiries(run));
     p.empty_inquiries = count_empty(raw);
     p.combined = combine_fingerprints(raw, config);
+    tbb::parallel_for(std::size_t{0}, raw.size(), [&](std::size_t k) { raw[k] = Fingerprint{}; });
   }
   watch.lap(p.times.fingerprints_s, p.cpu_times.fingerprints_s);
   return prepare_combined(std::move(p), config, watch);

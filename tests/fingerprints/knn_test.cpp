@@ -9,7 +9,8 @@
 namespace rfidslam::fingerprints {
 namespace {
 
-std::vector<Neighbour> brute_force(const FeatureMatrix& m, std::span<const double> q,
+std::vector<Neighbour> brute_force(const FeatureMatrix& m,
+                                   std::span<const double> q,
                                    std::size_t k) {
   std::vector<Neighbour> all;
   for (std::size_t r = 0; r < m.rows(); ++r) {
@@ -17,9 +18,8 @@ std::vector<Neighbour> brute_force(const FeatureMatrix& m, std::span<const doubl
     for (std::size_t c = 0; c < m.dim; ++c) d += (m.row(r)[c] - q[c]) * (m.row(r)[c] - q[c]);
     all.push_back({r, d});
   }
-  std::sort(all.begin(), all.end(), [](const Neighbour& a, const Neighbour& b) {
-    return a.distance_sq < b.distance_sq;
-  });
+  std::sort(all.begin(), all.end(),
+            [](const Neighbour& a, const Neighbour& b) { return a.distance_sq < b.distance_sq; });
   all.resize(std::min(k, all.size()));
   return all;
 }
@@ -50,6 +50,26 @@ TEST(KnnClassifier, MatchesBruteForceOnRandomEightDimensionalData) {
   }
 }
 
+TEST(KnnClassifier, LeaveOneOutMatchesBruteForceOnAManyLeafTree) {
+  // Session 8 stores the rows in the tree's leaf order: training row i is found by position.
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  FeatureMatrix m{.dim = 4, .values = {}};
+  std::vector<std::uint8_t> labels;
+  for (int r = 0; r < 2000; ++r) {
+    for (int c = 0; c < 4; ++c) m.values.push_back(u(rng));
+    labels.push_back(m.values[m.values.size() - 4] > 0.0);
+  }
+  const KnnClassifier knn(m, labels, 16);
+  for (std::size_t i = 0; i < m.rows(); i += 7) {
+    const auto nearest = brute_force(m, m.row(i), 17);  // row i itself first (distance 0)
+    ASSERT_EQ(nearest.front().index, i);
+    std::size_t positives = 0;
+    for (std::size_t n = 1; n < nearest.size(); ++n) positives += labels[nearest[n].index];
+    EXPECT_DOUBLE_EQ(knn.posterior_without(i), double(positives) / 16.0) << "row " << i;
+  }
+}
+
 TEST(KnnClassifier, PosteriorIsTheShareOfPositivesByHand) {
   // 1-D rows 0..9; labels positive for rows >= 5. Query 5.2, k = 4: rows 5, 6, 4, 7 -> 3/4.
   FeatureMatrix m{.dim = 1, .values = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9}};
@@ -68,8 +88,7 @@ TEST(KnnClassifier, UsesAllRowsWhenFewerThanKAndRejectsBadInput) {
   const std::vector<double> q = {0.1, 0.1};
   EXPECT_EQ(knn.neighbours(q, 16).size(), 2u);
   EXPECT_DOUBLE_EQ(knn.posterior(q), 0.5);
-  EXPECT_THROW(KnnClassifier(FeatureMatrix{.dim = 2, .values = {}}, {}, 16),
-               std::invalid_argument);
+  EXPECT_THROW(KnnClassifier(FeatureMatrix{.dim = 2, .values = {}}, {}, 16), std::invalid_argument);
   EXPECT_THROW(KnnClassifier(m, {1}, 16), std::invalid_argument);
   EXPECT_THROW(KnnClassifier(m, {1, 0}, 0), std::invalid_argument);
   const std::vector<double> wrong = {0.1};

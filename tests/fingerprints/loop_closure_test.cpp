@@ -17,7 +17,8 @@ namespace {
 using testing::counts;
 using testing::fingerprint;
 
-std::vector<Fingerprint> tagged(const std::vector<std::pair<double, std::vector<std::uint64_t>>>& d) {
+std::vector<Fingerprint> tagged(
+    const std::vector<std::pair<double, std::vector<std::uint64_t>>>& d) {
   std::vector<Fingerprint> out;
   for (const auto& [travel, tags] : d) {
     SparseCounts c;
@@ -30,8 +31,8 @@ std::vector<Fingerprint> tagged(const std::vector<std::pair<double, std::vector<
 TEST(LoopHorizon, IsTheFirstFingerprintTooCloseInTravel) {
   const auto f = tagged({{0, {}}, {5, {}}, {19.9, {}}, {20, {}}, {25.5, {}}, {40, {}}});
   EXPECT_EQ(loop_horizon(f, 0, 20.0), 0u);
-  EXPECT_EQ(loop_horizon(f, 3, 20.0), 1u);   // 20 - 0 >= 20
-  EXPECT_EQ(loop_horizon(f, 4, 20.0), 2u);   // 25.5 - 5 >= 20, 25.5 - 19.9 < 20
+  EXPECT_EQ(loop_horizon(f, 3, 20.0), 1u);  // 20 - 0 >= 20
+  EXPECT_EQ(loop_horizon(f, 4, 20.0), 2u);  // 25.5 - 5 >= 20, 25.5 - 19.9 < 20
   EXPECT_EQ(loop_horizon(f, 5, 20.0), 4u);
 }
 
@@ -94,8 +95,8 @@ TEST(TagIndex, MinWeightSkipsFaintEntriesOnBothSides) {
 
 TEST(TagIndex, MatchesTagsOnlyOnTheSameAntenna) {
   TagIndex index;
-  index.add(0, fingerprint(0, 0, {counts({{5, 1.0}}), {}}));     // tag 5 on antenna 0
-  index.add(1, fingerprint(1, 0, {{}, counts({{5, 1.0}})}));     // tag 5 on antenna 1
+  index.add(0, fingerprint(0, 0, {counts({{5, 1.0}}), {}}));  // tag 5 on antenna 0
+  index.add(1, fingerprint(1, 0, {{}, counts({{5, 1.0}})}));  // tag 5 on antenna 1
   index.add(2, fingerprint(2, 0, {counts({{5, 1.0}}), counts({{5, 1.0}})}));
   const IndexQuery q{.count = 1, .max_posting = 100, .visit_window_m = 0.0};
   const Fingerprint only_0 = fingerprint(30, 0, {counts({{5, 2.0}}), {}});
@@ -120,32 +121,37 @@ TEST(TagIndex, MatchesBruteForceGreedyBySummedCosine) {
     }
     f.push_back(fingerprint(0.5 * i, 0.0, antennas));
   }
-  const IndexQuery q{.count = 5, .max_posting = 100000, .visit_window_m = 1.2};
-  TagIndex index;
-  std::size_t compared = 0;
-  for (std::size_t i = 0; i < f.size(); ++i) {
-    const std::size_t horizon = loop_horizon(f, i, 20.0);
-    std::vector<std::pair<double, std::size_t>> brute;  // (-score, j)
-    for (std::size_t j = 0; j < horizon; ++j) {
-      double score = 0.0;
-      for (std::size_t a = 0; a < 2; ++a) score += cosine_similarity(f[i].antennas[a], f[j].antennas[a]);
-      if (score > 0.0) brute.emplace_back(-score, j);
+  // Without and with a gate (session 8: gated scores are set aside before the sort).
+  for (const double gate : {0.0, 0.5}) {
+    const IndexQuery q{.count = 5, .max_posting = 100000, .visit_window_m = 1.2, .min_score = gate};
+    TagIndex index;
+    std::size_t compared = 0;
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      const std::size_t horizon = loop_horizon(f, i, 20.0);
+      std::vector<std::pair<double, std::size_t>> brute;  // (-score, j)
+      for (std::size_t j = 0; j < horizon; ++j) {
+        double score = 0.0;
+        for (std::size_t a = 0; a < 2; ++a)
+          score += cosine_similarity(f[i].antennas[a], f[j].antennas[a]);
+        if (score > 0.0 && score >= gate) brute.emplace_back(-score, j);
+      }
+      std::sort(brute.begin(), brute.end());
+      std::vector<std::size_t> expected;
+      for (const auto& b : brute) {
+        if (expected.size() == q.count) break;
+        const bool apart = std::all_of(expected.begin(), expected.end(), [&](std::size_t o) {
+          return std::abs(f[o].odometry.travel_m - f[b.second].odometry.travel_m) >=
+                 q.visit_window_m;
+        });
+        if (apart) expected.push_back(b.second);
+      }
+      std::sort(expected.begin(), expected.end());
+      compared += expected.size();
+      EXPECT_EQ(index.query(f[i], horizon, q), expected) << "query " << i << " gate " << gate;
+      index.add(i, f[i]);
     }
-    std::sort(brute.begin(), brute.end());
-    std::vector<std::size_t> expected;
-    for (const auto& b : brute) {
-      if (expected.size() == q.count) break;
-      const bool apart = std::all_of(expected.begin(), expected.end(), [&](std::size_t o) {
-        return std::abs(f[o].odometry.travel_m - f[b.second].odometry.travel_m) >= q.visit_window_m;
-      });
-      if (apart) expected.push_back(b.second);
-    }
-    std::sort(expected.begin(), expected.end());
-    compared += expected.size();
-    EXPECT_EQ(index.query(f[i], horizon, q), expected) << "query " << i;
-    index.add(i, f[i]);
+    EXPECT_GT(compared, gate > 0.0 ? 200u : 1000u);
   }
-  EXPECT_GT(compared, 1000u);
 }
 
 TEST(CandidatePairs, IndexBuiltOnceAnswersAsTheGrowingIndex) {
@@ -188,8 +194,16 @@ TEST(CandidatePairs, CoarseToFineRefinesEachPartnerToItsBestNeighbour) {
   // Tags 1-3 at 0-2 m, 10 at 20-23 m ... the query at 40 m sees {1, 2}: posted every 4th
   // fingerprint (0, 4, ...) is fingerprint 0 ({1}); its neighbours within 3 are 1 ({1, 2}, the
   // exact match) and 2, 3: the refined partner is 1.
-  const auto f = tagged({{0.0, {1}}, {0.5, {1, 2}}, {1.0, {2, 3}}, {1.5, {3}}, {2.0, {9}},
-                         {20, {10}}, {21, {10}}, {22, {10}}, {23, {10}}, {40, {1, 2}}});
+  const auto f = tagged({{0.0, {1}},
+                         {0.5, {1, 2}},
+                         {1.0, {2, 3}},
+                         {1.5, {3}},
+                         {2.0, {9}},
+                         {20, {10}},
+                         {21, {10}},
+                         {22, {10}},
+                         {23, {10}},
+                         {40, {1, 2}}});
   FingerprintConfig config{.search = CandidateSearch::kInvertedIndex, .index_coarse_stride = 4};
   EXPECT_TRUE(is_posted(0, config));
   EXPECT_FALSE(is_posted(1, config));
@@ -205,12 +219,8 @@ TEST(CandidatePairs, CoarseToFineRefinesEachPartnerToItsBestNeighbour) {
 
 TEST(ScreenCandidates, KeepsTheBestWithinTheWindowByHand) {
   // Outgoing nodes at travel 20, 20.8, 21.6, 30, 30.5; node 4 has more tag ids than node 3.
-  const auto f = tagged({{0, {1}},
-                         {20, {1}},
-                         {20.8, {1}},
-                         {21.6, {1}},
-                         {30, {1, 2}},
-                         {30.5, {1, 2, 3}}});
+  const auto f =
+      tagged({{0, {1}}, {20, {1}}, {20.8, {1}}, {21.6, {1}}, {30, {1, 2}}, {30.5, {1, 2, 3}}});
   const std::vector<LoopCandidate> c = {
       {1, 0, 0.9}, {2, 0, 0.85}, {3, 0, 0.8}, {4, 0, 0.8125}, {5, 0, 0.8125}};
   const auto kept = screen_candidates(c, f, {});
@@ -233,7 +243,8 @@ TEST(SupportedCandidates, KeepsClosuresWithASequenceConsistentNeighbourByHand) {
   // First pass at travel 0, 2, 4, 8, 9 (odometric x = travel); the second pass returns over
   // it at travel 32, 34, 35, 38 (x = travel - 30).
   std::vector<Fingerprint> f;
-  for (const double d : {0.0, 2.0, 4.0, 8.0, 9.0}) f.push_back(fingerprint(d, 0.0, {}, Pose2(d, 0, 0)));
+  for (const double d : {0.0, 2.0, 4.0, 8.0, 9.0})
+    f.push_back(fingerprint(d, 0.0, {}, Pose2(d, 0, 0)));
   for (const double d : {32.0, 34.0, 35.0, 38.0}) {
     f.push_back(fingerprint(d, 0.0, {}, Pose2(d - 30.0, 0, 0)));
   }

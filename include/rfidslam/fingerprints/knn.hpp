@@ -38,7 +38,6 @@ class KnnClassifier {
   std::size_t k() const { return k_; }
   std::size_t size() const { return positive_.size(); }
   std::size_t dim() const;
-  const FeatureMatrix& features() const;
 
  private:
   struct Tree;  // owns the rows, so that moving the classifier keeps the tree valid

@@ -65,7 +65,7 @@ class TagIndex {
   /// Reusable buffers of a query (one per thread).
   struct Scratch {
     std::vector<float> score;            ///< s_ij per added fingerprint (0 when untouched)
-    std::vector<std::uint32_t> touched;  ///< added fingerprints with a posting read
+    std::vector<std::uint32_t> touched;  ///< added fingerprints with a posting read (a prefix)
   };
   /// Up to q.count fingerprints j below `horizon`, greedily by descending s_ij (ties: the
   /// smaller j), skipping any j less than q.visit_window_m of travel from one already taken
