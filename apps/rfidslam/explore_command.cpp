@@ -1,11 +1,14 @@
 // `rfidslam explore --world W | --generate AREA --robots N --coordination MODE --seed S --out OUT`:
 // one team exploration run; writes OUT/metrics.json, coverage.csv, map.png (team map, paths,
-// tags, victims) and replay.html (time slider), all at once (OUT appears only when complete).
+// tags, victims) and replay.html (time slider), all at once (OUT appears only when complete);
+// with --plan-log FILE also every target selection as CSV (explore/plan_log.hpp).
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
+#include "rfidslam/core/errors.hpp"
 #include "rfidslam/experiments/explore_outputs.hpp"
 #include "rfidslam/explore/fig3c.hpp"
 #include "rfidslam/io/atomic_file.hpp"
@@ -20,8 +23,18 @@ struct ExploreArgs {
   std::string coordination = "rfid";
   std::uint64_t seed = 1;
   std::string out;
+  std::string plan_log;
   explore::ExploreConfig config;
 };
+
+/// Fails before the run when FILE cannot be written (its folder is missing, or it is one).
+void check_plan_log_path(const std::filesystem::path& file) {
+  const std::filesystem::path folder = file.parent_path().empty() ? "." : file.parent_path();
+  if (!std::filesystem::is_directory(folder) || std::filesystem::is_directory(file)) {
+    throw IoError(file.string(), 0, "--plan-log",
+                  "cannot write here (the folder does not exist, or the path is a folder)");
+  }
+}
 
 void run_explore(ExploreArgs& args) {
   if (args.world.empty() == (args.generate_m2 <= 0.0)) {
@@ -30,13 +43,17 @@ void run_explore(ExploreArgs& args) {
   args.config.coordination = explore::parse_coordination(args.coordination);
   const world::World w = args.world.empty() ? explore::fig3c_world(args.generate_m2)
                                             : io::load_world(args.world);
-  const explore::ExplorationResult r = explore::run_team_exploration(w, args.config, args.seed);
+  if (!args.plan_log.empty()) check_plan_log_path(args.plan_log);
+  std::vector<explore::PlanRecord> plans;
+  const explore::ExplorationResult r = explore::run_team_exploration(
+      w, args.config, args.seed, args.plan_log.empty() ? nullptr : &plans);
   io::AtomicDirectory out(args.out);
   experiments::write_exploration_outputs(
       out.path(),
       {args.world.empty() ? "generated " + std::to_string(args.generate_m2) + " m2" : args.world,
        args.config, args.seed},
       r, w);
+  if (!args.plan_log.empty()) io::write_file_atomic(args.plan_log, explore::plan_log_csv(plans));
   out.commit();
   std::cout << nlohmann::json(explore::summary_metrics(r)).dump() << '\n';
 }
@@ -76,6 +93,8 @@ void add_explore_command(CLI::App& app) {
                   "planner cost multiplier beside a wall; inf: hard inflation (session 2)")
       ->capture_default_str();
   cmd->add_option("--out", args->out, "output folder")->required();
+  cmd->add_option("--plan-log", args->plan_log,
+                  "write every target selection (utility terms, cost, runner-up) to this CSV");
   cmd->callback([args] { run_explore(*args); });
 }
 

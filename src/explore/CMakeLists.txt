@@ -6,6 +6,7 @@ rfidslam_add_module(explore
     utility.cpp
     explore_config.cpp
     robot_explorer.cpp
+    plan_log.cpp
     team_exploration.cpp
     replay.cpp
     fig3c.cpp

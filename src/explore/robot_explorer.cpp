@@ -203,6 +203,51 @@ double RobotExplorer::travel(const CellIndex& c) const {
 }
 
 std::optional<Plan> RobotExplorer::select_target(const Vec2& position, double t_s) const {
+  return select(position, t_s, nullptr);
+}
+
+std::optional<Plan> RobotExplorer::select_target(const Vec2& position, double t_s,
+                                                 TargetReport& report) const {
+  std::vector<ScoredFrontier> scored;
+  std::optional<Plan> plan = select(position, t_s, &scored);
+  report = TargetReport{};
+  report.reachable = scored.size();
+  if (!plan) return plan;
+  std::vector<CellIndex> cluster = frontier_cluster(plan->target);
+  std::sort(cluster.begin(), cluster.end(), map_order);
+  report.cluster_cells = cluster.size();
+  for (const ScoredFrontier& f : scored) {
+    if (f.cell == plan->target) report.chosen = f;
+  }
+  // Scored in the order the search settled them: on equal scores the cheaper one stays.
+  for (const ScoredFrontier& f : scored) {
+    if (f.inflated != report.chosen->inflated ||
+        std::binary_search(cluster.begin(), cluster.end(), f.cell, map_order)) {
+      continue;
+    }
+    if (!report.runner_up || f.score > report.runner_up->score) report.runner_up = f;
+  }
+  return plan;
+}
+
+std::vector<CellIndex> RobotExplorer::frontier_cluster(const CellIndex& cell) const {
+  const MapLimits& limits = map_.limits();
+  std::vector<bool> seen(limits.cell_count(), false);
+  std::vector<CellIndex> cluster{cell};
+  seen[limits.linear(cell)] = true;
+  for (std::size_t next = 0; next < cluster.size(); ++next) {
+    for (const CellIndex& m : kNeighbours8) {
+      const CellIndex n{cluster[next].x + m.x, cluster[next].y + m.y};
+      if (!limits.contains(n) || seen[limits.linear(n)] || !frontiers_.contains(n)) continue;
+      seen[limits.linear(n)] = true;
+      cluster.push_back(n);
+    }
+  }
+  return cluster;
+}
+
+std::optional<Plan> RobotExplorer::select(const Vec2& position, double t_s,
+                                          std::vector<ScoredFrontier>* scored) const {
   const MapLimits& limits = map_.limits();
   const CellIndex start = limits.cell_of(position);
   if (!limits.contains(start)) return std::nullopt;
@@ -218,12 +263,13 @@ std::optional<Plan> RobotExplorer::select_target(const Vec2& position, double t_
   }
   for (const CellIndex& c : opened) near_start_.at(c) = 1;
 
-  std::optional<Plan> plan = search(start, t_s);
+  std::optional<Plan> plan = search(start, t_s, scored);
   for (const CellIndex& c : opened) near_start_.at(c) = 0;
   return plan;
 }
 
-std::optional<Plan> RobotExplorer::search(const CellIndex& start, double t_s) const {
+std::optional<Plan> RobotExplorer::search(const CellIndex& start, double t_s,
+                                          std::vector<ScoredFrontier>* scored) const {
   const MapLimits& limits = map_.limits();
   for (const std::uint32_t i : touched_) travel_[i] = kInfDistance;
   touched_.clear();
@@ -244,21 +290,30 @@ std::optional<Plan> RobotExplorer::search(const CellIndex& start, double t_s) co
   std::array<double, 2> best_score{-kInfDistance, -kInfDistance};
   std::array<bool, 2> found{false, false};
   std::size_t candidates = 0;
+  bool stopped = false;  // past the early stop (only when scoring every cell): nothing can win
   while (!open.empty()) {
     const auto [d, i] = open.top();
     open.pop();
     if (d > travel_[i]) continue;  // stale entry
-    if (found[0] && u_max - config_.beta * d < best_score[0]) break;  // nothing left can win
+    if (!stopped && found[0] && u_max - config_.beta * d < best_score[0]) {  // nothing left can win
+      if (scored == nullptr) break;
+      stopped = true;
+    }
     const CellIndex a = limits.unlinear(i);
     if (frontiers_.contains(a) && !is_blacklisted(a)) {
-      const std::size_t k = cost_.data()[i] > 1.0f ? 1 : 0;
+      const bool inflated = cost_.data()[i] > 1.0f;
+      const std::size_t k = inflated ? 1 : 0;
       const Vec2 f_m = limits.center_of(a);
-      const double u = frontier_utility(f_m, t_s, memory_, config_.utility, &map_);
-      ++candidates;
+      const UtilityTerms terms =
+          frontier_utility_terms(f_m, t_s, memory_, config_.utility, &map_);
+      const double u = terms.value();
       const double score = u - config_.beta * d;
+      if (scored != nullptr) scored->push_back({a, f_m, terms.k, terms.penalty, d, score, inflated});
+      candidates += stopped ? 0 : 1;
       // Settled in order of d, so an equal score later is never cheaper; equal d: row-major.
-      if (!found[k] || score > best_score[k] ||
-          (score == best_score[k] && d == best[k].cost_m && map_order(a, best[k].target))) {
+      if (!stopped &&
+          (!found[k] || score > best_score[k] ||
+           (score == best_score[k] && d == best[k].cost_m && map_order(a, best[k].target)))) {
         found[k] = true;
         best_score[k] = score;
         best[k].target = a;

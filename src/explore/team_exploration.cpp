@@ -96,9 +96,11 @@ class TeamRun {
   TeamRun(const world::World& world,
           const ExplorationSite& site,
           const ExploreConfig& config,
-          std::uint64_t seed)
+          std::uint64_t seed,
+          std::vector<PlanRecord>* plan_log)
       : world_(world),
         config_(config),
+        plan_log_(plan_log),
         limits_(site.limits),
         explorable_(site.explorable),
         observed_(limits_, 0u) {
@@ -298,24 +300,19 @@ class TeamRun {
       robot.escaping = false;
       robot.plan.reset();
     }
-    bool need = !robot.plan || t - robot.plan_time >= config_.replan_interval_s;
-    if (robot.plan) {
-      // A target seen before it is reached is replaced, but not more often than
-      // min_replan_interval_s (each plan is a Dijkstra run); a blocked path is replaced now.
-      const bool seen = !ex.frontiers().contains(robot.plan->target) &&
-                        t - robot.plan_time >= config_.min_replan_interval_s;
-      need = need || seen || ex.path_blocked(robot.plan->waypoints, robot.next_waypoint - 1);
-      if (t > robot.deadline) {  // no progress: give this target up for good
-        ++robot.track.timeouts;
-        give_up(robot);
-        need = true;
-      }
-    }
-    if (!need || (robot.idle && t - robot.plan_time < config_.replan_interval_s)) return;
+    const std::optional<PlanReason> reason = replan_reason(robot, t);
+    if (!reason || (robot.idle && t - robot.plan_time < config_.replan_interval_s)) return;
     if (rfid()) {
       ex.memory().remove_other_frontiers_if([&](const Vec2& p) { return !ex.is_open(p); });
     }
-    robot.plan = ex.select_target(robot.pose.translation(), t);
+    const Vec2 position = robot.pose.translation();
+    if (plan_log_ == nullptr) {
+      robot.plan = ex.select_target(position, t);
+    } else {
+      PlanRecord record{t, robot.track.id, position, *reason, {}};
+      robot.plan = ex.select_target(position, t, record.report);
+      plan_log_->push_back(std::move(record));
+    }
     robot.plan_time = t;
     ++robot.track.plans;
     ++result_.plans;
@@ -325,6 +322,28 @@ class TeamRun {
     robot.deadline = t + config_.timeout_factor * robot.plan->cost_m / config_.speed_m_s +
                      config_.timeout_slack_s;
     if (rfid()) remember_planned_path(robot, t);
+  }
+
+  /// Why the robot needs a new target now (nullopt: it keeps its plan). A target that took too
+  /// long is given up here.
+  std::optional<PlanReason> replan_reason(RobotState& robot, double t) {
+    if (!robot.plan) return robot.idle ? PlanReason::kIdleRetry : PlanReason::kNoPlan;
+    if (t > robot.deadline) {  // no progress: give this target up for good
+      ++robot.track.timeouts;
+      give_up(robot);
+      return PlanReason::kTimeout;
+    }
+    if (t - robot.plan_time >= config_.replan_interval_s) return PlanReason::kInterval;
+    // A target seen before it is reached is replaced, but not more often than
+    // min_replan_interval_s (each plan is a Dijkstra run); a blocked path is replaced now.
+    if (!robot.explorer.frontiers().contains(robot.plan->target) &&
+        t - robot.plan_time >= config_.min_replan_interval_s) {
+      return PlanReason::kTargetSeen;
+    }
+    if (robot.explorer.path_blocked(robot.plan->waypoints, robot.next_waypoint - 1)) {
+      return PlanReason::kPathBlocked;
+    }
+    return std::nullopt;
   }
 
   /// The planned path goes into V_r with the expected arrival times (Kleiner: so that others
@@ -568,6 +587,7 @@ class TeamRun {
 
   const world::World& world_;
   ExploreConfig config_;
+  std::vector<PlanRecord>* plan_log_;  ///< nullptr: no plan log
   MapLimits limits_;
   const GridMap<std::uint8_t>& explorable_;  ///< the site's (it outlives the run)
   GridMap<std::uint32_t> observed_;  ///< bit r: robot r's own laser saw the cell
@@ -607,15 +627,18 @@ ExplorationSite make_exploration_site(const world::World& world, const ExploreCo
 
 ExplorationResult run_team_exploration(const world::World& world,
                                        const ExploreConfig& config,
-                                       std::uint64_t seed) {
-  return run_team_exploration(world, make_exploration_site(world, config), config, seed);
+                                       std::uint64_t seed,
+                                       std::vector<PlanRecord>* plan_log) {
+  return run_team_exploration(world, make_exploration_site(world, config), config, seed,
+                              plan_log);
 }
 
 ExplorationResult run_team_exploration(const world::World& world,
                                        const ExplorationSite& site,
                                        const ExploreConfig& config,
-                                       std::uint64_t seed) {
-  return TeamRun(world, site, config, seed).run();
+                                       std::uint64_t seed,
+                                       std::vector<PlanRecord>* plan_log) {
+  return TeamRun(world, site, config, seed, plan_log).run();
 }
 
 }  // namespace rfidslam::explore

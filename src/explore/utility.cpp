@@ -45,10 +45,11 @@ bool in_sight(const mapping::OccupancyGrid& map, const Vec2& a, const Vec2& b) {
 
 }  // namespace
 
-double frontier_utility(const Vec2& f, double t_s, const RobotMemory& memory,
-                        const UtilityConfig& config, const mapping::OccupancyGrid* own_map) {
+UtilityTerms frontier_utility_terms(const Vec2& f, double t_s, const RobotMemory& memory,
+                                    const UtilityConfig& config,
+                                    const mapping::OccupancyGrid* own_map) {
   const double k = memory.near_other_frontier(f, config.k_radius_m) ? 1.0 : 0.0;  // Eq. 8
-  if (config.gamma == 0.0) return k;
+  if (config.gamma == 0.0) return {k, 0.0};
   const double eps = memory.config().epsilon_m;
   const double radius = config.visit_radius_m > 0.0 ? std::min(config.visit_radius_m, eps) : eps;
   const bool only_planned = config.open_ignores_past && k > 0.0;
@@ -83,7 +84,12 @@ double frontier_utility(const Vec2& f, double t_s, const RobotMemory& memory,
   }
   penalty += heaviest;  // the last bucket of count_place_once (0 otherwise)
   if (config.saturate) penalty = 1.0 - std::exp(-penalty);
-  return k - config.gamma * penalty;  // Eq. 7
+  return {k, config.gamma * penalty};  // Eq. 7: U = k - gamma * penalty
+}
+
+double frontier_utility(const Vec2& f, double t_s, const RobotMemory& memory,
+                        const UtilityConfig& config, const mapping::OccupancyGrid* own_map) {
+  return frontier_utility_terms(f, t_s, memory, config, own_map).value();
 }
 
 }  // namespace rfidslam::explore

@@ -156,6 +156,29 @@ G2O
     timing --runs 2 --only tags=5000 --out "$tmp/b" 2> "$tmp/err" && fail "resume into another selection succeeded"
     grep -q "another sweep" "$tmp/err" || fail "resume error: $(cat "$tmp/err")"
     ;;
+  explore_plan_log)
+    # Every target selection as CSV beside the run's folder; a plan log that cannot be written
+    # fails before the run, naming the path, and leaves no output.
+    "$rfidslam" explore --generate 150 --robots 2 --seed 3 --out "$tmp/run" \
+      --plan-log "$tmp/plans.csv" > /dev/null || fail "explore --plan-log exited $?"
+    [[ -s "$tmp/run/metrics.json" ]] || fail "no metrics.json"
+    header=$(head -1 "$tmp/plans.csv")
+    [[ $header == t_s,robot,x_m,y_m,reason,reachable,target_x_m,* ]] || fail "header: $header"
+    columns=$(awk -F, '{print NF}' "$tmp/plans.csv" | sort -u)
+    [[ $columns == 22 ]] || fail "rows do not all have 22 fields: $columns"
+    plans=$(grep -o '"plans": *[0-9]*' "$tmp/run/metrics.json" | head -1 | grep -o '[0-9]*$')
+    [[ $(($(wc -l < "$tmp/plans.csv") - 1)) -eq $plans ]] \
+      || fail "$(wc -l < "$tmp/plans.csv") lines for $plans plans"
+    "$rfidslam" explore --generate 150 --robots 2 --seed 3 --out "$tmp/again" \
+      --plan-log "$tmp/again.csv" > /dev/null || fail "second run exited $?"
+    cmp -s "$tmp/plans.csv" "$tmp/again.csv" || fail "the same seed gave another plan log"
+    "$rfidslam" explore --generate 150 --robots 2 --seed 3 --out "$tmp/bad" \
+      --plan-log "$tmp/missing/plans.csv" > /dev/null 2> "$tmp/err"
+    code=$?
+    [[ $code -eq 2 ]] || fail "unwritable plan log exited $code, expected 2"
+    grep -q "missing/plans.csv" "$tmp/err" || fail "error does not name the path: $(cat "$tmp/err")"
+    [[ ! -e "$tmp/bad" && ! -e "$tmp/missing" ]] || fail "output left behind after an error"
+    ;;
   *)
     fail "unknown case $case_name"
     ;;

@@ -49,6 +49,36 @@ RobotExplorer mapped_room(const ExploreConfig& config) {
   return ex;
 }
 
+/// Brute force travel costs from p: the world planner's Dijkstra with the start's
+/// surroundings opened as the explorer does (free, not bumped cells within the robot radius).
+GridMap<float> brute_force_travel(const RobotExplorer& ex, const Vec2& p,
+                                  const ExploreConfig& config) {
+  GridMap<float> cost = ex.cost_grid();
+  const CellIndex start = ex.map().limits().cell_of(p);
+  cost.at(start) = 1.0f;
+  const int r = static_cast<int>(std::ceil(config.robot_radius_m / 0.2));
+  for (int dy = -r; dy <= r; ++dy) {
+    for (int dx = -r; dx <= r; ++dx) {
+      const CellIndex c{start.x + dx, start.y + dy};
+      if (std::hypot(dx, dy) * 0.2 <= config.robot_radius_m &&
+          ex.map().state(c) == mapping::CellState::kFree) {
+        cost.at(c) = 1.0f;
+      }
+    }
+  }
+  return world::travel_cost_from(cost, start);
+}
+
+/// mapped_room with 6 F_o cells and 40 visits of robot 1 at random places, so that utilities
+/// differ and the search has to go far.
+RobotExplorer room_with_others(const ExploreConfig& config, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> y(1.0, 7.0), any_x(0.0, 12.0);
+  RobotExplorer ex = mapped_room(config);
+  for (int k = 0; k < 6; ++k) ex.memory().add_other_frontier(Vec2(any_x(rng), y(rng)));
+  for (int k = 0; k < 40; ++k) ex.memory().add_visited(Vec2(any_x(rng), y(rng)), 5.0 * k, RobotId{1});
+  return ex;
+}
+
 TEST(RobotExplorer, TargetCostEqualsWorldDijkstraAndPathIsFree) {
   ExploreConfig config;
   const RobotExplorer ex = mapped_room(config);
@@ -80,33 +110,16 @@ TEST(RobotExplorer, TargetCostEqualsWorldDijkstraAndPathIsFree) {
 // visits in memory so that utilities differ and the search has to go far.
 TEST(RobotExplorer, EarlyStoppedSelectionEqualsBruteForceEquation6) {
   std::mt19937_64 rng(3);
-  std::uniform_real_distribution<double> x(1.0, 5.5), y(1.0, 7.0), any_x(0.0, 12.0);
+  std::uniform_real_distribution<double> x(1.0, 5.5), y(1.0, 7.0);
   ExploreConfig config;
-  RobotExplorer ex = mapped_room(config);
-  for (int k = 0; k < 6; ++k) ex.memory().add_other_frontier(Vec2(any_x(rng), y(rng)));
-  for (int k = 0; k < 40; ++k) ex.memory().add_visited(Vec2(any_x(rng), y(rng)), 5.0 * k, RobotId{1});
+  RobotExplorer ex = room_with_others(config, rng);
   int differing_utilities = 0;
   int clear_targets = 0;
   for (int trial = 0; trial < 20; ++trial) {
     const Vec2 p(x(rng), y(rng));
     const double t = 10.0 * trial;
     const auto plan = ex.select_target(p, t);
-    // Brute force: the world planner's Dijkstra with the start's surroundings opened as the
-    // explorer does (free, not bumped cells within the robot radius).
-    GridMap<float> cost = ex.cost_grid();
-    const CellIndex start = ex.map().limits().cell_of(p);
-    cost.at(start) = 1.0f;
-    const int r = static_cast<int>(std::ceil(config.robot_radius_m / 0.2));
-    for (int dy = -r; dy <= r; ++dy) {
-      for (int dx = -r; dx <= r; ++dx) {
-        const CellIndex c{start.x + dx, start.y + dy};
-        if (std::hypot(dx, dy) * 0.2 <= config.robot_radius_m &&
-            ex.map().state(c) == mapping::CellState::kFree) {
-          cost.at(c) = 1.0f;
-        }
-      }
-    }
-    const GridMap<float> travel = world::travel_cost_from(cost, start);
+    const GridMap<float> travel = brute_force_travel(ex, p, config);
     // Eq. 6 over the frontier cells where the footprint is clear (cost 1 in the explorer's
     // grid), or over all of them when none of those is reachable.
     double best = -1e300;
@@ -209,6 +222,77 @@ TEST(RobotExplorer, CellsTheRobotDroveThroughAreNeverBlocked) {
   // A cell the robot bumped into is not opened by driving next to or through it.
   ex.mark_driven(Vec2(0.1, -2.9), Vec2(0.1, -2.5));
   EXPECT_FALSE(std::isfinite(ex.cost_grid().at(l.cell_of(Vec2(0.1, -2.7)))));
+}
+
+// The plan log's report (select_target with a TargetReport) chooses what the early-stopped
+// search chooses; its chosen terms are U(f)'s, and its runner-up is Eq. 6's best over the
+// frontier cells of the same kind outside the chosen cell's cluster, by brute force (a full
+// Dijkstra of the world planner, clusters by a flood fill of the frontier set).
+TEST(RobotExplorer, TargetReportIsTheChoiceAndTheBestOnAnotherFrontier) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> x(1.0, 5.5), y(1.0, 7.0);
+  ExploreConfig config;
+  RobotExplorer ex = room_with_others(config, rng);
+  const MapLimits& l = ex.map().limits();
+  int runner_ups = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    const Vec2 p(x(rng), y(rng));
+    const double t = 10.0 * trial;
+    const std::optional<Plan> plan = ex.select_target(p, t);
+    TargetReport report;
+    const std::optional<Plan> logged = ex.select_target(p, t, report);
+    ASSERT_EQ(plan.has_value(), logged.has_value());
+    ASSERT_EQ(plan.has_value(), report.chosen.has_value());
+    if (!plan) continue;
+    EXPECT_EQ(logged->target, plan->target);
+    EXPECT_EQ(logged->cost_m, plan->cost_m);
+    EXPECT_EQ(logged->waypoints, plan->waypoints);
+    EXPECT_EQ(logged->candidates, plan->candidates);
+    const ScoredFrontier& chosen = *report.chosen;
+    EXPECT_EQ(chosen.cell, plan->target);
+    const UtilityTerms terms = frontier_utility_terms(chosen.position_m, t, ex.memory(),
+                                                      config.utility, &ex.map());
+    EXPECT_EQ(chosen.k, terms.k);
+    EXPECT_EQ(chosen.penalty, terms.penalty);
+    EXPECT_EQ(chosen.k - chosen.penalty, plan->utility);
+    EXPECT_DOUBLE_EQ(chosen.score, plan->utility - config.beta * plan->cost_m);
+    const GridMap<float> travel = brute_force_travel(ex, p, config);
+    std::set<std::pair<int, int>> cluster{{plan->target.x, plan->target.y}};
+    for (bool grew = true; grew;) {
+      grew = false;
+      for (const CellIndex& f : ex.frontiers().cells()) {
+        if (cluster.contains({f.x, f.y})) continue;
+        for (int dy = -1; dy <= 1 && !cluster.contains({f.x, f.y}); ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) {
+            if (cluster.contains({f.x + dx, f.y + dy})) {
+              cluster.insert({f.x, f.y});
+              grew = true;
+              break;
+            }
+          }
+        }
+      }
+    }
+    EXPECT_EQ(report.cluster_cells, cluster.size());
+    std::size_t reachable = 0;
+    double best = -std::numeric_limits<double>::infinity();
+    for (const CellIndex& f : ex.frontiers().cells()) {
+      if (!std::isfinite(travel.at(f))) continue;
+      ++reachable;
+      const bool inflated = ex.cost_grid().at(f) > 1.0f;
+      if (inflated != chosen.inflated || cluster.contains({f.x, f.y})) continue;
+      best = std::max(best, frontier_utility(l.center_of(f), t, ex.memory(), config.utility) -
+                                config.beta * travel.at(f));
+    }
+    EXPECT_EQ(report.reachable, reachable) << trial;
+    ASSERT_EQ(report.runner_up.has_value(), std::isfinite(best)) << trial;
+    if (!report.runner_up) continue;
+    ++runner_ups;
+    EXPECT_NEAR(report.runner_up->score, best, 1e-4) << trial;
+    EXPECT_LE(report.runner_up->score, chosen.score);
+    EXPECT_FALSE(cluster.contains({report.runner_up->cell.x, report.runner_up->cell.y}));
+  }
+  EXPECT_GT(runner_ups, 6);
 }
 
 // The utility variants of the sweep (kleiner-fig3c-utility): one visit of another robot 3 m

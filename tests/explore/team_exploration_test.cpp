@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <sstream>
 #include <string>
 
 #include "rfidslam/explore/fig3c.hpp"
@@ -137,6 +138,70 @@ TEST(TeamExploration, ARationedMagazineLastsLongerWithSparserTags) {
     EXPECT_GE(nearest, 10.0 / static_cast<double>(20 - k) - 1e-9) << "tag " << k;
   }
   EXPECT_GT(rationed.tags.back().t_s, fixed.tags.back().t_s + 30.0) << "the last tag went down later";
+}
+
+// The plan log records every target selection of the run without changing the run, repeats
+// with the seed, and its CSV has the documented columns with a value in every field of a row
+// that has a target.
+TEST(TeamExploration, PlanLogRecordsEveryPlanAndLeavesTheRunUnchanged) {
+  const world::World w = small_world(4);
+  const ExploreConfig c = team_config(3, Coordination::kRfid);
+  const ExplorationResult plain = run_team_exploration(w, c, 7);
+  std::vector<PlanRecord> log;
+  const ExplorationResult logged = run_team_exploration(w, c, 7, &log);
+  EXPECT_EQ(logged.distance_m, plain.distance_m);
+  EXPECT_EQ(logged.explored_m2, plain.explored_m2);
+  EXPECT_EQ(logged.end_s, plain.end_s);
+  EXPECT_EQ(logged.tags.size(), plain.tags.size());
+  ASSERT_EQ(log.size(), plain.plans);
+  std::vector<PlanRecord> again;
+  run_team_exploration(w, c, 7, &again);
+  const std::string csv = plan_log_csv(log);
+  EXPECT_EQ(plan_log_csv(again), csv);
+
+  std::vector<int> plans_per_robot(3, 0);
+  bool penalised = false;
+  for (std::size_t i = 0; i < log.size(); ++i) {
+    const PlanRecord& r = log[i];
+    if (i > 0) {
+      EXPECT_GE(r.t_s, log[i - 1].t_s);
+    }
+    if (plans_per_robot[r.robot.value]++ == 0) {
+      EXPECT_EQ(r.reason, PlanReason::kNoPlan);
+    }
+    if (!r.report.chosen) continue;
+    EXPECT_NEAR(r.report.chosen->score,
+                r.report.chosen->k - r.report.chosen->penalty - c.beta * r.report.chosen->cost_m,
+                1e-12);
+    if (r.report.runner_up) {
+      EXPECT_LE(r.report.runner_up->score, r.report.chosen->score);
+    }
+    penalised = penalised || r.report.chosen->penalty > 0.0;
+  }
+  EXPECT_TRUE(penalised) << "the robots learnt others' visits from the tags";
+  for (int robot = 0; robot < 3; ++robot) {
+    EXPECT_EQ(plans_per_robot[robot], logged.robots[robot].plans);
+  }
+
+  std::istringstream lines(csv);
+  std::string header;
+  std::getline(lines, header);
+  EXPECT_EQ(header,
+            "t_s,robot,x_m,y_m,reason,reachable,target_x_m,target_y_m,inflated,k,penalty,"
+            "utility,cost_m,score,cluster_cells,runner_x_m,runner_y_m,runner_k,runner_penalty,"
+            "runner_utility,runner_cost_m,runner_score");
+  std::size_t rows = 0;
+  for (std::string line; std::getline(lines, line); ++rows) {
+    std::vector<std::string> fields;
+    std::stringstream cells(line);
+    for (std::string f; std::getline(cells, f, ',');) fields.push_back(f);
+    if (line.back() == ',') fields.emplace_back();
+    ASSERT_EQ(fields.size(), plan_log_columns().size()) << line;
+    const std::size_t filled = log[rows].report.runner_up ? fields.size() : 15;
+    if (!log[rows].report.chosen) continue;
+    for (std::size_t k = 0; k < filled; ++k) EXPECT_FALSE(fields[k].empty()) << line;
+  }
+  EXPECT_EQ(rows, log.size());
 }
 
 // A start found by kleiner-fig3c (1240 m^2, one robot) where the robot used to bump into a

@@ -27,6 +27,27 @@ struct Plan {
   std::size_t candidates = 0;   ///< frontier cells whose utility was evaluated
 };
 
+/// One frontier cell as Eq. 6 scored it.
+struct ScoredFrontier {
+  CellIndex cell;
+  Vec2 position_m = Vec2::Zero();
+  double k = 0.0;         ///< k(f)
+  double penalty = 0.0;   ///< the visit penalty: U(f) = k(f) - penalty
+  double cost_m = 0.0;    ///< C(f) [m]
+  double score = 0.0;     ///< U(f) - beta C(f)
+  bool inflated = false;  ///< next to a wall (a target only when no clear frontier is reachable)
+};
+
+/// What a target selection weighed (for the plan log): the chosen frontier cell and the best
+/// one on another frontier (another 8-connected cluster of frontier cells) among the cells
+/// Eq. 6 chose from (clear ones, or inflated ones when no clear one is reachable).
+struct TargetReport {
+  std::optional<ScoredFrontier> chosen;
+  std::optional<ScoredFrontier> runner_up;
+  std::size_t cluster_cells = 0;  ///< frontier cells in the chosen cell's cluster
+  std::size_t reachable = 0;      ///< reachable, not blacklisted frontier cells (both kinds)
+};
+
 class RobotExplorer {
  public:
   /// `limits`: the grid of the robot's map. Throws ConfigError for an invalid config.
@@ -68,6 +89,10 @@ class RobotExplorer {
   /// of others in F_o, else 0) minus beta times the cost reached cannot beat the best so far.
   /// Ties go to the cheaper cell, then row-major order.
   std::optional<Plan> select_target(const Vec2& position, double t_s) const;
+  /// The same plan, and in `report` what it weighed. The search then runs to the end instead
+  /// of stopping early (every reachable frontier is scored, so the runner-up is exact), which
+  /// costs time but chooses the same target.
+  std::optional<Plan> select_target(const Vec2& position, double t_s, TargetReport& report) const;
   /// True when a waypoint from index `from` on lies in a blocked cell now.
   bool path_blocked(const std::vector<Vec2>& waypoints, std::size_t from) const;
   /// Not yet explored by this robot: an unknown map cell within the memory bucket around p
@@ -89,8 +114,15 @@ class RobotExplorer {
   bool passable(const CellIndex& cell) const;
   /// Travel cost [m] of the last search (+inf where it did not reach).
   double travel(const CellIndex& cell) const;
-  /// Eq. 6 by one Dijkstra from start (near_start_ set).
-  std::optional<Plan> search(const CellIndex& start, double t_s) const;
+  /// select_target with the start's surroundings opened (`scored`: as in search).
+  std::optional<Plan> select(const Vec2& position, double t_s,
+                             std::vector<ScoredFrontier>* scored) const;
+  /// Eq. 6 by one Dijkstra from start (near_start_ set). With `scored`, every reachable
+  /// frontier cell's terms are appended to it and the search does not stop early.
+  std::optional<Plan> search(const CellIndex& start, double t_s,
+                             std::vector<ScoredFrontier>* scored) const;
+  /// The cells of the 8-connected cluster of frontier cells around `cell`.
+  std::vector<CellIndex> frontier_cluster(const CellIndex& cell) const;
   std::vector<Vec2> extract_path(const CellIndex& start, const CellIndex& goal) const;
 
   RobotId id_;

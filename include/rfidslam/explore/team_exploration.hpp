@@ -12,6 +12,7 @@
 #include "rfidslam/core/ids.hpp"
 #include "rfidslam/core/run_data.hpp"
 #include "rfidslam/explore/explore_config.hpp"
+#include "rfidslam/explore/plan_log.hpp"
 #include "rfidslam/explore/tag_codec.hpp"
 #include "rfidslam/world/world.hpp"
 
@@ -101,16 +102,19 @@ struct ExplorationSite {
 ExplorationSite make_exploration_site(const world::World& world, const ExploreConfig& config);
 
 /// Runs one team exploration of `world`. Same world, config and seed give the same result.
-/// Throws ConfigError for an invalid config and std::invalid_argument for a world without room
-/// to start the robots.
+/// With `plan_log`, every target selection is appended to it (the run is the same: the
+/// searches then score every reachable frontier, which costs time). Throws ConfigError for an
+/// invalid config and std::invalid_argument for a world without room to start the robots.
 ExplorationResult run_team_exploration(const world::World& world,
                                        const ExploreConfig& config,
-                                       std::uint64_t seed);
+                                       std::uint64_t seed,
+                                       std::vector<PlanRecord>* plan_log = nullptr);
 /// The same with the site of `world` made beforehand (the same result as above); throws
 /// std::invalid_argument when the site was made for another footprint or map grid.
 ExplorationResult run_team_exploration(const world::World& world,
                                        const ExplorationSite& site,
                                        const ExploreConfig& config,
-                                       std::uint64_t seed);
+                                       std::uint64_t seed,
+                                       std::vector<PlanRecord>* plan_log = nullptr);
 
 }  // namespace rfidslam::explore

@@ -51,8 +51,19 @@ struct UtilityConfig {
 /// w(d, a) above; 0 for d >= eps.
 double visited_weight(double distance_m, double age_s, double epsilon_m, double tau_s);
 
+/// The two terms of U(f): U = k - penalty.
+struct UtilityTerms {
+  double k = 0.0;        ///< k(f): 1 when a frontier cell of others lies within k_radius
+  double penalty = 0.0;  ///< gamma times the (saturated) sum over others' visits
+  double value() const { return k - penalty; }
+};
+
 /// U(f) at time t_s from the robot's memory (its V_r and F_o); `own_map` (the robot's map) is
 /// needed by unseen_only and line_of_sight and ignored otherwise (nullptr: every visit counts).
+UtilityTerms frontier_utility_terms(const Vec2& f, double t_s, const RobotMemory& memory,
+                                    const UtilityConfig& config,
+                                    const mapping::OccupancyGrid* own_map = nullptr);
+/// frontier_utility_terms(...).value().
 double frontier_utility(const Vec2& f, double t_s, const RobotMemory& memory,
                         const UtilityConfig& config,
                         const mapping::OccupancyGrid* own_map = nullptr);
