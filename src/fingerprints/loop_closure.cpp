@@ -45,34 +45,63 @@ TagIndex::TagIndex(double min_weight) : min_weight_(min_weight) {
 }
 
 const TagIndex::List* TagIndex::list(std::uint64_t tag, std::size_t antenna) const {
-  const auto it = slot_.find(tag);
-  if (it == slot_.end()) return nullptr;
-  const std::vector<List>& per_slot = lists_[antenna];
-  return it->second < per_slot.size() ? &per_slot[it->second] : nullptr;
+  const AntennaLists& at = antennas_[antenna];
+  const auto it = at.slot.find(tag);
+  return it == at.slot.end() ? nullptr : &at.lists[it->second];
 }
 
-void TagIndex::add(std::size_t index, const Fingerprint& f) {
+std::size_t TagIndex::postings() const {
+  std::size_t n = 0;
+  for (const AntennaLists& a : antennas_) n += a.postings;
+  return n;
+}
+
+std::uint32_t TagIndex::append(std::size_t index, const Fingerprint& f) {
   if (!fingerprint_.empty() && index <= fingerprint_.back()) {
     throw std::invalid_argument("TagIndex: fingerprints must be added in order");
   }
   if (index > std::size_t{0xfffffffeu}) throw std::invalid_argument("TagIndex: index >= 2^32 - 1");
-  if (lists_.size() < f.antennas.size()) lists_.resize(f.antennas.size());
+  if (antennas_.size() < f.antennas.size()) antennas_.resize(f.antennas.size());
   const auto added = std::uint32_t(fingerprint_.size());
   fingerprint_.push_back(std::uint32_t(index));
   travel_.push_back(f.odometry.travel_m);
-  for (std::size_t a = 0; a < f.antennas.size(); ++a) {
-    const double length = norm(f.antennas[a]);
-    if (!(length > 0.0)) continue;
-    std::vector<List>& per_slot = lists_[a];
-    for (const TagWeight& e : f.antennas[a]) {
-      const double w = e.weight / length;
-      if (w < min_weight_) continue;
-      const auto [it, fresh] = slot_.try_emplace(e.tag.value, std::uint32_t(slot_.size()));
-      if (per_slot.size() <= it->second) per_slot.resize(std::size_t{it->second} + 1);
-      per_slot[it->second].push_back({added, float(w)});
-      ++postings_;
-    }
+  return added;
+}
+
+void TagIndex::post(AntennaLists& to, std::uint32_t added, const SparseCounts& v) const {
+  const double length = norm(v);
+  if (!(length > 0.0)) return;
+  for (const TagWeight& e : v) {
+    const double w = e.weight / length;
+    if (w < min_weight_) continue;
+    const auto [it, fresh] = to.slot.try_emplace(e.tag.value, std::uint32_t(to.lists.size()));
+    if (fresh) to.lists.emplace_back();
+    to.lists[it->second].push_back({added, float(w)});
+    ++to.postings;
   }
+}
+
+void TagIndex::add(std::size_t index, const Fingerprint& f) {
+  const std::uint32_t added = append(index, f);
+  for (std::size_t a = 0; a < f.antennas.size(); ++a) post(antennas_[a], added, f.antennas[a]);
+}
+
+void TagIndex::add_all(const std::vector<Fingerprint>& combined,
+                       const std::vector<std::size_t>& which) {
+  if (which.empty()) return;
+  if (!std::is_sorted(which.begin(), which.end()) ||
+      std::adjacent_find(which.begin(), which.end()) != which.end()) {
+    throw std::invalid_argument("TagIndex: fingerprints must be added in order");
+  }
+  const std::uint32_t first = append(which.front(), combined.at(which.front()));
+  for (std::size_t n = 1; n < which.size(); ++n) append(which[n], combined.at(which[n]));
+  // Each antenna's lists receive the fingerprints in the order add() would give them.
+  tbb::parallel_for(std::size_t{0}, antennas_.size(), [&](std::size_t a) {
+    for (std::size_t n = 0; n < which.size(); ++n) {
+      const Fingerprint& f = combined[which[n]];
+      if (a < f.antennas.size()) post(antennas_[a], first + std::uint32_t(n), f.antennas[a]);
+    }
+  });
 }
 
 std::vector<std::size_t> TagIndex::query(const Fingerprint& f, std::size_t horizon,
@@ -88,7 +117,7 @@ std::vector<std::size_t> TagIndex::query(const Fingerprint& f, std::size_t horiz
   const auto below = std::uint32_t(
       std::lower_bound(fingerprint_.begin(), fingerprint_.end(), horizon) - fingerprint_.begin());
   constexpr float kTiny = std::numeric_limits<float>::min();  // a touched score stays > 0
-  for (std::size_t a = 0; a < std::min(f.antennas.size(), lists_.size()); ++a) {
+  for (std::size_t a = 0; a < std::min(f.antennas.size(), antennas_.size()); ++a) {
     const double length = norm(f.antennas[a]);
     if (!(length > 0.0)) continue;
     for (const TagWeight& e : f.antennas[a]) {
@@ -251,9 +280,11 @@ std::vector<std::pair<std::size_t, std::size_t>> candidate_pairs(
   // Every query reads only postings below its horizon (< i), so one index over all
   // fingerprints answers each exactly as the growing index of the online mode does.
   TagIndex index(config.index_min_weight);
+  std::vector<std::size_t> posted;
   for (std::size_t i = 0; i < combined.size(); ++i) {
-    if (is_posted(i, config)) index.add(i, combined[i]);
+    if (is_posted(i, config)) posted.push_back(i);
   }
+  index.add_all(combined, posted);
   const IndexQuery query = index_query(config);
   std::vector<std::vector<std::size_t>> partners(combined.size());
   tbb::enumerable_thread_specific<TagIndex::Scratch> scratches;

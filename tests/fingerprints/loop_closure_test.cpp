@@ -154,6 +154,46 @@ TEST(TagIndex, MatchesBruteForceGreedyBySummedCosine) {
   }
 }
 
+TEST(TagIndex, AddAllIsAddOneByOne) {
+  // add_all builds each antenna's lists in its own task (session 8); the index must be the
+  // one add() builds: same postings, same answers. Three antennas, faint entries skipped.
+  std::mt19937_64 rng(8);
+  std::uniform_int_distribution<std::uint64_t> tag(0, 50);
+  std::uniform_real_distribution<double> weight(0.1, 3.0);
+  std::vector<Fingerprint> f;
+  for (int i = 0; i < 400; ++i) {
+    std::vector<SparseCounts> antennas(3);
+    for (SparseCounts& c : antennas) {
+      std::set<std::uint64_t> ids;
+      for (int k = 0; k < 7; ++k) ids.insert(tag(rng));
+      for (auto id : ids) c.push_back({TagId{id}, weight(rng)});
+    }
+    f.push_back(fingerprint(0.5 * i, 0.0, antennas));
+  }
+  std::vector<std::size_t> posted;
+  TagIndex one_by_one(0.2);
+  for (std::size_t i = 0; i < f.size(); i += 2) {
+    posted.push_back(i);
+    one_by_one.add(i, f[i]);
+  }
+  TagIndex all(0.2);
+  all.add_all(f, posted);
+  EXPECT_EQ(all.size(), one_by_one.size());
+  EXPECT_EQ(all.postings(), one_by_one.postings());
+  const IndexQuery q{.count = 4, .max_posting = 20, .visit_window_m = 2.0, .min_score = 0.3};
+  std::size_t found = 0;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    const std::size_t horizon = loop_horizon(f, i, 20.0);
+    const auto expected = one_by_one.query(f[i], horizon, q);
+    found += expected.size();
+    EXPECT_EQ(all.query(f[i], horizon, q), expected) << "query " << i;
+  }
+  EXPECT_GT(found, 500u);
+  TagIndex unordered;
+  EXPECT_THROW(unordered.add_all(f, {3, 2}), std::invalid_argument);
+  EXPECT_THROW(all.add_all(f, {4}), std::invalid_argument);  // not above every added index
+}
+
 TEST(CandidatePairs, IndexBuiltOnceAnswersAsTheGrowingIndex) {
   // candidate_pairs builds one index over all fingerprints and queries in parallel; each query
   // must see exactly what the growing index of the online mode sees (postings capped at 3).

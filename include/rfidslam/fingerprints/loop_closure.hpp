@@ -62,6 +62,9 @@ class TagIndex {
   explicit TagIndex(double min_weight = 0.0);
   /// Adds fingerprint `index` (must exceed every index added before).
   void add(std::size_t index, const Fingerprint& f);
+  /// Adds combined[k] for every k of `which` (increasing, above every index added before):
+  /// the same index as add() one by one, built one antenna per task.
+  void add_all(const std::vector<Fingerprint>& combined, const std::vector<std::size_t>& which);
   /// Reusable buffers of a query (one per thread).
   struct Scratch {
     std::vector<float> score;            ///< s_ij per added fingerprint (0 when untouched)
@@ -77,7 +80,7 @@ class TagIndex {
                                  Scratch& scratch) const;
   /// The same with the index's own scratch (one query at a time).
   std::vector<std::size_t> query(const Fingerprint& f, std::size_t horizon, const IndexQuery& q);
-  std::size_t postings() const { return postings_; }
+  std::size_t postings() const;
   /// Fingerprints added.
   std::size_t size() const { return fingerprint_.size(); }
 
@@ -87,14 +90,23 @@ class TagIndex {
     float weight = 0.0f;      ///< entry weight / norm of the antenna vector
   };
   using List = std::vector<Posting>;
+  /// The posting lists of one antenna (session 8: one slot map per antenna, so that the
+  /// antennas are built in parallel).
+  struct AntennaLists {
+    std::unordered_map<std::uint64_t, std::uint32_t> slot;  ///< tag id -> list
+    std::vector<List> lists;
+    std::size_t postings = 0;
+  };
   const List* list(std::uint64_t tag, std::size_t antenna) const;
+  /// Appends fingerprint `added`'s postings of one antenna vector.
+  void post(AntennaLists& to, std::uint32_t added, const SparseCounts& v) const;
+  /// Records fingerprint `index` as the next added one; returns its order of addition.
+  std::uint32_t append(std::size_t index, const Fingerprint& f);
 
   double min_weight_ = 0.0;
-  std::unordered_map<std::uint64_t, std::uint32_t> slot_;  ///< tag id -> slot
-  std::vector<std::vector<List>> lists_;                   ///< [antenna][slot]
-  std::vector<std::uint32_t> fingerprint_;                 ///< per added: its index
-  std::vector<double> travel_;                             ///< per added: travel_m
-  std::size_t postings_ = 0;
+  std::vector<AntennaLists> antennas_;
+  std::vector<std::uint32_t> fingerprint_;  ///< per added: its index
+  std::vector<double> travel_;              ///< per added: travel_m
   Scratch scratch_;
 };
 
