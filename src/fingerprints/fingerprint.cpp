@@ -65,9 +65,26 @@ std::vector<OdometrySample> track_from_ticks(const Run& run) {
   return track;
 }
 
-/// Linear interpolation of the track at t (yaw along the shorter arc).
+/// The first sample at or after t_s: a short walk forward from `from` when t_s is not before
+/// it (inquiries in time order: O(1) each, session 8), else a binary search.
+std::vector<OdometrySample>::const_iterator first_at_or_after(
+    const std::vector<OdometrySample>& track, double t_s,
+    std::vector<OdometrySample>::const_iterator from) {
+  const auto before = [](const OdometrySample& s, double t) { return s.t_s < t; };
+  if (from != track.begin() && !before(*(from - 1), t_s)) {
+    return std::lower_bound(track.begin(), from, t_s, before);
+  }
+  for (int step = 0; step < 16; ++step, ++from) {
+    if (from == track.end() || !before(*from, t_s)) return from;
+  }
+  return std::lower_bound(from, track.end(), t_s, before);
+}
+
+/// Linear interpolation of the track at t (yaw along the shorter arc); `hint` is the previous
+/// inquiry's position in the track, updated.
 OdometrySample interpolate(const std::vector<OdometrySample>& track, double t_s,
-                           std::size_t inquiry) {
+                           std::size_t inquiry,
+                           std::vector<OdometrySample>::const_iterator& hint) {
   if (t_s < track.front().t_s - kClampTolerance_s || t_s > track.back().t_s + kClampTolerance_s) {
     throw std::invalid_argument("fingerprints: UHF inquiry " + std::to_string(inquiry) +
                                 " at t=" + std::to_string(t_s) +
@@ -75,8 +92,8 @@ OdometrySample interpolate(const std::vector<OdometrySample>& track, double t_s,
                                 std::to_string(track.front().t_s) + " to " +
                                 std::to_string(track.back().t_s) + " s)");
   }
-  const auto it = std::lower_bound(track.begin(), track.end(), t_s,
-                                   [](const OdometrySample& s, double t) { return s.t_s < t; });
+  const auto it = first_at_or_after(track, t_s, hint);
+  hint = it;
   OdometrySample out;
   if (it == track.begin()) {
     out = track.front();
@@ -134,8 +151,9 @@ std::vector<OdometrySample> odometry_at_inquiries(const Run& run) {
   }
   std::vector<OdometrySample> out;
   out.reserve(run.uhf_inquiries.size());
+  auto hint = track.cbegin();
   for (std::size_t k = 0; k < run.uhf_inquiries.size(); ++k) {
-    out.push_back(interpolate(track, run.uhf_inquiries[k].t_s, k));
+    out.push_back(interpolate(track, run.uhf_inquiries[k].t_s, k, hint));
   }
   return out;
 }

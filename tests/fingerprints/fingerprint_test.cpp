@@ -110,6 +110,23 @@ TEST(OdometryAtInquiries, InterpolatesPoseTravelAndRotationByHand) {
   EXPECT_NEAR(odo[1].rotation_rad, kPi / 4, 1e-12);
 }
 
+TEST(OdometryAtInquiries, FindsTheSampleInAnyInquiryOrder) {
+  // Session 8 walks forward from the previous inquiry's sample: inquiries in order, backwards,
+  // repeated, far ahead (beyond the walk) and on samples must all interpolate x = t.
+  rfidslam::Run run;
+  for (int k = 0; k <= 100; ++k) run.odometry.push_back({double(k), Pose2(double(k), 0, 0)});
+  for (const double t : {0.0, 0.25, 0.5, 3.75, 3.75, 2.5, 60.5, 61.0, 10.125, 100.0, 99.5, 0.0}) {
+    run.uhf_inquiries.push_back(UhfInquiry{.t_s = t});
+  }
+  const auto odo = odometry_at_inquiries(run);
+  ASSERT_EQ(odo.size(), run.uhf_inquiries.size());
+  for (std::size_t k = 0; k < odo.size(); ++k) {
+    const double t = run.uhf_inquiries[k].t_s;
+    EXPECT_NEAR(odo[k].pose.x(), t, 1e-12) << "inquiry " << k;
+    EXPECT_NEAR(odo[k].travel_m, t, 1e-12) << "inquiry " << k;
+  }
+}
+
 TEST(OdometryAtInquiries, ErrorsOutsideTheStreamOrWithoutOdometry) {
   rfidslam::Run run = two_antenna_run();
   run.uhf_inquiries[1].t_s = 3.5;
