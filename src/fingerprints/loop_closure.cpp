@@ -44,6 +44,25 @@ TagIndex::TagIndex(double min_weight) : min_weight_(min_weight) {
   if (!(min_weight >= 0.0)) throw std::invalid_argument("TagIndex: min_weight must be >= 0");
 }
 
+namespace {
+
+/// std::lower_bound by order of addition, branch-free (session 8: the search for a list's
+/// horizon was a sixth of a query, mostly mispredicted branches).
+template <class Posting>
+const Posting* first_at_or_above(const std::vector<Posting>& list, std::uint32_t added) {
+  const Posting* first = list.data();
+  std::size_t length = list.size();
+  if (length == 0) return first;
+  while (length > 1) {  // the answer lies in [first, first + length]
+    const std::size_t half = length / 2;
+    first = first[half].added < added ? first + half : first;
+    length -= half;
+  }
+  return first + (first->added < added);
+}
+
+}  // namespace
+
 const TagIndex::List* TagIndex::list(std::uint64_t tag, std::size_t antenna) const {
   const AntennaLists& at = antennas_[antenna];
   const auto it = at.slot.find(tag);
@@ -126,11 +145,9 @@ std::vector<std::size_t> TagIndex::query(const Fingerprint& f, std::size_t horiz
       const List* found = list(e.tag.value, a);
       if (found == nullptr) continue;
       const List& postings = *found;
-      const auto end = std::lower_bound(
-          postings.begin(), postings.end(), below,
-          [](const Posting& p, std::uint32_t h) { return p.added < h; });
-      const auto begin =
-          end - std::min<std::ptrdiff_t>(end - postings.begin(), std::ptrdiff_t(q.max_posting));
+      const Posting* end = first_at_or_above(postings, below);
+      const Posting* begin =
+          end - std::min<std::ptrdiff_t>(end - postings.data(), std::ptrdiff_t(q.max_posting));
       const auto w = float(w_ia);
       for (auto p = begin; p != end; ++p) {
         float& s = score[p->added];
