@@ -24,6 +24,7 @@ struct ExploreArgs {
   std::uint64_t seed = 1;
   std::string out;
   std::string plan_log;
+  std::string utility_variant = "default";
   explore::ExploreConfig config;
 };
 
@@ -41,6 +42,7 @@ void run_explore(ExploreArgs& args) {
     throw UsageError("explore: give exactly one of --world and --generate");
   }
   args.config.coordination = explore::parse_coordination(args.coordination);
+  args.config.utility.variant = explore::parse_utility_variant(args.utility_variant);
   const world::World w = args.world.empty() ? explore::fig3c_world(args.generate_m2)
                                             : io::load_world(args.world);
   if (!args.plan_log.empty()) check_plan_log_path(args.plan_log);
@@ -85,10 +87,11 @@ void add_explore_command(CLI::App& app) {
   cmd->add_option("--k-radius", args->config.utility.k_radius_m,
                   "k(f) = 1 when a frontier of others is this close [m]; 0: no k(f)")
       ->capture_default_str();
-  cmd->add_flag("--open-ignores-past", args->config.utility.open_ignores_past,
-                "frontiers others reported open: only their planned visits count in U(f)");
-  cmd->add_flag("--unseen-only", args->config.utility.unseen_only,
-                "only others' visits where this robot has not mapped count in U(f)");
+  cmd->add_option("--utility-variant", args->utility_variant,
+                  "form of the visit penalty in U(f): default, saturate, open_ignores_past, "
+                  "unseen_only, line_of_sight, count_place_once, skip_own_places (all but the "
+                  "default measured worse: docs/exploration.md)")
+      ->capture_default_str();
   cmd->add_option("--inflated-cost", args->config.inflated_cost,
                   "planner cost multiplier beside a wall; inf: hard inflation (session 2)")
       ->capture_default_str();

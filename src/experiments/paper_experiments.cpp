@@ -136,9 +136,9 @@ void fig3c_report(const std::vector<RunResult>& results, const fs::path& out) {
 // A setting is "none", "full", or "rfid" with modifiers separated by '_': g<gamma>, r<visit
 // radius [m]>, s<tag spacing [m]>, m<magazine reserve> (ExploreConfig::magazine_reserve; the
 // default here is fig3c_config()'s 0, a fixed spacing until the magazine is empty), sat
-// (saturating penalty), open (UtilityConfig::open_ignores_past), unseen (unseen_only), los
-// (line_of_sight), once (count_place_once), own (skip_own_places), k<k(f) radius [m]>
-// (k0: no k(f)), d<tag drop stop [s]>; "rfid" alone is the default.
+// (saturating penalty), open (UtilityVariant::kOpenIgnoresPast), unseen (kUnseenOnly), los
+// (kLineOfSight), once (kCountPlaceOnce), own (kSkipOwnPlaces), at most one of these,
+// k<k(f) radius [m]> (k0: no k(f)), d<tag drop stop [s]>; "rfid" alone is the default.
 const std::vector<std::string> kUtilitySettings{
     "none",        "full",          "rfid",       "rfid_g0.3", "rfid_g3", "rfid_r2.5",
     "rfid_g3_r2.5", "rfid_s4",      "rfid_s1",    "rfid_sat",  "rfid_g3_sat", "rfid_m0.5",
@@ -154,6 +154,14 @@ const std::vector<std::pair<std::string, std::string>> kUtilityCells{
     {"navtut_willow-full", "2"}, {"589", "5"}, {"houseexpo_1eb932a2", "4"},
     {"263", "4"},  {"houseexpo_1eb932a2", "5"}, {"1240", "5"}};
 
+const std::map<std::string, explore::UtilityVariant> kVariantTokens{
+    {"sat", explore::UtilityVariant::kSaturate},
+    {"open", explore::UtilityVariant::kOpenIgnoresPast},
+    {"unseen", explore::UtilityVariant::kUnseenOnly},
+    {"los", explore::UtilityVariant::kLineOfSight},
+    {"once", explore::UtilityVariant::kCountPlaceOnce},
+    {"own", explore::UtilityVariant::kSkipOwnPlaces}};
+
 explore::ExploreConfig utility_setting(const std::string& setting) {
   explore::ExploreConfig c = explore::fig3c_config();
   std::size_t begin = 0;
@@ -165,18 +173,11 @@ explore::ExploreConfig utility_setting(const std::string& setting) {
     if (first) {
       c.coordination = explore::parse_coordination(token);
       first = false;
-    } else if (token == "sat") {
-      c.utility.saturate = true;
-    } else if (token == "open") {
-      c.utility.open_ignores_past = true;
-    } else if (token == "unseen") {
-      c.utility.unseen_only = true;
-    } else if (token == "los") {
-      c.utility.line_of_sight = true;
-    } else if (token == "once") {
-      c.utility.count_place_once = true;
-    } else if (token == "own") {
-      c.utility.skip_own_places = true;
+    } else if (const auto variant = kVariantTokens.find(token); variant != kVariantTokens.end()) {
+      if (c.utility.variant != explore::UtilityVariant::kDefault) {
+        throw std::invalid_argument("kleiner-fig3c-utility: two utility variants in " + setting);
+      }
+      c.utility.variant = variant->second;
     } else if (token.size() > 1 && token[0] == 'k') {
       c.utility.k_radius_m = std::stod(token.substr(1));
     } else if (token.size() > 1 && token[0] == 'd') {

@@ -2,6 +2,7 @@
 #include "rfidslam/explore/utility.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -17,6 +18,42 @@ void UtilityConfig::validate() const {
   if (!(k_radius_m >= 0.0) || !std::isfinite(k_radius_m)) bad += " k_radius_m";
   if (!(visit_radius_m >= 0.0) || !std::isfinite(visit_radius_m)) bad += " visit_radius_m";
   if (!bad.empty()) throw ConfigError("UtilityConfig: invalid" + bad);
+}
+
+namespace {
+
+struct VariantName {
+  UtilityVariant variant;
+  std::string_view name;
+};
+constexpr std::array<VariantName, 7> kVariantNames{{
+    {UtilityVariant::kDefault, "default"},
+    {UtilityVariant::kSaturate, "saturate"},
+    {UtilityVariant::kOpenIgnoresPast, "open_ignores_past"},
+    {UtilityVariant::kUnseenOnly, "unseen_only"},
+    {UtilityVariant::kLineOfSight, "line_of_sight"},
+    {UtilityVariant::kCountPlaceOnce, "count_place_once"},
+    {UtilityVariant::kSkipOwnPlaces, "skip_own_places"},
+}};
+
+}  // namespace
+
+std::string_view to_string(UtilityVariant variant) {
+  for (const VariantName& v : kVariantNames) {
+    if (v.variant == variant) return v.name;
+  }
+  return "?";
+}
+
+UtilityVariant parse_utility_variant(std::string_view name) {
+  for (const VariantName& v : kVariantNames) {
+    if (v.name == name) return v.variant;
+  }
+  std::string known;
+  for (const VariantName& v : kVariantNames) {
+    known += (known.empty() ? "" : ", ") + std::string(v.name);
+  }
+  throw ConfigError("UtilityConfig: unknown variant '" + std::string(name) + "' (" + known + ")");
 }
 
 double visited_weight(double distance_m, double age_s, double epsilon_m, double tau_s) {
@@ -43,6 +80,73 @@ bool in_sight(const mapping::OccupancyGrid& map, const Vec2& a, const Vec2& b) {
   return true;
 }
 
+/// P: the weights of the other robots' visits within radius of f that `keep` accepts, summed
+/// in the memory's order.
+template <typename Keep>
+double summed_visits(const Vec2& f, double t_s, const RobotMemory& memory, double radius,
+                     double tau_s, Keep&& keep) {
+  double sum = 0.0;
+  memory.for_each_other_visited(f, radius, [&](const VisitedLocation& l) {
+    if (keep(l)) sum += visited_weight((l.position - f).norm(), t_s - l.t_s, radius, tau_s);
+  });
+  return sum;
+}
+
+/// kCountPlaceOnce: the entries of one bucket come one after another (same centre); the
+/// heaviest of them is added when the next bucket begins (and after the last).
+double summed_places(const Vec2& f, double t_s, const RobotMemory& memory, double radius,
+                     double tau_s) {
+  double sum = 0.0;
+  Vec2 bucket = Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
+  double heaviest = 0.0;
+  memory.for_each_other_visited(f, radius, [&](const VisitedLocation& l) {
+    const double w = visited_weight((l.position - f).norm(), t_s - l.t_s, radius, tau_s);
+    if (l.position == bucket) {
+      heaviest = std::max(heaviest, w);
+    } else {
+      sum += heaviest;
+      bucket = l.position;
+      heaviest = w;
+    }
+  });
+  return sum + heaviest;
+}
+
+/// P in the form of config.variant (k: k(f), for kOpenIgnoresPast).
+double visit_penalty_sum(const Vec2& f, double t_s, double k, const RobotMemory& memory,
+                         const UtilityConfig& config, double radius,
+                         const mapping::OccupancyGrid* own_map) {
+  const double tau = config.tau_s;
+  const auto every = [](const VisitedLocation&) { return true; };
+  switch (config.variant) {
+    case UtilityVariant::kDefault:
+      break;
+    case UtilityVariant::kSaturate:
+      return 1.0 - std::exp(-summed_visits(f, t_s, memory, radius, tau, every));
+    case UtilityVariant::kOpenIgnoresPast:
+      if (k <= 0.0) break;
+      return summed_visits(f, t_s, memory, radius, tau,
+                           [&](const VisitedLocation& l) { return l.t_s > t_s; });
+    case UtilityVariant::kUnseenOnly:
+      if (own_map == nullptr) break;
+      return summed_visits(f, t_s, memory, radius, tau, [&](const VisitedLocation& l) {
+        return !own_map->is_known(own_map->limits().cell_of(l.position));
+      });
+    case UtilityVariant::kLineOfSight:
+      if (own_map == nullptr) break;
+      return summed_visits(f, t_s, memory, radius, tau, [&](const VisitedLocation& l) {
+        return in_sight(*own_map, l.position, f);
+      });
+    case UtilityVariant::kCountPlaceOnce:
+      return summed_places(f, t_s, memory, radius, tau);
+    case UtilityVariant::kSkipOwnPlaces:
+      return summed_visits(f, t_s, memory, radius, tau, [&](const VisitedLocation& l) {
+        return !memory.self_visited(l.position, t_s);
+      });
+  }
+  return summed_visits(f, t_s, memory, radius, tau, every);  // the default: no tests per entry
+}
+
 }  // namespace
 
 UtilityTerms frontier_utility_terms(const Vec2& f, double t_s, const RobotMemory& memory,
@@ -52,39 +156,8 @@ UtilityTerms frontier_utility_terms(const Vec2& f, double t_s, const RobotMemory
   if (config.gamma == 0.0) return {k, 0.0};
   const double eps = memory.config().epsilon_m;
   const double radius = config.visit_radius_m > 0.0 ? std::min(config.visit_radius_m, eps) : eps;
-  const bool only_planned = config.open_ignores_past && k > 0.0;
-  double penalty = 0.0;
-  // count_place_once: the entries of one bucket come one after another (same centre); the
-  // heaviest of them is added when the next bucket begins (and after the last).
-  Vec2 bucket = Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
-  double heaviest = 0.0;
-  const auto add = [&](const VisitedLocation& l) {
-    if (only_planned && l.t_s <= t_s) return;
-    if (config.skip_own_places && memory.self_visited(l.position, t_s)) return;
-    const double w = visited_weight((l.position - f).norm(), t_s - l.t_s, radius, config.tau_s);
-    if (!config.count_place_once) {
-      penalty += w;
-    } else if (l.position == bucket) {
-      heaviest = std::max(heaviest, w);
-    } else {
-      penalty += heaviest;
-      bucket = l.position;
-      heaviest = w;
-    }
-  };
-  const bool ask_map = own_map != nullptr && (config.unseen_only || config.line_of_sight);
-  if (!ask_map) {
-    memory.for_each_other_visited(f, radius, add);  // the default: no map lookups per entry
-  } else {
-    memory.for_each_other_visited(f, radius, [&](const VisitedLocation& l) {
-      if (config.unseen_only && own_map->is_known(own_map->limits().cell_of(l.position))) return;
-      if (config.line_of_sight && !in_sight(*own_map, l.position, f)) return;
-      add(l);
-    });
-  }
-  penalty += heaviest;  // the last bucket of count_place_once (0 otherwise)
-  if (config.saturate) penalty = 1.0 - std::exp(-penalty);
-  return {k, config.gamma * penalty};  // Eq. 7: U = k - gamma * penalty
+  const double sum = visit_penalty_sum(f, t_s, k, memory, config, radius, own_map);
+  return {k, config.gamma * sum};  // Eq. 7: U = k - gamma * P
 }
 
 double frontier_utility(const Vec2& f, double t_s, const RobotMemory& memory,

@@ -310,7 +310,7 @@ TEST(Utility, VisitRadiusAndSaturationChangeOnlyThePenalty) {
   u.visit_radius_m = 2.5;
   EXPECT_NEAR(frontier_utility(f, 10.0, memory, u), 0.0, 1e-9);
   u.visit_radius_m = 0.0;
-  u.saturate = true;
+  u.variant = UtilityVariant::kSaturate;
   u.gamma = 3.0;
   EXPECT_NEAR(frontier_utility(f, 10.0, memory, u), -3.0 * (1.0 - std::exp(-0.4)), 1e-9);
   u.visit_radius_m = -1.0;
@@ -328,14 +328,13 @@ TEST(Utility, LineOfSightAndUnseenOnlyAskTheRobotsMap) {
   memory.add_visited(visit, 10.0, RobotId{1});
   UtilityConfig u;
   u.k_radius_m = 0.0;
-  u.line_of_sight = true;
+  u.variant = UtilityVariant::kLineOfSight;
   EXPECT_NEAR(frontier_utility(f, 10.0, memory, u, &map), -0.4, 1e-9);  // nothing in between
   for (int y = 0; y < 50; ++y) map.set_log_odds({32, y}, 3.0f);           // a wall at x = 6.5 m
   ASSERT_EQ(map.state({32, 26}), mapping::CellState::kOccupied);
   EXPECT_NEAR(frontier_utility(f, 10.0, memory, u, &map), 0.0, 1e-9);
   EXPECT_NEAR(frontier_utility(f, 10.0, memory, u), -0.4, 1e-9);  // no map: every visit
-  u.line_of_sight = false;
-  u.unseen_only = true;
+  u.variant = UtilityVariant::kUnseenOnly;
   EXPECT_NEAR(frontier_utility(f, 10.0, memory, u, &map), -0.4, 1e-9);  // unknown to robot 0
   map.set_log_odds(map.limits().cell_of(visit), -3.0f);
   EXPECT_NEAR(frontier_utility(f, 10.0, memory, u, &map), 0.0, 1e-9);
@@ -355,10 +354,9 @@ TEST(Utility, CountPlaceOnceAndSkipOwnPlacesChangeOnlyThePenalty) {
   UtilityConfig u;
   u.k_radius_m = 0.0;
   EXPECT_NEAR(frontier_utility(f, 10.0, memory, u), -(0.4 + 0.4 + 0.6), 1e-9);
-  u.count_place_once = true;
+  u.variant = UtilityVariant::kCountPlaceOnce;
   EXPECT_NEAR(frontier_utility(f, 10.0, memory, u), -(0.4 + 0.6), 1e-9);
-  u.count_place_once = false;
-  u.skip_own_places = true;
+  u.variant = UtilityVariant::kSkipOwnPlaces;
   EXPECT_NEAR(frontier_utility(f, 10.0, memory, u), -(0.4 + 0.4 + 0.6), 1e-9);
   memory.add_visited(corridor, 5.0, RobotId{0});  // robot 0 drove the corridor too
   memory.add_visited(room, 50.0, RobotId{0});     // and plans to get into the room
@@ -366,6 +364,31 @@ TEST(Utility, CountPlaceOnceAndSkipOwnPlacesChangeOnlyThePenalty) {
   EXPECT_TRUE(memory.self_visited(corridor, 10.0));
   EXPECT_FALSE(memory.self_visited(room, 10.0));
   EXPECT_TRUE(memory.self_visited(room, 50.0));
+}
+
+// Session 5's variant: near a frontier cell that another robot reported open (k(f) = 1), only
+// others' planned visits count; where k(f) = 0 every visit does. Every variant has a name.
+TEST(Utility, OpenIgnoresPastCountsOnlyPlannedVisitsNearReportedFrontiers) {
+  RobotMemory memory(RobotId{0}, MapLimits(0.5, Vec2(0.0, 0.0), 40, 40), TagMemoryConfig{});
+  const Vec2 f(5.25, 5.25);
+  memory.add_visited(f + Vec2(3.0, 0.0), 10.0, RobotId{1});  // past at t = 10: weight 0.4
+  memory.add_visited(f + Vec2(0.0, 2.0), 50.0, RobotId{1});  // planned: weight 0.6
+  memory.add_other_frontier(f + Vec2(0.0, 0.5));
+  UtilityConfig u;
+  u.variant = UtilityVariant::kOpenIgnoresPast;
+  EXPECT_NEAR(frontier_utility(f, 10.0, memory, u), 1.0 - 0.6, 1e-9);
+  u.variant = UtilityVariant::kDefault;
+  EXPECT_NEAR(frontier_utility(f, 10.0, memory, u), 1.0 - 1.0, 1e-9);
+  u.k_radius_m = 0.0;  // k(f) = 0: every visit counts
+  u.variant = UtilityVariant::kOpenIgnoresPast;
+  EXPECT_NEAR(frontier_utility(f, 10.0, memory, u), -1.0, 1e-9);
+  for (const UtilityVariant v :
+       {UtilityVariant::kDefault, UtilityVariant::kSaturate, UtilityVariant::kOpenIgnoresPast,
+        UtilityVariant::kUnseenOnly, UtilityVariant::kLineOfSight, UtilityVariant::kCountPlaceOnce,
+        UtilityVariant::kSkipOwnPlaces}) {
+    EXPECT_EQ(parse_utility_variant(to_string(v)), v);
+  }
+  EXPECT_THROW(parse_utility_variant("los"), ConfigError);
 }
 
 TEST(RobotExplorer, BumpedCellsAreNeverPlannedThroughAndBlacklistHidesTargets) {

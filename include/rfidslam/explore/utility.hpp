@@ -4,10 +4,12 @@
 // k(f) = 1 when an F_o cell (a frontier of another robot) lies within k_radius of f, else 0.
 // V_o: the locations of V_r visited or planned by other robots (own ones are already in the
 // robot's map). Planned locations (time stamp in the future) weigh fully. docs/exploration.md.
-// Variants for the utility sweep (kleiner-fig3c-utility): the fall-off radius r_v <= eps in
-// place of eps in the sum and in w, and a saturating penalty gamma * (1 - exp(-P)) in place of
-// gamma * P (P = the sum), which bounds the detour others' visits can cause to gamma / beta.
+// Variants for the utility sweep (kleiner-fig3c-utility, docs/exploration.md): the fall-off
+// radius r_v <= eps in place of eps in the sum and in w, and one UtilityVariant (each measured
+// worse somewhere and off by default) in place of the plain sum.
 #pragma once
+
+#include <string_view>
 
 #include "rfidslam/core/types.hpp"
 #include "rfidslam/explore/tag_memory.hpp"
@@ -15,36 +17,41 @@
 
 namespace rfidslam::explore {
 
+/// The form of the visit penalty P (the sum over others' visits above). kDefault is the plain
+/// sum; the others were tried against the heavy tail of rfid runs, each measured and rejected.
+enum class UtilityVariant {
+  kDefault,
+  /// Saturating: gamma * (1 - exp(-P)) instead of gamma * P, which bounds the detour others'
+  /// visits can cause to gamma / beta (session 4).
+  kSaturate,
+  /// When k(f) = 1 (another robot reported a frontier cell near f still open after its visits
+  /// there), only planned (future) visits count: the past ones did not explore f (session 5).
+  kOpenIgnoresPast,
+  /// Only others' visits at places this robot has not mapped itself count (the map cell at the
+  /// visit is unknown to it): where it has been or seen, another robot's visit tells it nothing
+  /// about what lies beyond its frontier (session 6).
+  kUnseenOnly,
+  /// Only others' visits from which f is in sight count: the straight line from the visit to f
+  /// crosses no cell that this robot's map shows occupied (session 6).
+  kLineOfSight,
+  /// A place counts once however many other robots visited it: per memory bucket only the
+  /// heaviest (newest) of the other robots' entries is summed (session 7).
+  kCountPlaceOnce,
+  /// Others' visits at places this robot has been itself (its own V_r bucket) do not count:
+  /// from there it saw what they saw (session 7).
+  kSkipOwnPlaces,
+};
+std::string_view to_string(UtilityVariant variant);
+/// Parses "default", "saturate", "open_ignores_past", "unseen_only", "line_of_sight",
+/// "count_place_once", "skip_own_places"; throws ConfigError otherwise.
+UtilityVariant parse_utility_variant(std::string_view name);
+
 struct UtilityConfig {
   double gamma = 1.0;      ///< weight of visited locations against k(f) (sweep: docs) [-]
   double tau_s = 600.0;    ///< age at which a visit weighs 1/e [s]
   double k_radius_m = 0.75;  ///< an F_o cell this close makes k(f) = 1 [m]
   double visit_radius_m = 0.0;  ///< r_v: visits this close count, w falls to 0 there; 0 = eps [m]
-  bool saturate = false;   ///< penalty gamma * (1 - exp(-P)) instead of gamma * P
-  /// When k(f) = 1 (another robot reported a frontier cell near f still open after its visits
-  /// there), only planned (future) visits count in the sum: the past ones did not explore f.
-  bool open_ignores_past = false;
-  /// Only others' visits at places this robot has not mapped itself count in the sum (the map
-  /// cell at the visit is unknown to it): where it has been or seen, another robot's visit tells
-  /// it nothing about what lies beyond its frontier, so a corridor that others drove many times
-  /// does not price the door of an unexplored room beside it out of reach; a room that others
-  /// explored (visits beyond the frontier, in space this robot has not seen) still does.
-  bool unseen_only = false;
-  /// Only others' visits from which f is in sight count in the sum: the straight line from the
-  /// visit to f crosses no cell that this robot's map shows occupied. A robot behind a wall
-  /// did not see f (other rooms, the corridor beside a room whose door it passed at an angle).
-  bool line_of_sight = false;
-  /// A place counts once however many other robots visited it: per memory bucket only the
-  /// heaviest (newest) of the other robots' entries is summed. A corridor that three robots
-  /// drove tells no more about what lies beyond a frontier beside it than one robot's pass;
-  /// summed per robot, busy corridors and junctions price their side rooms out for everyone.
-  bool count_place_once = false;
-  /// Others' visits at places this robot has been itself (its own V_r bucket) do not count:
-  /// from there it saw what they saw, and its own map already says what lies beyond f. A
-  /// corridor that everyone drove, this robot included, no longer prices the door of a room
-  /// beside it; others' visits where this robot has not been (a corridor it saw only from
-  /// afar, rooms behind f) count as before.
-  bool skip_own_places = false;
+  UtilityVariant variant = UtilityVariant::kDefault;
   void validate() const;   ///< throws ConfigError naming the bad fields
 };
 
@@ -59,7 +66,7 @@ struct UtilityTerms {
 };
 
 /// U(f) at time t_s from the robot's memory (its V_r and F_o); `own_map` (the robot's map) is
-/// needed by unseen_only and line_of_sight and ignored otherwise (nullptr: every visit counts).
+/// needed by kUnseenOnly and kLineOfSight and ignored otherwise (nullptr: every visit counts).
 UtilityTerms frontier_utility_terms(const Vec2& f, double t_s, const RobotMemory& memory,
                                     const UtilityConfig& config,
                                     const mapping::OccupancyGrid* own_map = nullptr);
