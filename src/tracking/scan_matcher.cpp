@@ -1,6 +1,7 @@
 #include "rfidslam/tracking/scan_matcher.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -172,15 +173,29 @@ Refinement refine(const LikelihoodField& field, const std::vector<Vec2>& points,
   return current;
 }
 
-// point_weight: scan points each refined point stands for (the refinement may use a strided
-// subset; the information of the whole scan is that of the subset times this weight).
-Cov3 match_covariance(const Refinement& r, std::size_t points, double point_weight,
-                      const ScanMatcherConfig& config) {
+// The information per unit of cost sum r_i^2 of the refined points: the whole scan's points
+// (each refined point stands for point_weight of them: the refinement may use a strided subset)
+// over the residual variance of the likelihood at the refined pose (`points` inliers).
+double information_per_cost(const Refinement& r, std::size_t points, double point_weight) {
   const double dof = std::max(1.0, static_cast<double>(points) - 3.0);
-  const double sigma2 = std::max(r.cost / dof, 1e-4);  // residual variance of the likelihood
-  Mat3 H = point_weight * r.H / sigma2;
+  const double sigma2 = std::max(r.cost / dof, 1e-4);
+  return point_weight / sigma2;
+}
+
+// The Gauss-Newton covariance (inverse Hessian of the cost) at the refined pose.
+Cov3 hessian_covariance(const Refinement& r, double information) {
+  Mat3 H = information * r.H;
   H.diagonal() += 1e-9 * Vec3::Ones();
-  Cov3 cov = config.covariance_scale * H.ldlt().solve(Mat3::Identity());
+  Cov3 cov = H.ldlt().solve(Mat3::Identity());
+  symmetrize(cov);
+  return cov;
+}
+
+// The match's covariance: the larger of the Hessian's and the lattice's (see
+// ScanMatcherConfig::lattice_covariance), scaled, plus the floors.
+Cov3 match_covariance(const Cov3& hessian, const std::optional<Cov3>& lattice,
+                      const ScanMatcherConfig& config) {
+  Cov3 cov = config.covariance_scale * (lattice ? covering(hessian, *lattice) : hessian);
   cov.diagonal() += Vec3(config.min_sigma_xy_m * config.min_sigma_xy_m,
                          config.min_sigma_xy_m * config.min_sigma_xy_m,
                          config.min_sigma_yaw_rad * config.min_sigma_yaw_rad);
@@ -383,6 +398,55 @@ std::pair<Pose2, double> correlative_search_brute_force(const LikelihoodField& f
   return {best_pose, best};
 }
 
+Cov3 covering(const Cov3& a, const Cov3& b) {
+  const Eigen::SelfAdjointEigenSolver<Mat3> ea(a);
+  const Vec3 root = ea.eigenvalues().cwiseMax(1e-18).cwiseSqrt();
+  const Mat3 to_a = ea.eigenvectors() * root.asDiagonal();  // a = to_a to_a^T
+  const Mat3 from_a = root.cwiseInverse().asDiagonal() * ea.eigenvectors().transpose();
+  const Eigen::SelfAdjointEigenSolver<Mat3> eb(from_a * b * from_a.transpose());
+  const Vec3 raised = eb.eigenvalues().cwiseMax(1.0);
+  Cov3 cov = to_a * eb.eigenvectors() * raised.asDiagonal() * eb.eigenvectors().transpose() *
+             to_a.transpose();
+  symmetrize(cov);
+  return cov;
+}
+
+Cov3 lattice_covariance(const LikelihoodField& field, const std::vector<Vec2>& points_robot,
+                        const Pose2& guess, const ScanMatcherConfig& config,
+                        double information_per_cost) {
+  if (points_robot.empty()) return Cov3::Zero();
+  const SearchLattice lattice = make_lattice(points_robot, config);
+  const double res = field.limits().resolution_m();
+  const int w = lattice.linear_cells;
+  std::vector<std::pair<Vec3, double>> nodes;  // offset from the guess, cost
+  nodes.reserve(static_cast<std::size_t>((2 * lattice.angle_steps + 1) * (2 * w + 1) * (2 * w + 1)));
+  double lowest = std::numeric_limits<double>::infinity();
+  for (int k = -lattice.angle_steps; k <= lattice.angle_steps; ++k) {
+    for (int oy = -w; oy <= w; ++oy) {
+      for (int ox = -w; ox <= w; ++ox) {
+        const Vec3 offset(ox * res, oy * res, k * lattice.angle_step_rad);
+        const Pose2 T(guess.translation() + offset.head<2>(), guess.yaw() + offset.z());
+        nodes.emplace_back(offset, cost_at(field, points_robot, T));
+        lowest = std::min(lowest, nodes.back().second);
+      }
+    }
+  }
+  // p(T) proportional to exp(-information / 2 (cost(T) - lowest cost)), normalised over the lattice.
+  double sum = 0.0;
+  Vec3 mean = Vec3::Zero();
+  Mat3 second = Mat3::Zero();
+  for (const auto& [offset, cost] : nodes) {
+    const double p = std::exp(-0.5 * information_per_cost * (cost - lowest));
+    sum += p;
+    mean += p * offset;
+    second += p * offset * offset.transpose();
+  }
+  mean /= sum;
+  Cov3 cov = second / sum - mean * mean.transpose();
+  symmetrize(cov);
+  return cov;
+}
+
 namespace {
 
 SearchResult search(const LikelihoodField& field, const std::vector<Vec2>& points_robot,
@@ -427,10 +491,11 @@ SearchResult search(const LikelihoodField& field, const std::vector<Vec2>& point
 }
 
 // Refinement of the correlative search's best pose, score and covariance.
+// `window`: the search window around `guess` that found it (the lattice of the covariance).
 std::optional<ScanMatch> refine_found(const LikelihoodField& field,
-                                      const std::vector<Vec2>& points_robot,
-                                      const SearchResult& found, const ScanMatcherConfig& config,
-                                      double point_weight) {
+                                      const std::vector<Vec2>& points_robot, const Pose2& guess,
+                                      const SearchResult& found, const ScanMatcherConfig& window,
+                                      const ScanMatcherConfig& config, double point_weight) {
   const Pose2& coarse_pose = found.pose;
   const double coarse_score = found.score;
   // Refine on the inliers at the search's pose: points far from any map point (newly seen
@@ -456,7 +521,14 @@ std::optional<ScanMatch> refine_found(const LikelihoodField& field,
   score /= n;
   if (score < config.min_score) return std::nullopt;
   ScanMatch match;
-  match.pose = {r.pose, match_covariance(r, inliers.size(), point_weight, config)};
+  const double information = information_per_cost(r, inliers.size(), point_weight);
+  match.hessian_cov = hessian_covariance(r, information);
+  std::optional<Cov3> lattice;
+  if (config.cover_with_lattice) {
+    lattice = lattice_covariance(field, points_robot, guess, window, information);
+    match.lattice_cov = *lattice;
+  }
+  match.pose = {r.pose, match_covariance(match.hessian_cov, lattice, config)};
   match.score = score;
   match.correlative_score = coarse_score;
   match.iterations = r.iterations;
@@ -502,7 +574,8 @@ std::optional<ScanMatch> match_scan(const LikelihoodField& field,
            window.search_angular_rad < config.search_angular_rad) {
       const SearchResult found = search(field, search_points, guess, window);
       if (!found.on_edge) {
-        std::optional<ScanMatch> m = refine_found(field, refine_points, found, config, weight);
+        std::optional<ScanMatch> m =
+            refine_found(field, refine_points, guess, found, window, config, weight);
         if (m) return m;
         break;  // rejected inside a narrow window: try the full one
       }
@@ -511,8 +584,8 @@ std::optional<ScanMatch> match_scan(const LikelihoodField& field,
           std::min(2.0 * window.search_angular_rad, config.search_angular_rad);
     }
   }
-  return refine_found(field, refine_points, search(field, search_points, guess, config), config,
-                      weight);
+  return refine_found(field, refine_points, guess, search(field, search_points, guess, config),
+                      config, config, weight);
 }
 
 ScanMatcher::ScanMatcher(const ScanMatcherConfig& config) : config_(config) { config_.validate(); }

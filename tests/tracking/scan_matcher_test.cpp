@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <random>
 
 #include "rfidslam/core/errors.hpp"
@@ -184,6 +186,97 @@ TEST(ScanMatcher, CovarianceShowsTheCorridorAmbiguity) {
   const double corridor = x_variance(testing::test_corridor(), Pose2(0.0, 0.2, 0.0));
   const double room = x_variance(test_room(), Pose2(-3.0, 0.0, 0.0));
   EXPECT_GT(corridor, 3.0 * room);
+}
+
+// Olson's covariance over the search lattice, against closed forms: with no information every
+// lattice pose is equally likely, so each axis is uniform over its 2n + 1 nodes (variance
+// step^2 n (n + 1) / 3); with the scan's information, a corridor leaves several x nodes
+// likely and pins y and yaw to one, a room pins all three.
+TEST(LatticeCovariance, IsUniformWithoutInformationAndLongAlongACorridorOnly) {
+  const RobotDescription robot = testing::test_robot();
+  const ScanMatcherConfig config{.search_linear_m = 0.2, .search_angular_rad = deg_to_rad(3.0)};
+  const auto lattice = [&](const std::vector<testing::Segment>& walls, const Pose2& place,
+                           double information) {
+    const std::vector<Vec2> map =
+        points_of(make_scan(walls, place, robot.T_robot_laser), robot, config);
+    std::vector<Vec2> world;
+    for (const Vec2& p : map) world.push_back(place.act(p));
+    const LikelihoodField field(world, config.resolution_m, config.likelihood_sigma_m, 1.0, 4);
+    // The matched points within 3 m of the 4 m laser (the margin the tracker keeps): at every
+    // lattice pose they lie on the map, which reaches 4 m around the keyframe.
+    const Pose2 truth = place * Pose2(0.1, 0.0, 0.0);
+    const std::vector<Vec2> near = scan_points(make_scan(walls, truth, robot.T_robot_laser),
+                                               robot.T_robot_laser, config)
+                                       .points_within(3.0, robot.T_robot_laser);
+    return lattice_covariance(field, near, truth, config, information);
+  };
+  const Pose2 corridor_place(0.0, 0.2, 0.0);
+  const Cov3 flat = lattice(testing::test_corridor(), corridor_place, 0.0);
+  const double linear = 0.05 * 0.05 * 4.0 * 5.0 / 3.0;  // 4 cells of 5 cm each side
+  EXPECT_NEAR(flat(0, 0), linear, 1e-9);
+  EXPECT_NEAR(flat(1, 1), linear, 1e-9);
+  EXPECT_NEAR(flat(0, 1), 0.0, 1e-9);
+  // The yaw lattice has n steps of 3 deg / n each side (n from the scan's extent), so its
+  // variance is (3 deg)^2 (n + 1) / (3 n): n must come out a whole number.
+  const double n_yaw = 1.0 / (3.0 * flat(2, 2) / (deg_to_rad(3.0) * deg_to_rad(3.0)) - 1.0);
+  EXPECT_NEAR(n_yaw, std::round(n_yaw), 1e-6);
+  EXPECT_GE(n_yaw, 3.0);
+  const Cov3 corridor = lattice(testing::test_corridor(), corridor_place, 200.0);
+  EXPECT_GT(corridor(0, 0), 0.02 * 0.02);  // along: several lattice nodes stay likely
+  EXPECT_LT(corridor(1, 1), 1e-6);          // across: one node
+  EXPECT_LT(corridor(2, 2), 1e-8);
+  const Cov3 room = lattice(test_room(), Pose2(-3.0, 0.0, 0.0), 200.0);
+  EXPECT_LT(room(0, 0), 1e-6);
+  EXPECT_LT(room(1, 1), 1e-6);
+  EXPECT_LT(room(2, 2), 1e-8);
+}
+
+// The cover against closed forms: axis-aligned, the larger variance per axis; for a = I, b's
+// eigenvalues below 1 raised to 1 along b's own axes.
+TEST(Covering, IsTheLargerInEveryDirection) {
+  const Cov3 a = Vec3(1.0, 4.0, 9.0).asDiagonal();
+  const Cov3 b = Vec3(2.0, 1.0, 9.0).asDiagonal();
+  EXPECT_LT((covering(a, b) - Cov3(Vec3(2.0, 4.0, 9.0).asDiagonal())).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((covering(b, a) - covering(a, b)).cwiseAbs().maxCoeff(), 1e-12);
+  Mat3 R = Mat3::Identity();
+  R.topLeftCorner<2, 2>() = Pose2(0.0, 0.0, 0.6).rotation();
+  const Cov3 rotated = R * Vec3(4.0, 0.25, 0.5).asDiagonal() * R.transpose();
+  const Cov3 expected = R * Vec3(4.0, 1.0, 1.0).asDiagonal() * R.transpose();
+  EXPECT_LT((covering(Cov3::Identity(), rotated) - expected).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+// With cover_with_lattice the match's covariance is at least the Hessian's and the lattice's in
+// every direction (both plus the floors), and without it exactly the Hessian's plus the floors.
+TEST(ScanMatcher, CovarianceCoversTheHessiansAndTheLattices) {
+  const RobotDescription robot = testing::test_robot();
+  const Pose2 place(0.0, 0.2, 0.0);
+  const Pose2 truth = place * Pose2(0.1, 0.0, 0.0);
+  const auto match = [&](bool cover) {
+    const ScanMatcherConfig config{.cover_with_lattice = cover};
+    ScanMatcher matcher(config);
+    const std::vector<testing::Segment> walls = testing::test_corridor();
+    matcher.insert(points_of(make_scan(walls, place, robot.T_robot_laser), robot, config), place);
+    const std::optional<ScanMatch> m = matcher.match(
+        points_of(make_scan(walls, truth, robot.T_robot_laser), robot, config), truth * Pose2(0.02, 0.03, 0.01));
+    EXPECT_TRUE(m.has_value());
+    return m.value_or(ScanMatch{});
+  };
+  const ScanMatcherConfig defaults;
+  const Cov3 floors = Vec3(defaults.min_sigma_xy_m * defaults.min_sigma_xy_m,
+                           defaults.min_sigma_xy_m * defaults.min_sigma_xy_m,
+                           defaults.min_sigma_yaw_rad * defaults.min_sigma_yaw_rad).asDiagonal();
+  const auto smallest_eigenvalue = [](const Cov3& c) {
+    return Eigen::SelfAdjointEigenSolver<Mat3>(c).eigenvalues().minCoeff();
+  };
+  const ScanMatch covered = match(true);
+  const double tolerance = 1e-9 * covered.pose.cov.norm();
+  EXPECT_GT(covered.lattice_cov(0, 0), 10.0 * covered.lattice_cov(1, 1));  // x open along it
+  EXPECT_GE(smallest_eigenvalue(covered.pose.cov - covered.hessian_cov - floors), -tolerance);
+  EXPECT_GE(smallest_eigenvalue(covered.pose.cov - covered.lattice_cov - floors), -tolerance);
+  const ScanMatch hessian = match(false);
+  EXPECT_LT((hessian.pose.cov - hessian.hessian_cov - floors).cwiseAbs().maxCoeff(),
+            1e-9 * hessian.pose.cov.norm());
+  EXPECT_EQ(hessian.lattice_cov, Cov3::Zero());
 }
 
 TEST(ScanMatcher, RejectsAScanOfAnotherPlace) {

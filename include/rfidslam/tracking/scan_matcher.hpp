@@ -4,7 +4,8 @@
 // coarse grid bounds the scores of the fine poses under it, so branch and bound finds the
 // best pose of the search window exactly), then Gauss-Newton on the bilinearly interpolated
 // field (Kohlbrecher et al., "A flexible and scalable SLAM system", Hector SLAM, 2011), with
-// the covariance of the match from the Gauss-Newton Hessian.
+// the covariance of the match covering both the Gauss-Newton Hessian's and the one of the
+// likelihood over the search lattice (Olson 2009).
 #pragma once
 
 #include <cmath>
@@ -56,7 +57,11 @@ struct ScanMatcherConfig {
   std::size_t max_refine_points = 250;    ///< refinement and score: at most this many
   int max_iterations = 10;                ///< Gauss-Newton iterations
   double min_score = 0.35;                ///< mean likelihood of an accepted match, in [0, 1]
-  double covariance_scale = 1.0;          ///< inflation of the Hessian covariance (beam correlation)
+  double covariance_scale = 1.0;          ///< inflation of the match covariance (beam correlation)
+  /// The match's covariance covers the lattice's (lattice_covariance: the likelihood over the
+  /// search window, large along a corridor and for several optima) as well as the Hessian's;
+  /// false: the Hessian's alone (the Gauss-Newton curvature at the optimum).
+  bool cover_with_lattice = false;
   double min_sigma_xy_m = 0.01;           ///< floor of the match's standard deviations
   double min_sigma_yaw_rad = deg_to_rad(0.3);
   /// Throws ConfigError naming the bad field.
@@ -152,6 +157,8 @@ struct ScanMatch {
   double score = 0.0;             ///< mean likelihood of the points at the pose, [0, 1]
   double correlative_score = 0.0; ///< best score of the correlative search
   int iterations = 0;             ///< Gauss-Newton iterations run
+  Cov3 hessian_cov = Cov3::Zero(); ///< inverse Hessian at the optimum (no floors, no scale)
+  Cov3 lattice_cov = Cov3::Zero(); ///< lattice_covariance over its window (cover_with_lattice)
 };
 
 /// Exhaustive correlative search of the window around `guess` (every lattice pose scored):
@@ -160,6 +167,21 @@ std::pair<Pose2, double> correlative_search_brute_force(const LikelihoodField& f
                                                         const std::vector<Vec2>& points_robot,
                                                         const Pose2& guess,
                                                         const ScanMatcherConfig& config);
+
+/// Covariance of a match from the likelihood over the whole search lattice (Olson, "Real-time
+/// correlative scan matching", ICRA 2009, Sec. III-D): every lattice pose T of the window around
+/// `guess` gets p(T) proportional to exp(-information_per_cost / 2 (C(T) - C_min)), C the cost
+/// sum (1 - M(T p_i))^2 of the points (the likelihood whose curvature is the Hessian covariance);
+/// returns sum p T T^T / s - u u^T / s^2 (s = sum p, u = sum p T), T as offsets from the guess.
+/// Unlike the Hessian at the optimum it is large along a corridor and across several optima.
+Cov3 lattice_covariance(const LikelihoodField& field, const std::vector<Vec2>& points_robot,
+                        const Pose2& guess, const ScanMatcherConfig& config,
+                        double information_per_cost);
+
+/// A cover of two covariances: in the frame where `a` is the identity, every eigenvalue of `b`
+/// below 1 is raised to 1, so the result is at least `a` and at least `b` in every direction,
+/// and is `a` when `b` is smaller everywhere (and `b` when it is larger everywhere).
+Cov3 covering(const Cov3& a, const Cov3& b);
 
 /// Branch-and-bound correlative search (same result as the brute-force oracle).
 std::pair<Pose2, double> correlative_search(const LikelihoodField& field,
