@@ -271,9 +271,14 @@ double relative_nees(const PoseWithCovariance& estimate, const Pose2& truth) {
 // of the odometry and of their fusion (what a keyframe step carries into the edges); and for
 // the gated matches the share where the match was nearer the true translation than the
 // odometry (a gate that rejects good matches throws away the laser's evidence of slip).
+// Of the accepted matches alone: their NEES, and their error along and across the keyframe's
+// heading (rms; along is the corridor's direction in a corridor). At the matched scans that
+// made a keyframe: the mean translation error of the fused step (what the keyframe carries on)
+// and of the pure odometry's; the laser helps a step only where the first is the smaller.
 std::map<std::string, double> laser_diagnostics(const RobotOutcome& robot) {
   double match = 0.0, odometry = 0.0, fused = 0.0, gated_better = 0.0;
-  std::size_t scored = 0, gated = 0, matched = 0;
+  double accepted_nees = 0.0, along2 = 0.0, across2 = 0.0, step_fused = 0.0, step_odometry = 0.0;
+  std::size_t scored = 0, gated = 0, matched = 0, accepted = 0, steps = 0;
   for (const tracking::ScanLogEntry& s : robot.track.scans) {
     if (s.status == tracking::ScanStatus::kMatched) ++matched;
     if (s.status != tracking::ScanStatus::kMatched && !s.gated) continue;
@@ -281,15 +286,28 @@ std::map<std::string, double> laser_diagnostics(const RobotOutcome& robot) {
     const auto to = interpolate(robot.truth, s.t_s);
     if (!from || !to) continue;
     const Pose2 truth = from->between(*to);
+    const PoseWithCovariance fused_step = fuse(s.odometry_relative, s.match_relative);
     match += relative_nees(s.match_relative, truth);
     odometry += relative_nees(s.odometry_relative, truth);
-    fused += relative_nees(fuse(s.odometry_relative, s.match_relative), truth);
+    fused += relative_nees(fused_step, truth);
     ++scored;
-    if (!s.gated) continue;
-    ++gated;
     const auto distance = [&](const PoseWithCovariance& e) {
       return (e.pose.translation() - truth.translation()).norm();
     };
+    if (!s.gated) {
+      const Vec2 error = s.match_relative.pose.translation() - truth.translation();
+      accepted_nees += relative_nees(s.match_relative, truth);
+      along2 += error.x() * error.x();
+      across2 += error.y() * error.y();
+      ++accepted;
+      if (s.keyframe) {
+        step_fused += distance(fused_step);
+        step_odometry += distance(s.odometry_relative);
+        ++steps;
+      }
+      continue;
+    }
+    ++gated;
     gated_better += distance(s.match_relative) < distance(s.odometry_relative) ? 1.0 : 0.0;
   }
   const double scans = static_cast<double>(robot.track.scans.size());
@@ -299,7 +317,12 @@ std::map<std::string, double> laser_diagnostics(const RobotOutcome& robot) {
           {"laser_match_nees", mean(match, scored)},
           {"laser_odometry_nees", mean(odometry, scored)},
           {"laser_fused_nees", mean(fused, scored)},
-          {"laser_gated_match_better_share", mean(gated_better, gated)}};
+          {"laser_gated_match_better_share", mean(gated_better, gated)},
+          {"laser_accepted_match_nees", mean(accepted_nees, accepted)},
+          {"laser_match_along_rms_m", std::sqrt(mean(along2, accepted))},
+          {"laser_match_across_rms_m", std::sqrt(mean(across2, accepted))},
+          {"laser_keyframe_fused_error_m", mean(step_fused, steps)},
+          {"laser_keyframe_odometry_error_m", mean(step_odometry, steps)}};
 }
 
 // The seed of a run's simulation: that of the same repetition of the cell with the odometry
