@@ -191,8 +191,8 @@ Cov3 hessian_covariance(const Refinement& r, double information) {
   return cov;
 }
 
-// The match's covariance: the larger of the Hessian's and the lattice's (see
-// ScanMatcherConfig::lattice_covariance), scaled, plus the floors.
+// The match's covariance: the Hessian's, or its cover with the lattice's (lattice_covariance,
+// when ScanMatcherConfig::cover_with_lattice), scaled, plus the floors.
 Cov3 match_covariance(const Cov3& hessian, const std::optional<Cov3>& lattice,
                       const ScanMatcherConfig& config) {
   Cov3 cov = config.covariance_scale * (lattice ? covering(hessian, *lattice) : hessian);
