@@ -89,16 +89,37 @@ std::string plus_minus(const SummaryRow& row, const std::string& value) {
   return text;
 }
 
+// mean rfid / mean full of a cell's runs (paired; the runs where both scored), "R ± h (n)".
+std::string rfid_over_full_of_means(const std::vector<RunResult>& results, const Params& cell) {
+  std::vector<std::pair<double, double>> pairs;
+  for (const RunResult& r : results) {
+    if (r.spec.params != cell) continue;
+    const auto rfid = r.values.find("rfid.score");
+    const auto full = r.values.find("full.score");
+    if (rfid != r.values.end() && full != r.values.end()) {
+      pairs.emplace_back(rfid->second, full->second);
+    }
+  }
+  const CellStat s = ratio_of_means(pairs);
+  if (s.count == 0 || !std::isfinite(s.mean)) return "-";
+  char text[64];
+  std::snprintf(text, sizeof text, "%.3f ± %.3f (%zu)", s.mean, s.ci95, s.count);
+  return text;
+}
+
 // Per map: exploration score by team size, one bar per coordination mode, 95 % CI; table.md
-// with every cell and the paired ratios.
+// with every cell and the paired ratios: the mean of the per-run ratios rfid / full and the
+// ratio of the mean scores (the plainer reading of "rfid reaches x % of full"; the mean of
+// ratios is 5-9 points higher on the weak cells, docs/exploration.md session 8).
 void fig3c_report(const std::vector<RunResult>& results, const fs::path& out) {
   write_common(results, out);
   const std::vector<SummaryRow> rows = summarize_by_cell(results);
   std::map<std::string, std::vector<const SummaryRow*>> by_map;
   for (const SummaryRow& row : rows) by_map[row.params.at("map")].push_back(&row);
   std::string table =
-      "| map | robots | none | rfid | full | radio | rfid / full (paired) | rfid / none (paired) "
-      "| rfid - none (paired) |\n|---|---|---|---|---|---|---|---|---|\n";
+      "| map | robots | none | rfid | full | radio | rfid / full (paired) "
+      "| mean rfid / mean full (paired) | rfid / none (paired) "
+      "| rfid - none (paired) |\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (const std::string& map : kFig3cMaps) {
     const auto it = by_map.find(map);
     if (it == by_map.end()) continue;
@@ -125,6 +146,7 @@ void fig3c_report(const std::vector<RunResult>& results, const fs::path& out) {
         table += " " + plus_minus(*row, mode + ".score") + " |";
       }
       table += " " + plus_minus(*row, "rfid_over_full") + " | " +
+               rfid_over_full_of_means(results, row->params) + " | " +
                plus_minus(*row, "rfid_over_none") + " | " + plus_minus(*row, "rfid_minus_none") +
                " |\n";
     }

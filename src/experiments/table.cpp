@@ -71,6 +71,31 @@ CellStat summarize(std::vector<double> values) {
   return s;
 }
 
+CellStat ratio_of_means(const std::vector<std::pair<double, double>>& pairs) {
+  std::vector<std::pair<double, double>> finite;
+  for (const auto& [a, b] : pairs) {
+    if (std::isfinite(a) && std::isfinite(b)) finite.emplace_back(a, b);
+  }
+  CellStat s;
+  s.count = finite.size();
+  double sum_a = 0.0;
+  double sum_b = 0.0;
+  for (const auto& [a, b] : finite) {
+    sum_a += a;
+    sum_b += b;
+  }
+  if (finite.empty() || sum_b == 0.0) {
+    s.mean = s.ci95 = std::nan("");
+    return s;
+  }
+  s.mean = sum_a / sum_b;
+  std::vector<double> residuals;  // a_i - R b_i, mean 0 by construction
+  for (const auto& [a, b] : finite) residuals.push_back(a - s.mean * b);
+  const double n = static_cast<double>(finite.size());
+  s.ci95 = summarize(std::move(residuals)).ci95 / std::abs(sum_b / n);
+  return s;
+}
+
 std::vector<SummaryRow> summarize_by_cell(const std::vector<RunResult>& results) {
   std::vector<Params> cells;
   std::vector<std::map<std::string, std::vector<double>>> values;

@@ -9,6 +9,7 @@
 #include <random>
 #include <set>
 
+#include "rfidslam/core/random.hpp"
 #include "rfidslam/experiments/registry.hpp"
 #include "rfidslam/experiments/table.hpp"
 
@@ -222,6 +223,40 @@ TEST(Table, SummarizeMatchesHandComputedValues) {
   EXPECT_NEAR(s.ci95, 1.96 * std::sqrt(5.0 / 3.0) / 2.0, 1e-12);
   EXPECT_DOUBLE_EQ(s.median, 2.5);
   EXPECT_DOUBLE_EQ(s.max, 4.0);
+}
+
+TEST(Table, RatioOfMeansMatchesHandComputedValues) {
+  // a = {1, 2, 3}, b = {2, 2, 2}: R = 6 / 6 = 1, residuals a - R b = {-1, 0, 1} (sd 1), so the
+  // half-width is 1.96 * 1 / (sqrt(3) * mean(b) = 2). The NaN pair is left out.
+  const CellStat s = ratio_of_means({{1.0, 2.0}, {2.0, 2.0}, {3.0, 2.0}, {std::nan(""), 1.0}});
+  EXPECT_EQ(s.count, 3u);
+  EXPECT_DOUBLE_EQ(s.mean, 1.0);
+  EXPECT_NEAR(s.ci95, 1.96 / (std::sqrt(3.0) * 2.0), 1e-12);
+  // Not the mean of the ratios: a = {1, 1}, b = {1, 3} gives 2 / 4 = 0.5, where the mean of
+  // 1 / 1 and 1 / 3 is 0.667.
+  EXPECT_DOUBLE_EQ(ratio_of_means({{1.0, 1.0}, {1.0, 3.0}}).mean, 0.5);
+  EXPECT_TRUE(std::isnan(ratio_of_means({}).mean));
+  EXPECT_TRUE(std::isnan(ratio_of_means({{1.0, 0.0}}).mean));
+}
+
+TEST(Table, RatioOfMeansIntervalCoversTheTrueRatioNinetyFivePercentOfTheTime) {
+  // Paired scores like the exploration's: b ~ N(2, 0.4), a = 0.9 b + N(0, 0.3), so the true
+  // ratio of the means is 0.9. 1000 samples of 100 pairs each, seeded.
+  Rng rng = make_rng(8, "ratio_of_means");
+  std::normal_distribution<double> b_noise(2.0, 0.4);
+  std::normal_distribution<double> a_noise(0.0, 0.3);
+  int covered = 0;
+  const int trials = 1000;
+  for (int t = 0; t < trials; ++t) {
+    std::vector<std::pair<double, double>> pairs;
+    for (int i = 0; i < 100; ++i) {
+      const double b = b_noise(rng);
+      pairs.emplace_back(0.9 * b + a_noise(rng), b);
+    }
+    const CellStat s = ratio_of_means(pairs);
+    covered += std::abs(s.mean - 0.9) <= s.ci95;
+  }
+  EXPECT_NEAR(double(covered) / trials, 0.95, 0.02) << covered;
 }
 
 TEST(Table, SummaryCsvHasOneRowPerCell) {

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "rfidslam/experiments/sweep.hpp"
@@ -22,6 +23,14 @@ struct CellStat {
 };
 
 CellStat summarize(std::vector<double> values);
+
+/// The ratio of the means mean(a) / mean(b) of paired values (a_i, b_i), over the pairs where
+/// both are finite, with its 95 % half-width by the delta method: R = sum a / sum b,
+/// se = sd(a_i - R b_i) / (sqrt(n) mean(b)). Unlike the mean of the per-pair ratios a_i / b_i,
+/// it is not pulled up by pairs whose b is small (Jensen), so "a reaches x % of b" reads as the
+/// ratio of two bars. mean is NaN when no pair is finite or mean(b) is 0; only mean, ci95 and
+/// count are set.
+CellStat ratio_of_means(const std::vector<std::pair<double, double>>& pairs);
 
 /// One row per cell (in order of first appearance), with a CellStat per value name.
 struct SummaryRow {
