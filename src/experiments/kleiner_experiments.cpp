@@ -355,6 +355,13 @@ std::map<std::string, double> fig3ab_run(const RunSpec& spec) {
   TagSlamPipelineConfig config;
   const auto tracker = spec.params.find("tracker");
   config.tracker.use_scan_matching = tracker != spec.params.end() && tracker->second == "laser";
+  if (config.tracker.use_scan_matching) {
+    // The robot's own motion noise per keyframe step, as tracking-drift uses: the default (2.5 cm
+    // per step) trusts the matches over encoders that are ~3 mm off (docs/tags.md, session 8).
+    config.tracker.motion = motion_noise_of(kleiner_robot(scenario),
+                                            config.tracker.scan_matcher.keyframe_distance_m,
+                                            config.tracker.motion);
+  }
   config.build_map = false;
   // The robot's own slip detector, trained on other drives at its noise level (Kleiner Sec. IV).
   const tracking::SlipModel& slip = kleiner_slip_models(scenario.noise).tree;

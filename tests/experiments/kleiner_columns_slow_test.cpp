@@ -79,15 +79,23 @@ TEST(KleinerFig3abColumns, TheEdgeWeightOracleDiscountsTheEdgesThatAreWrong) {
 // the odometry tracker's corrected error misses 0.25 m (0.311 m, missed slip lengthens the
 // edges), scan matching brings it to 0.177 m (docs/tags.md, session 7). Without the pairing the
 // laser run would simulate another drive (another odometry error).
-TEST(KleinerFig3abColumns, TheLaserTrackerCorrectsTheOdometryTwinsDriveBetterAtBadNoise) {
+// One kleiner-fig3ab repetition of a 263 m^2 cell with each tracker (the same drive: a laser
+// cell simulates with its odometry twin's seed), values by tracker.
+std::map<std::string, std::map<std::string, double>> both_trackers(const std::string& noise,
+                                                                   std::size_t repetition) {
   std::map<std::string, std::map<std::string, double>> by_tracker;
   for (const std::string tracker : {"odometry", "laser"}) {
-    const Params cell{{"map", "263"}, {"noise", "bad"}, {"tracker", tracker},
+    const Params cell{{"map", "263"}, {"noise", noise}, {"tracker", tracker},
                       {"drops", "preset"}, {"tour", "search"}};
-    const RunSpec spec{.params = cell, .repetition = 2, .seed = run_seed(1, cell, 2),
-                       .master_seed = 1};
+    const RunSpec spec{.params = cell, .repetition = repetition,
+                       .seed = run_seed(1, cell, repetition), .master_seed = 1};
     by_tracker[tracker] = find_experiment("kleiner-fig3ab").run(spec);
   }
+  return by_tracker;
+}
+
+TEST(KleinerFig3abColumns, TheLaserTrackerCorrectsTheOdometryTwinsDriveBetterAtBadNoise) {
+  const auto by_tracker = both_trackers("bad", 2);
   const auto& odometry = by_tracker.at("odometry");
   const auto& laser = by_tracker.at("laser");
   EXPECT_DOUBLE_EQ(laser.at("odometry_mean_m"), odometry.at("odometry_mean_m"));
@@ -96,6 +104,19 @@ TEST(KleinerFig3abColumns, TheLaserTrackerCorrectsTheOdometryTwinsDriveBetterAtB
   EXPECT_LT(laser.at("corrected_mean_m"), odometry.at("corrected_mean_m") - 0.05);
   EXPECT_FALSE(odometry.contains("laser_match_nees"));
   EXPECT_GT(laser.at("laser_matched_share"), 0.5);
+}
+
+// The laser tracker fuses with the robot's own motion noise (motion_noise_of): with the default
+// (2.5 cm per keyframe step against encoders ~3 mm off at medium) it trusted the matches over
+// the encoders and lost to the odometry tracker on this drive (0.144 m against 0.107 m);
+// with the robot's noise it wins (0.060 m). docs/tags.md, session 8.
+TEST(KleinerFig3abColumns, TheLaserTrackerWithTheRobotsNoiseBeatsTheOdometryTrackerAtMedium) {
+  const auto by_tracker = both_trackers("medium", 4);
+  const auto& odometry = by_tracker.at("odometry");
+  const auto& laser = by_tracker.at("laser");
+  EXPECT_DOUBLE_EQ(laser.at("odometry_mean_m"), odometry.at("odometry_mean_m"));
+  EXPECT_LT(laser.at("corrected_mean_m"), odometry.at("corrected_mean_m") - 0.03);
+  EXPECT_LT(laser.at("laser_keyframe_fused_error_m"), laser.at("laser_keyframe_odometry_error_m"));
 }
 
 }  // namespace
