@@ -128,9 +128,11 @@ std::vector<std::size_t> TagIndex::query(const Fingerprint& f, std::size_t horiz
   std::vector<float>& score = scratch.score;
   std::vector<std::uint32_t>& touched = scratch.touched;
   // Each added fingerprint enters `touched` at most once: sized once, filled by a count
-  // (session 8: branch-free, as most postings hit a score already touched).
+  // (session 8: branch-free, as most postings hit a score already touched). Every posting
+  // writes at touched[count] before the count moves, so once all fingerprints are touched the
+  // write lands one past them: one spare slot.
   if (score.size() < fingerprint_.size()) score.resize(fingerprint_.size(), 0.0f);
-  if (touched.size() < fingerprint_.size()) touched.resize(fingerprint_.size());
+  if (touched.size() < fingerprint_.size() + 1) touched.resize(fingerprint_.size() + 1);
   std::size_t count = 0;
   // Added fingerprints below the horizon: a prefix of the order of addition.
   const auto below = std::uint32_t(
