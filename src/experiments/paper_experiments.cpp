@@ -89,17 +89,22 @@ std::string plus_minus(const SummaryRow& row, const std::string& value) {
   return text;
 }
 
-// mean rfid / mean full of a cell's runs (paired; the runs where both scored), "R ± h (n)".
-std::string rfid_over_full_of_means(const std::vector<RunResult>& results, const Params& cell) {
-  std::vector<std::pair<double, double>> pairs;
+// Per cell, the paired (rfid, full) scores of the runs where both scored.
+std::map<Params, std::vector<std::pair<double, double>>> rfid_full_pairs(
+    const std::vector<RunResult>& results) {
+  std::map<Params, std::vector<std::pair<double, double>>> out;
   for (const RunResult& r : results) {
-    if (r.spec.params != cell) continue;
     const auto rfid = r.values.find("rfid.score");
     const auto full = r.values.find("full.score");
     if (rfid != r.values.end() && full != r.values.end()) {
-      pairs.emplace_back(rfid->second, full->second);
+      out[r.spec.params].emplace_back(rfid->second, full->second);
     }
   }
+  return out;
+}
+
+// mean rfid / mean full of a cell's pairs, "R ± h (n)".
+std::string ratio_of_means_text(const std::vector<std::pair<double, double>>& pairs) {
   const CellStat s = ratio_of_means(pairs);
   if (s.count == 0 || !std::isfinite(s.mean)) return "-";
   char text[64];
@@ -116,6 +121,7 @@ void fig3c_report(const std::vector<RunResult>& results, const fs::path& out) {
   const std::vector<SummaryRow> rows = summarize_by_cell(results);
   std::map<std::string, std::vector<const SummaryRow*>> by_map;
   for (const SummaryRow& row : rows) by_map[row.params.at("map")].push_back(&row);
+  const auto pairs = rfid_full_pairs(results);
   std::string table =
       "| map | robots | none | rfid | full | radio | rfid / full (paired) "
       "| mean rfid / mean full (paired) | rfid / none (paired) "
@@ -146,7 +152,9 @@ void fig3c_report(const std::vector<RunResult>& results, const fs::path& out) {
         table += " " + plus_minus(*row, mode + ".score") + " |";
       }
       table += " " + plus_minus(*row, "rfid_over_full") + " | " +
-               rfid_over_full_of_means(results, row->params) + " | " +
+               ratio_of_means_text(pairs.contains(row->params) ? pairs.at(row->params)
+                                                                : decltype(pairs)::mapped_type{}) +
+               " | " +
                plus_minus(*row, "rfid_over_none") + " | " + plus_minus(*row, "rfid_minus_none") +
                " |\n";
     }
