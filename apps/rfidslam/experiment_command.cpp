@@ -101,15 +101,24 @@ void run_experiment(const RunArgs& args) {
             << ", \"out\": \"" << args.out << "\"}\n";
 }
 
-void merge(const std::vector<std::string>& dirs, const std::string& out) {
+// Joins sweep folders into out; with runs > 0 the joined sweep has that many runs per cell, and
+// runs no folder holds are left for `rfidslam experiment NAME --out OUT --runs N` to add.
+void merge(const std::vector<std::string>& dirs, const std::string& out, std::size_t runs) {
   std::vector<std::filesystem::path> paths(dirs.begin(), dirs.end());
   const ex::Experiment& experiment = ex::find_experiment(ex::read_manifest(paths.front()).experiment);
-  const auto results = ex::merge_sweeps(paths, out);
-  const std::size_t plan_size = ex::read_manifest(out).plan_size();
-  const std::size_t missing = ex::missing_runs(results, plan_size);
-  if (missing > 0) {
+  const auto results = ex::merge_sweeps(paths, out, runs);
+  const ex::Manifest manifest = ex::read_manifest(out);
+  const std::size_t missing = ex::missing_runs(results, manifest.plan_size());
+  if (missing > 0 && runs == 0) {
     throw std::runtime_error("merged folders still miss " + std::to_string(missing) + " of " +
-                             std::to_string(plan_size) + " runs");
+                             std::to_string(manifest.plan_size()) + " runs");
+  }
+  if (missing > 0) {
+    std::cout << "{\"experiment\": \"" << experiment.name << "\", \"runs_done\": " << results.size()
+              << ", \"runs_missing\": " << missing << ", \"note\": \"resume with 'rfidslam experiment "
+              << experiment.name << " --out " << out << " --runs " << manifest.runs_per_cell
+              << "' and the same --only\"}\n";
+    return;
   }
   experiment.report(results, out);
   std::cout << "{\"experiment\": \"" << experiment.name << "\", \"runs_done\": " << results.size()
@@ -141,10 +150,16 @@ void add_experiment_command(CLI::App& app) {
   });
   auto merge_dirs = std::make_shared<std::vector<std::string>>();
   auto merge_out = std::make_shared<std::string>();
-  CLI::App* merge_cmd = cmd->add_subcommand("merge", "Join the shards, or the cell selections (--only), of one sweep");
+  auto merge_runs = std::make_shared<std::size_t>(0);
+  CLI::App* merge_cmd = cmd->add_subcommand("merge", "Join the shards, cell selections (--only) or run counts (--runs) of one sweep");
   merge_cmd->add_option("dirs", *merge_dirs, "output folders of shards or selections")->required();
   merge_cmd->add_option("--out", *merge_out, "merged output folder")->required();
-  merge_cmd->callback([merge_dirs, merge_out] { merge(*merge_dirs, *merge_out); });
+  merge_cmd->add_option("--runs", *merge_runs,
+                        "runs per cell of the joined sweep (default: the most any folder has); "
+                        "more than the folders hold leaves the rest to resume");
+  merge_cmd->callback([merge_dirs, merge_out, merge_runs] {
+    merge(*merge_dirs, *merge_out, *merge_runs);
+  });
 
   cmd->callback([cmd, args] {
     if (cmd->get_subcommands().empty()) {

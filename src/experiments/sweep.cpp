@@ -99,8 +99,14 @@ void claim_folder(const fs::path& dir, const Manifest& manifest) {
   if (fs::exists(file)) {
     const Manifest existing = manifest_from_json(read_json(file), file);
     if (!same_sweep(existing, manifest)) {
+      std::string hint = "use another --out";
+      if (existing.runs_per_cell != manifest.runs_per_cell) {
+        hint += ", or to change its run count 'rfidslam experiment merge " + dir.string() +
+                " --out NEW --runs " + std::to_string(manifest.runs_per_cell) +
+                "' and resume into NEW";
+      }
       throw std::runtime_error(dir.string() + " holds another sweep (" + describe(existing) +
-                               ") than this one (" + describe(manifest) + "): use another --out");
+                               ") than this one (" + describe(manifest) + "): " + hint);
     }
     return;
   }
@@ -264,45 +270,67 @@ Manifest read_manifest(const fs::path& dir) {
   return manifest_from_json(read_json(file), file);
 }
 
-std::vector<RunResult> merge_sweeps(const std::vector<fs::path>& dirs, const fs::path& out_dir) {
-  if (dirs.empty()) throw std::invalid_argument("merge needs at least one folder");
-  std::vector<Manifest> manifests;
-  for (const fs::path& dir : dirs) manifests.push_back(read_manifest(dir));
+namespace {
+
+// The manifest of the merged sweep: the union of the folders' cells, with runs_per_cell runs
+// each (0: the most any folder has).
+Manifest merged_manifest(const std::vector<fs::path>& dirs, const std::vector<Manifest>& manifests,
+                         std::size_t runs_per_cell) {
   Manifest merged = manifests.front();
   merged.cells.clear();
+  merged.runs_per_cell = runs_per_cell;
   for (std::size_t d = 0; d < dirs.size(); ++d) {
     const Manifest& m = manifests[d];
-    if (m.experiment != merged.experiment || m.master_seed != merged.master_seed ||
-        m.runs_per_cell != merged.runs_per_cell) {
+    if (m.experiment != merged.experiment || m.master_seed != merged.master_seed) {
       throw std::runtime_error(dirs[d].string() + " holds another sweep (" + describe(m) +
                                ") than " + dirs.front().string() + " (" +
                                describe(manifests.front()) +
-                               "): merge joins shards and cell selections of one experiment, "
-                               "master seed and --runs");
+                               "): merge joins shards, cell selections and run counts of one "
+                               "experiment and master seed");
     }
+    if (runs_per_cell == 0) merged.runs_per_cell = std::max(merged.runs_per_cell, m.runs_per_cell);
     for (const Params& cell : m.cells) {
       if (std::find(merged.cells.begin(), merged.cells.end(), cell) == merged.cells.end()) {
         merged.cells.push_back(cell);
       }
     }
   }
+  return merged;
+}
+
+// The run of spec stored in the folder with this manifest, if the folder planned and ran it.
+std::optional<RunResult> stored_run_of(const fs::path& dir, const Manifest& manifest,
+                                       const RunSpec& spec) {
+  const auto& cells = manifest.cells;
+  const auto cell = std::find(cells.begin(), cells.end(), spec.params);
+  if (cell == cells.end() || spec.repetition >= manifest.runs_per_cell) return std::nullopt;
+  const auto index =
+      static_cast<std::size_t>(cell - cells.begin()) * manifest.runs_per_cell + spec.repetition;
+  std::optional<RunResult> r = stored_result(dir, index);
+  if (!r) return std::nullopt;
+  if (!same_run(r->spec, spec)) {
+    throw std::runtime_error(run_file(dir, index).string() +
+                             ": holds another run than its manifest's plan");
+  }
+  return r;
+}
+
+}  // namespace
+
+std::vector<RunResult> merge_sweeps(const std::vector<fs::path>& dirs, const fs::path& out_dir,
+                                    std::size_t runs_per_cell) {
+  if (dirs.empty()) throw std::invalid_argument("merge needs at least one folder");
+  std::vector<Manifest> manifests;
+  for (const fs::path& dir : dirs) manifests.push_back(read_manifest(dir));
+  const Manifest merged = merged_manifest(dirs, manifests, runs_per_cell);
   const std::vector<RunSpec> plan = make_plan(merged.cells, merged.runs_per_cell,
                                               merged.master_seed);
   claim_folder(out_dir, merged);
   for (const RunSpec& spec : plan) {
     std::optional<RunResult> found;
     for (std::size_t d = 0; d < dirs.size(); ++d) {
-      const auto& cells = manifests[d].cells;
-      const auto cell = std::find(cells.begin(), cells.end(), spec.params);
-      if (cell == cells.end()) continue;
-      const auto index = static_cast<std::size_t>(cell - cells.begin()) * merged.runs_per_cell +
-                         spec.repetition;
-      std::optional<RunResult> r = stored_result(dirs[d], index);
+      std::optional<RunResult> r = stored_run_of(dirs[d], manifests[d], spec);
       if (!r) continue;
-      if (!same_run(r->spec, spec)) {
-        throw std::runtime_error(run_file(dirs[d], index).string() +
-                                 ": holds another run than its manifest's plan");
-      }
       r->spec.index = spec.index;
       if (found && to_json(*found) != to_json(*r)) {
         throw std::runtime_error("run " + cell_key(spec.params) + " repetition " +

@@ -149,10 +149,19 @@ G2O
     [[ "$(runs "$tmp/all")" == "$(runs "$tmp/m")" ]] \
       || fail "merged runs differ: $(diff <(runs "$tmp/all") <(runs "$tmp/m"))"
     grep -q '"tags"' "$tmp/m/manifest.json" || fail "merged manifest has no cells"
-    timing --runs 3 --only tags=500 --out "$tmp/c" || fail "3-run selection exited $?"
+    timing --runs 2 --seed 7 --only tags=500 --out "$tmp/c" || fail "seed-7 selection exited $?"
     "$rfidslam" experiment merge "$tmp/a0" "$tmp/c" --out "$tmp/bad" > /dev/null 2> "$tmp/err" \
-      && fail "merge of sweeps with different --runs succeeded"
+      && fail "merge of sweeps with different master seeds succeeded"
     grep -q "another sweep" "$tmp/err" || fail "merge error: $(cat "$tmp/err")"
+    # A 2-run sweep extended to 3 runs: merge --runs 3, then resume; equals a 3-run sweep.
+    timing --runs 3 --only tags=500 --out "$tmp/b" 2> "$tmp/err" && fail "resume with other --runs succeeded"
+    grep -q "merge .* --runs 3" "$tmp/err" || fail "resume error names no merge: $(cat "$tmp/err")"
+    "$rfidslam" experiment merge "$tmp/b" --out "$tmp/b3" --runs 3 > "$tmp/out" || fail "merge --runs 3 exited $?"
+    grep -q '"runs_missing": 1' "$tmp/out" || fail "merge --runs 3 output: $(cat "$tmp/out")"
+    timing --runs 3 --only tags=500 --out "$tmp/b3" || fail "resume of the extended sweep exited $?"
+    timing --runs 3 --only tags=500 --out "$tmp/c3" || fail "3-run sweep exited $?"
+    [[ "$(runs "$tmp/b3")" == "$(runs "$tmp/c3")" ]] \
+      || fail "extended runs differ: $(diff <(runs "$tmp/b3") <(runs "$tmp/c3"))"
     timing --runs 2 --only tags=5000 --out "$tmp/b" 2> "$tmp/err" && fail "resume into another selection succeeded"
     grep -q "another sweep" "$tmp/err" || fail "resume error: $(cat "$tmp/err")"
     ;;

@@ -102,11 +102,50 @@ TEST(Sweep, SweepsOfDifferentCellsMergeIntoTheWholeSweep) {
   }
   EXPECT_EQ(read_manifest(merged).plan_size(), 6u);
 
-  const fs::path other_runs = fresh_dir("sel_other_runs");
-  run_sweep("test", make_plan(two_cells(), 2, 5), seeded_run, {2, 5, 1, {0, 1}, {}}, other_runs);
-  EXPECT_THROW(merge_sweeps({whole, other_runs}, fresh_dir("sel_bad")), std::runtime_error);
+  const fs::path other_seed = fresh_dir("sel_other_seed");
+  run_sweep("test", make_plan(two_cells(), 3, 6), seeded_run, {3, 6, 1, {0, 1}, {}}, other_seed);
+  EXPECT_THROW(merge_sweeps({whole, other_seed}, fresh_dir("sel_bad")), std::runtime_error);
   for (const auto& d : parts) fs::remove_all(d);
-  for (const auto& d : {whole, merged, other_runs, fresh_dir("sel_bad")}) fs::remove_all(d);
+  for (const auto& d : {whole, merged, other_seed, fresh_dir("sel_bad")}) fs::remove_all(d);
+}
+
+TEST(Sweep, AFewerRunSweepMergedToMoreRunsAndResumedEqualsTheLargerSweep) {
+  const fs::path big = fresh_dir("runs_big");
+  const auto expected =
+      run_sweep("test", make_plan(two_cells(), 5, 9), seeded_run, {5, 9, 1, {0, 1}, {}}, big);
+  const fs::path small = fresh_dir("runs_small");
+  run_sweep("test", make_plan(two_cells(), 2, 9), seeded_run, {2, 9, 1, {0, 1}, {}}, small);
+
+  // The 2-run folder cannot be resumed with 5 runs: its files are indexed by the 2-run plan.
+  EXPECT_THROW(
+      run_sweep("test", make_plan(two_cells(), 5, 9), seeded_run, {5, 9, 1, {0, 1}, {}}, small),
+      std::runtime_error);
+
+  const fs::path extended = fresh_dir("runs_extended");
+  EXPECT_EQ(merge_sweeps({small}, extended, 5).size(), 4u);
+  EXPECT_EQ(read_manifest(extended).runs_per_cell, 5u);
+  std::atomic<int> calls{0};
+  const RunFunction counting = [&](const RunSpec& s) {
+    ++calls;
+    return seeded_run(s);
+  };
+  const auto got = run_sweep("test", make_plan(two_cells(), 5, 9), counting,
+                             {5, 9, 1, {0, 1}, {}}, extended);
+  EXPECT_EQ(calls.load(), 6);  // 3 new repetitions in each of the 2 cells
+  ASSERT_EQ(got.size(), expected.size());
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    EXPECT_EQ(got[i].spec.seed, expected[i].spec.seed);
+    EXPECT_EQ(got[i].values, expected[i].values);
+  }
+
+  // Folders of different run counts merge into the larger one; fewer runs truncate.
+  EXPECT_EQ(merge_sweeps({small, big}, fresh_dir("runs_union")).size(), 10u);
+  const auto first_two = merge_sweeps({big}, fresh_dir("runs_truncated"), 2);
+  ASSERT_EQ(first_two.size(), 4u);
+  EXPECT_EQ(first_two[3].values, expected[6].values);  // cell 2, repetition 1
+  for (const char* d : {"runs_big", "runs_small", "runs_extended", "runs_union", "runs_truncated"}) {
+    fs::remove_all(fresh_dir(d));
+  }
 }
 
 TEST(Sweep, ShardsMergeIntoTheUnshardedResult) {

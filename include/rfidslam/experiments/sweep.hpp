@@ -88,13 +88,17 @@ std::vector<RunResult> run_sweep(const std::string& experiment,
                                  const std::filesystem::path& out_dir);
 
 /// Joins the stored results of several output folders into out_dir: shards of one sweep (out_dir
-/// may then be one of them), or sweeps of different cell selections (`--only`) of the same
-/// experiment, master seed and runs per cell, whose union of cells becomes out_dir's plan (in
-/// order of first appearance). Throws std::runtime_error if the folders belong to different
-/// sweeps, or two folders hold different results for one run. Returns the stored results of the
-/// joined plan in plan order.
+/// may then be one of them), sweeps of different cell selections (`--only`), or sweeps with
+/// different runs per cell, of the same experiment and master seed. The union of their cells
+/// becomes out_dir's plan (in order of first appearance), with runs_per_cell runs per cell, or the
+/// largest count among the folders when runs_per_cell is 0. A run's seed depends only on its cell
+/// and repetition (run_seed), so a folder of 100 runs holds the first 100 of 400: merging it with
+/// runs_per_cell = 400 and resuming the experiment into out_dir with `--runs 400` extends it.
+/// Throws std::runtime_error if the folders belong to different sweeps, or two folders hold
+/// different results for one run. Returns the stored results of the joined plan in plan order.
 std::vector<RunResult> merge_sweeps(const std::vector<std::filesystem::path>& dirs,
-                                    const std::filesystem::path& out_dir);
+                                    const std::filesystem::path& out_dir,
+                                    std::size_t runs_per_cell = 0);
 
 /// The manifest of a sweep folder: what was planned (the runs follow from it, see make_plan).
 struct Manifest {
