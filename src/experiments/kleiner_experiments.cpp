@@ -264,6 +264,87 @@ double relative_nees(const PoseWithCovariance& estimate, const Pose2& truth) {
   return e.dot(estimate.cov.ldlt().solve(e));
 }
 
+// The true motion from a scan's keyframe to the scan; nullopt where the truth does not cover
+// both instants.
+std::optional<Pose2> true_motion(const Trajectory& truth, const tracking::ScanLogEntry& s) {
+  const auto from = interpolate(truth, s.keyframe_t_s);
+  const auto to = interpolate(truth, s.t_s);
+  if (!from || !to) return std::nullopt;
+  return from->between(*to);
+}
+
+double translation_error_m(const PoseWithCovariance& estimate, const Pose2& truth) {
+  return (estimate.pose.translation() - truth.translation()).norm();
+}
+
+// Sums over the scans of a run that laser_diagnostics' columns are the means of.
+struct LaserSums {
+  std::size_t matched = 0;
+  // Every scored scan (matched or gated): NEES of the match, the odometry and their fusion.
+  double match_nees = 0.0, odometry_nees = 0.0, fused_nees = 0.0;
+  std::size_t scored = 0;
+  // Gated matches: how many were nearer the true translation than the odometry.
+  double gated_better = 0.0;
+  std::size_t gated = 0;
+  // Accepted matches: NEES, squared error along / across the keyframe's heading.
+  double accepted_nees = 0.0, along2 = 0.0, across2 = 0.0;
+  std::size_t accepted = 0;
+  // Accepted matches that made a keyframe: translation error of the fused step and odometry's.
+  double step_fused = 0.0, step_odometry = 0.0;
+  std::size_t steps = 0;
+};
+
+void add_accepted(const tracking::ScanLogEntry& s, const Pose2& truth,
+                  const PoseWithCovariance& fused_step, LaserSums& sums) {
+  const Vec2 error = s.match_relative.pose.translation() - truth.translation();
+  sums.accepted_nees += relative_nees(s.match_relative, truth);
+  sums.along2 += error.x() * error.x();
+  sums.across2 += error.y() * error.y();
+  ++sums.accepted;
+  if (!s.keyframe) return;
+  sums.step_fused += translation_error_m(fused_step, truth);
+  sums.step_odometry += translation_error_m(s.odometry_relative, truth);
+  ++sums.steps;
+}
+
+void add_gated(const tracking::ScanLogEntry& s, const Pose2& truth, LaserSums& sums) {
+  ++sums.gated;
+  sums.gated_better += translation_error_m(s.match_relative, truth) <
+                               translation_error_m(s.odometry_relative, truth)
+                           ? 1.0
+                           : 0.0;
+}
+
+// One matched or gated scan against the true motion since its keyframe.
+void add_scored(const tracking::ScanLogEntry& s, const Pose2& truth, LaserSums& sums) {
+  const PoseWithCovariance fused_step = fuse(s.odometry_relative, s.match_relative);
+  sums.match_nees += relative_nees(s.match_relative, truth);
+  sums.odometry_nees += relative_nees(s.odometry_relative, truth);
+  sums.fused_nees += relative_nees(fused_step, truth);
+  ++sums.scored;
+  if (s.gated) {
+    add_gated(s, truth, sums);
+  } else {
+    add_accepted(s, truth, fused_step, sums);
+  }
+}
+
+std::map<std::string, double> laser_columns(const LaserSums& sums, std::size_t scan_count) {
+  const double scans = static_cast<double>(scan_count);
+  const auto mean = [](double sum, std::size_t n) { return n ? sum / double(n) : std::nan(""); };
+  return {{"laser_matched_share", scans > 0 ? double(sums.matched) / scans : std::nan("")},
+          {"laser_gated_share", scans > 0 ? double(sums.gated) / scans : std::nan("")},
+          {"laser_match_nees", mean(sums.match_nees, sums.scored)},
+          {"laser_odometry_nees", mean(sums.odometry_nees, sums.scored)},
+          {"laser_fused_nees", mean(sums.fused_nees, sums.scored)},
+          {"laser_gated_match_better_share", mean(sums.gated_better, sums.gated)},
+          {"laser_accepted_match_nees", mean(sums.accepted_nees, sums.accepted)},
+          {"laser_match_along_rms_m", std::sqrt(mean(sums.along2, sums.accepted))},
+          {"laser_match_across_rms_m", std::sqrt(mean(sums.across2, sums.accepted))},
+          {"laser_keyframe_fused_error_m", mean(sums.step_fused, sums.steps)},
+          {"laser_keyframe_odometry_error_m", mean(sums.step_odometry, sums.steps)}};
+}
+
 // How the scan matcher did on this run, against the truth: every scan match the tracker made
 // (fused or rejected by its odometry gate) is relative to its keyframe, as is the pure odometry
 // since that keyframe it was checked against; both are scored against the true motion between
@@ -276,53 +357,13 @@ double relative_nees(const PoseWithCovariance& estimate, const Pose2& truth) {
 // made a keyframe: the mean translation error of the fused step (what the keyframe carries on)
 // and of the pure odometry's; the laser helps a step only where the first is the smaller.
 std::map<std::string, double> laser_diagnostics(const RobotOutcome& robot) {
-  double match = 0.0, odometry = 0.0, fused = 0.0, gated_better = 0.0;
-  double accepted_nees = 0.0, along2 = 0.0, across2 = 0.0, step_fused = 0.0, step_odometry = 0.0;
-  std::size_t scored = 0, gated = 0, matched = 0, accepted = 0, steps = 0;
+  LaserSums sums;
   for (const tracking::ScanLogEntry& s : robot.track.scans) {
-    if (s.status == tracking::ScanStatus::kMatched) ++matched;
+    if (s.status == tracking::ScanStatus::kMatched) ++sums.matched;
     if (s.status != tracking::ScanStatus::kMatched && !s.gated) continue;
-    const auto from = interpolate(robot.truth, s.keyframe_t_s);
-    const auto to = interpolate(robot.truth, s.t_s);
-    if (!from || !to) continue;
-    const Pose2 truth = from->between(*to);
-    const PoseWithCovariance fused_step = fuse(s.odometry_relative, s.match_relative);
-    match += relative_nees(s.match_relative, truth);
-    odometry += relative_nees(s.odometry_relative, truth);
-    fused += relative_nees(fused_step, truth);
-    ++scored;
-    const auto distance = [&](const PoseWithCovariance& e) {
-      return (e.pose.translation() - truth.translation()).norm();
-    };
-    if (!s.gated) {
-      const Vec2 error = s.match_relative.pose.translation() - truth.translation();
-      accepted_nees += relative_nees(s.match_relative, truth);
-      along2 += error.x() * error.x();
-      across2 += error.y() * error.y();
-      ++accepted;
-      if (s.keyframe) {
-        step_fused += distance(fused_step);
-        step_odometry += distance(s.odometry_relative);
-        ++steps;
-      }
-      continue;
-    }
-    ++gated;
-    gated_better += distance(s.match_relative) < distance(s.odometry_relative) ? 1.0 : 0.0;
+    if (const std::optional<Pose2> truth = true_motion(robot.truth, s)) add_scored(s, *truth, sums);
   }
-  const double scans = static_cast<double>(robot.track.scans.size());
-  const auto mean = [](double sum, std::size_t n) { return n ? sum / double(n) : std::nan(""); };
-  return {{"laser_matched_share", scans > 0 ? double(matched) / scans : std::nan("")},
-          {"laser_gated_share", scans > 0 ? double(gated) / scans : std::nan("")},
-          {"laser_match_nees", mean(match, scored)},
-          {"laser_odometry_nees", mean(odometry, scored)},
-          {"laser_fused_nees", mean(fused, scored)},
-          {"laser_gated_match_better_share", mean(gated_better, gated)},
-          {"laser_accepted_match_nees", mean(accepted_nees, accepted)},
-          {"laser_match_along_rms_m", std::sqrt(mean(along2, accepted))},
-          {"laser_match_across_rms_m", std::sqrt(mean(across2, accepted))},
-          {"laser_keyframe_fused_error_m", mean(step_fused, steps)},
-          {"laser_keyframe_odometry_error_m", mean(step_odometry, steps)}};
+  return laser_columns(sums, robot.track.scans.size());
 }
 
 // The seed of a run's simulation: that of the same repetition of the cell with the odometry
@@ -358,9 +399,7 @@ std::map<std::string, double> fig3ab_run(const RunSpec& spec) {
   if (config.tracker.use_scan_matching) {
     // The robot's own motion noise per keyframe step, as tracking-drift uses: the default (2.5 cm
     // per step) trusts the matches over encoders that are ~3 mm off (docs/tags.md, session 8).
-    config.tracker.motion = motion_noise_of(kleiner_robot(scenario),
-                                            config.tracker.scan_matcher.keyframe_distance_m,
-                                            config.tracker.motion);
+    config.tracker = with_robot_motion_noise(config.tracker, kleiner_robot(scenario));
   }
   config.build_map = false;
   // The robot's own slip detector, trained on other drives at its noise level (Kleiner Sec. IV).

@@ -101,8 +101,7 @@ std::map<std::string, double> drift_run(const RunSpec& spec) {
   add_errors(run, track(run, config, &models.tree), false, "slip", values);
   // Scan matching with the motion noise of the robot the run was simulated with (session 4),
   // and with the generic default (5 cm/sqrt(m) at every level; sessions 2-3) beside it.
-  tracking::TrackerConfig calibrated = config;
-  calibrated.motion = motion_noise_of(kleiner_robot(scenario), config.scan_matcher.keyframe_distance_m);
+  tracking::TrackerConfig calibrated = with_robot_motion_noise(config, kleiner_robot(scenario));
   add_errors(run, track(run, calibrated, &models.tree), false, "slipcal", values);
   calibrated.use_scan_matching = true;
   const tracking::TrackResult scan = track(run, calibrated, &models.tree);
@@ -273,6 +272,12 @@ tracking::MotionNoise motion_noise_of(const sim::RobotConfig& robot, double keyf
     base.imu_yaw_white_rad = imu.yaw_noise_rad;
   }
   return base;
+}
+
+tracking::TrackerConfig with_robot_motion_noise(tracking::TrackerConfig config,
+                                                const sim::RobotConfig& robot) {
+  config.motion = motion_noise_of(robot, config.scan_matcher.keyframe_distance_m, config.motion);
+  return config;
 }
 
 Experiment tracking_drift_experiment() {

@@ -161,8 +161,7 @@ tracking::TrackerConfig default_tracker_config(const Run& run, bool robot_noise)
   tracking::TrackerConfig config;
   if (robot_noise) {
     if (const std::optional<sim::RobotConfig> robot = simulated_robot(run)) {
-      config.motion =
-          motion_noise_of(*robot, config.scan_matcher.keyframe_distance_m, config.motion);
+      config = with_robot_motion_noise(config, *robot);
     }
   }
   if (!run.truth.empty()) {

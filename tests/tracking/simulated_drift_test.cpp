@@ -151,5 +151,29 @@ TEST(SimulatedDrift, TheRobotsMotionNoiseMatchesItsEncoders) {
   }
 }
 
+// The one choice of the trackers of simulated runs (rfidslam track, tracking-drift,
+// kleiner-fig3ab's laser): the robot's motion noise at the config's own keyframe distance, over
+// the config's other noise fields, and nothing else of the config changed.
+TEST(SimulatedDrift, WithRobotMotionNoiseTakesTheConfigsKeyframeDistanceAndKeepsTheRest) {
+  sim::RobotConfig robot = sim::robot_preset("kleiner");
+  robot.encoders.noise = sim::odometry_noise(sim::OdometryNoiseLevel::kMedium);
+  TrackerConfig config;
+  config.scan_matcher.keyframe_distance_m = 1.0;
+  config.motion.sigma_lateral_m_per_sqrt_m = 0.123;
+  config.match_gate_chi2 = 7.5;
+  const TrackerConfig out = experiments::with_robot_motion_noise(config, robot);
+  const MotionNoise expected = experiments::motion_noise_of(robot, 1.0, config.motion);
+  EXPECT_DOUBLE_EQ(out.motion.sigma_d_m_per_sqrt_m, expected.sigma_d_m_per_sqrt_m);
+  EXPECT_DOUBLE_EQ(out.motion.sigma_imu_rad_per_sqrt_s, expected.sigma_imu_rad_per_sqrt_s);
+  EXPECT_DOUBLE_EQ(out.motion.imu_yaw_white_rad, expected.imu_yaw_white_rad);
+  // The keyframe distance enters the systematic part: 1 m gives another sigma than 0.25 m.
+  EXPECT_GT(out.motion.sigma_d_m_per_sqrt_m,
+            experiments::motion_noise_of(robot, 0.25).sigma_d_m_per_sqrt_m * 1.0001);
+  EXPECT_LT(out.motion.sigma_d_m_per_sqrt_m, MotionNoise{}.sigma_d_m_per_sqrt_m);
+  EXPECT_DOUBLE_EQ(out.motion.sigma_lateral_m_per_sqrt_m, 0.123);
+  EXPECT_DOUBLE_EQ(out.match_gate_chi2, 7.5);
+  EXPECT_DOUBLE_EQ(out.scan_matcher.keyframe_distance_m, 1.0);
+}
+
 }  // namespace
 }  // namespace rfidslam::tracking

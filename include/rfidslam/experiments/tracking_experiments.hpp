@@ -36,4 +36,11 @@ const KleinerSlipModels& kleiner_slip_models(sim::OdometryNoiseLevel level);
 tracking::MotionNoise motion_noise_of(const sim::RobotConfig& robot, double keyframe_distance_m,
                                       tracking::MotionNoise base = {});
 
+/// The tracker's settings for a run simulated with `robot`: `config` with the robot's own motion
+/// noise (motion_noise_of at config's keyframe distance, its other noise fields kept), so that
+/// the fusion of matches and odometry weighs the encoders by what they really do. The one place
+/// where rfidslam track, tracking-drift and kleiner-fig3ab's laser tracker make this choice.
+tracking::TrackerConfig with_robot_motion_noise(tracking::TrackerConfig config,
+                                                const sim::RobotConfig& robot);
+
 }  // namespace rfidslam::experiments
