@@ -60,7 +60,12 @@ nlohmann::ordered_json exploration_metrics(const ExploreRunInfo& info,
   j["metrics"] = explore::summary_metrics(r);
   for (const explore::RobotTrack& t : r.robots) {
     j["per_robot"].push_back({{"id", t.id.value}, {"start_s", t.start_s}, {"distance_m", t.distance_m},
-                              {"explored_m2", t.explored_m2}, {"tags_dropped", t.tags_dropped},
+                              {"explored_m2", t.explored_m2}, {"seen_m2", t.seen_m2},
+                              {"first_news_s", std::isfinite(t.first_news_s)
+                                                   ? nlohmann::ordered_json(t.first_news_s)
+                                                   : nlohmann::ordered_json(nullptr)},
+                              {"tags_dropped", t.tags_dropped},
+                              {"tags_beside_unread", t.tags_beside_unread},
                               {"tag_reads", t.tag_reads}, {"plans", t.plans}, {"timeouts", t.timeouts},
                               {"bumps", t.bumps}, {"escapes", t.escapes},
                               {"stuck", t.stuck}, {"blacklisted", t.blacklisted}, {"idle_s", t.idle_s}});

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "rfidslam/world/generator.hpp"
 
@@ -59,6 +60,21 @@ std::map<std::string, double> summary_metrics(const ExplorationResult& r) {
   return m;
 }
 
+std::map<std::string, double> robot_metrics(const ExplorationResult& r) {
+  std::map<std::string, double> m;
+  for (const RobotTrack& t : r.robots) {
+    if (t.path.empty()) continue;  // the run ended before this robot's start
+    const std::string robot = "robot" + std::to_string(t.id.value) + ".";
+    m[robot + "distance_m"] = t.distance_m;
+    m[robot + "new_m2"] = t.explored_m2;
+    m[robot + "seen_m2"] = t.seen_m2;
+    m[robot + "tags"] = t.tags_dropped;
+    m[robot + "tags_beside_unread"] = t.tags_beside_unread;
+    if (std::isfinite(t.first_news_s)) m[robot + "news_s"] = t.first_news_s - t.start_s;
+  }
+  return m;
+}
+
 std::map<std::string, double> run_fig3c(const world::World& world,
                                         int robots,
                                         Coordination mode,
@@ -76,7 +92,10 @@ std::map<std::string, double> run_fig3c(const world::World& world,
   ExploreConfig config = base;
   config.robots = robots;
   config.coordination = mode;
-  return summary_metrics(run_team_exploration(world, site, config, seed));
+  const ExplorationResult result = run_team_exploration(world, site, config, seed);
+  std::map<std::string, double> m = summary_metrics(result);
+  m.merge(robot_metrics(result));
+  return m;
 }
 
 }  // namespace rfidslam::explore

@@ -68,6 +68,12 @@ double distance_to_segment(const Vec2& p, const Segment& s) {
   return (s.a + u * d - p).norm();
 }
 
+/// True when a tag's V_tag holds visits of a robot other than `self`.
+bool visits_of_others(const TagContent& content, RobotId self) {
+  return std::any_of(content.visited.begin(), content.visited.end(),
+                     [&](const TagVisited& v) { return v.robot != self; });
+}
+
 MapLimits robot_map_limits(const world::World& world, const ExploreConfig& config) {
   const MapLimits& w = world.materials.limits();
   const double res = config.map_resolution_m;
@@ -169,6 +175,7 @@ class TeamRun {
       robot.trail = {robot.anchor};
       if (config_.coordination == Coordination::kFull && i > 0) {
         robot.explorer.merge_map(robots_[i - 1].explorer.map());
+        robot.track.first_news_s = t;
       }
       // Look around once: the laser covers 240 deg, so scan forward and backward.
       sense(robot, t);
@@ -202,6 +209,7 @@ class TeamRun {
       std::uint32_t& seen = observed_.at(c);
       if (seen & bit) continue;
       seen |= bit;
+      robot.track.seen_m2 += cell_area();
       float& first = result_.first_seen_s.at(c);
       if (std::isfinite(first)) continue;
       first = static_cast<float>(t);
@@ -482,12 +490,18 @@ class TeamRun {
     ++robot.track.tag_reads;
     // A rejected image carries nothing trustworthy: start the tag afresh.
     TagContent content = read.status == DecodeStatus::kOk ? *read.content : TagContent{};
+    const bool others_visits = visits_of_others(content, robot.track.id);
     RobotExplorer& ex = robot.explorer;
     const Vec2& at = tag.info.position;
+    const std::size_t others_frontiers = ex.memory().other_frontier_count();
     sync_visited(ex.memory(), content, at);
     sync_frontiers(
         ex.memory(), content, at, [&](const Vec2& p) { return ex.is_open(p); },
                    ex.frontiers_within(at, config_.memory.epsilon_m));
+    if (std::isnan(robot.track.first_news_s) &&
+        (others_visits || ex.memory().other_frontier_count() > others_frontiers)) {
+      robot.track.first_news_s = t;
+    }
     content.writer = robot.track.id;
     content.sequence = static_cast<std::uint8_t>(content.sequence + 1);
     content.t_s = t;
@@ -528,14 +542,28 @@ class TeamRun {
         !(narrow && nearest >= factor * config_.drop_narrow_spacing_m)) {
       return;
     }
+    const bool beside_unread = beside_unread_tag(robot, p, factor * config_.drop_spacing_m);
     const TagId id{static_cast<std::uint64_t>(tags_.size() + 1)};
     tags_.push_back(Tag{DroppedTag{id, p, robot.track.id, t}, TagImage{}});
     result_.tags.push_back(tags_.back().info);
     --robot.tags_left;
     ++robot.track.tags_dropped;
+    if (beside_unread) ++robot.track.tags_beside_unread;
     transact(robot, tags_.size() - 1, kInf, t);  // the robot stands still while it writes
     robot.inside.push_back(tags_.size() - 1);
     robot.busy_until = t + config_.tag_drop_s;
+  }
+
+  /// True when a tag that `robot` never read lies within radius of p (a diagnostic: the robot
+  /// cannot know it).
+  bool beside_unread_tag(const RobotState& robot, const Vec2& p, double radius) const {
+    for (std::size_t k = 0; k < tags_.size(); ++k) {
+      if ((tags_[k].info.position - p).norm() < radius &&
+          std::find(robot.known_tags.begin(), robot.known_tags.end(), k) == robot.known_tags.end()) {
+        return true;
+      }
+    }
+    return false;
   }
 
   void exchange_by_radio(double t) {
@@ -550,7 +578,10 @@ class TeamRun {
         const std::vector<CellIndex> news(log.begin() + static_cast<std::ptrdiff_t>(cursor),
                                           log.end());
         cursor = log.size();
-        robots_[i].explorer.merge_cells(robots_[j].explorer.map(), news);
+        if (robots_[i].explorer.merge_cells(robots_[j].explorer.map(), news) > 0 &&
+            std::isnan(robots_[i].track.first_news_s)) {
+          robots_[i].track.first_news_s = t;
+        }
       }
     }
   }

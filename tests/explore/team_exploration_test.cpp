@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <map>
 #include <sstream>
 #include <string>
 
@@ -215,6 +217,78 @@ TEST(TeamExploration, NoRobotStaysStuckAtAWallFinerThanItsMap) {
   EXPECT_TRUE(r.coverage_reached);
   EXPECT_GE(r.robots[0].escapes, 1);
   EXPECT_LT(r.robots[0].bumps, 200);
+}
+
+}  // namespace
+}  // namespace rfidslam::explore
+
+namespace rfidslam::explore {
+namespace {
+
+// The per-robot numbers of a run (robot_metrics, kleiner-fig3c's "<mode>.robot<i>.*"): they add
+// up to the run's, say who learnt of another robot when, and which drops lay beside a tag the
+// dropper had never read (checked against the dropped tags' positions and times).
+TEST(TeamExploration, PerRobotNumbersAddUpAndSayWhoLearntWhatWhen) {
+  const world::World w = world::generate_floor_plan({.free_area_m2 = 150.0, .seed = 2});
+  for (const Coordination mode : {Coordination::kNone, Coordination::kRfid, Coordination::kFull}) {
+    SCOPED_TRACE(std::string(to_string(mode)));
+    ExploreConfig c = team_config(3, mode);
+    c.magazine_reserve = 0.0;  // fixed spacing: a drop has no tag it knows within 1 m
+    const ExplorationResult r = run_team_exploration(w, c, 25);
+    ASSERT_EQ(r.robots.size(), 3u);
+    double first = 0.0, seen = 0.0, distance = 0.0;
+    for (const RobotTrack& t : r.robots) {
+      EXPECT_GE(t.seen_m2 + 1e-9, t.explored_m2);
+      first += t.explored_m2;
+      seen += t.seen_m2;
+      distance += t.distance_m;
+    }
+    EXPECT_NEAR(first, r.explored_m2, 1e-6);
+    EXPECT_NEAR(distance, r.distance_m, 1e-6);
+    // A cell seen by k >= 2 robots counts k times in the seen sum.
+    EXPECT_GE(seen - r.explored_m2 + 1e-6, r.overlap * r.explored_m2);
+    EXPECT_EQ(seen - r.explored_m2 > 1e-6, r.overlap > 0.0);
+    EXPECT_TRUE(std::isnan(r.robots[0].first_news_s) || mode == Coordination::kRfid);
+    if (mode == Coordination::kNone) {
+      EXPECT_TRUE(std::isnan(r.robots[1].first_news_s));
+    } else if (mode == Coordination::kFull) {
+      EXPECT_EQ(r.robots[1].first_news_s, r.robots[1].start_s) << "the map comes at the start";
+      EXPECT_EQ(r.robots[2].first_news_s, r.robots[2].start_s);
+    } else {
+      ASSERT_TRUE(std::isfinite(r.robots[1].first_news_s)) << "it read robot 0's tags";
+      EXPECT_GT(r.robots[1].first_news_s, r.robots[1].start_s);
+      EXPECT_LE(r.robots[1].first_news_s, r.end_s);
+    }
+    // Oracle for the drops beside unread tags: with a fixed 1 m spacing a robot drops only with
+    // no tag it knows within 1 m, so every drop with an earlier tag within 1 m is one.
+    std::vector<int> beside(r.robots.size(), 0);
+    for (std::size_t k = 0; k < r.tags.size(); ++k) {
+      for (std::size_t j = 0; j < k; ++j) {
+        if ((r.tags[j].position - r.tags[k].position).norm() < c.drop_spacing_m) {
+          ++beside[r.tags[k].dropper.value];
+          break;
+        }
+      }
+    }
+    int beside_total = 0;
+    for (const RobotTrack& t : r.robots) {
+      EXPECT_EQ(t.tags_beside_unread, beside[t.id.value]) << "robot " << t.id.value;
+      beside_total += t.tags_beside_unread;
+    }
+    if (mode == Coordination::kRfid) {
+      EXPECT_GT(beside_total, 0) << "the scenario has drops beside unread tags";
+    }
+    const std::map<std::string, double> m = robot_metrics(r);
+    EXPECT_EQ(m.at("robot1.distance_m"), r.robots[1].distance_m);
+    EXPECT_EQ(m.at("robot2.seen_m2"), r.robots[2].seen_m2);
+    EXPECT_EQ(m.contains("robot1.news_s"), mode != Coordination::kNone);
+  }
+  // A robot that never started has no numbers.
+  ExploreConfig late = team_config(2, Coordination::kRfid);
+  late.start_interval_s = 2.0 * late.time_limit_s;
+  const std::map<std::string, double> m = robot_metrics(run_team_exploration(w, late, 25));
+  EXPECT_TRUE(m.contains("robot0.distance_m"));
+  EXPECT_FALSE(m.contains("robot1.distance_m"));
 }
 
 }  // namespace

@@ -34,8 +34,15 @@ ExploreConfig fig3c_config();
 /// rejected_tags, plans, timeouts, bumps, escapes, idle_s.
 std::map<std::string, double> summary_metrics(const ExplorationResult& result);
 
+/// Per robot that started (robot i: "robot<i>.<name>"): distance_m, new_m2 (area its laser saw
+/// first), seen_m2 (area its laser saw), news_s (from its start until it first learnt of
+/// another robot; absent when it never did), tags (dropped) and tags_beside_unread (dropped
+/// within the spacing of a tag it had never read), for telling where a mode's score is lost.
+std::map<std::string, double> robot_metrics(const ExplorationResult& result);
+
 /// One run of a Fig. 3c cell: `robots` robots with coordination `mode` on `world`, start
-/// positions from `seed`; `base` supplies every other parameter.
+/// positions from `seed`; `base` supplies every other parameter. summary_metrics and
+/// robot_metrics.
 std::map<std::string, double> run_fig3c(const world::World& world,
                                         int robots,
                                         Coordination mode,

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "rfidslam/core/grid_map.hpp"
@@ -25,7 +26,12 @@ struct RobotTrack {
   std::vector<StampedPose> path;  ///< one pose per simulation step while active
   double distance_m = 0.0;
   double explored_m2 = 0.0;  ///< free area this robot's laser saw first
+  double seen_m2 = 0.0;      ///< free area this robot's laser saw, first or after others
+  /// When it first learnt of another robot (kRfid: a tag holding others' visits or frontier
+  /// cells; kFull: its start, with the predecessor's map; kRadio: the first exchange); NaN: never
+  double first_news_s = std::numeric_limits<double>::quiet_NaN();
   int tags_dropped = 0;
+  int tags_beside_unread = 0;  ///< dropped within the spacing of a tag it had never read
   int tag_reads = 0;
   int plans = 0;
   int timeouts = 0;
