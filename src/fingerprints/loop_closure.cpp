@@ -2,6 +2,7 @@
 #include "rfidslam/fingerprints/loop_closure.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -40,18 +41,26 @@ std::size_t loop_horizon(const std::vector<Fingerprint>& combined, std::size_t i
   return static_cast<std::size_t>(it - combined.begin());
 }
 
-TagIndex::TagIndex(double min_weight) : min_weight_(min_weight) {
+namespace {
+
+/// A fresh TagIndex version: unique over all indices of the process, never 0.
+std::uint64_t next_version() {
+  static std::atomic<std::uint64_t> last{0};
+  return ++last;
+}
+
+}  // namespace
+
+TagIndex::TagIndex(double min_weight) : min_weight_(min_weight), version_(next_version()) {
   if (!(min_weight >= 0.0)) throw std::invalid_argument("TagIndex: min_weight must be >= 0");
 }
 
 namespace {
 
-/// std::lower_bound by order of addition, branch-free (session 8: the search for a list's
-/// horizon was a sixth of a query, mostly mispredicted branches).
+/// std::lower_bound by order of addition over [first, first + length), branch-free (session
+/// 8: the search for a list's horizon was a sixth of a query, mostly mispredicted branches).
 template <class Posting>
-const Posting* first_at_or_above(const std::vector<Posting>& list, std::uint32_t added) {
-  const Posting* first = list.data();
-  std::size_t length = list.size();
+const Posting* first_at_or_above(const Posting* first, std::size_t length, std::uint32_t added) {
   if (length == 0) return first;
   while (length > 1) {  // the answer lies in [first, first + length]
     const std::size_t half = length / 2;
@@ -61,12 +70,35 @@ const Posting* first_at_or_above(const std::vector<Posting>& list, std::uint32_t
   return first + (first->added < added);
 }
 
+/// The first posting of `list` at or above `added`, searched from `from` (the previous query's
+/// answer, session 9): successive queries' horizons lie a posting or two apart, so a few steps
+/// from there replace the binary search over the whole list (41 % of a query's samples at
+/// 10^5, its loads missing the cache); beyond kSteps the rest is searched as before.
+template <class Posting>
+std::size_t horizon_from(const std::vector<Posting>& list, std::size_t from, std::uint32_t added) {
+  constexpr int kSteps = 4;
+  const Posting* p = list.data();
+  const std::size_t n = list.size();
+  std::size_t k = std::min(from, n);
+  if (k < n && p[k].added < added) {  // forward
+    for (int step = 0; step < kSteps; ++step) {
+      if (++k == n || p[k].added >= added) return k;
+    }
+    return std::size_t(first_at_or_above(p + k, n - k, added) - p);
+  }
+  for (int step = 0; step < kSteps; ++step) {  // backward (or already there)
+    if (k == 0 || p[k - 1].added < added) return k;
+    --k;
+  }
+  return std::size_t(first_at_or_above(p, k, added) - p);
+}
+
 }  // namespace
 
-const TagIndex::List* TagIndex::list(std::uint64_t tag, std::size_t antenna) const {
+std::uint32_t TagIndex::slot_of(std::uint64_t tag, std::size_t antenna) const {
   const AntennaLists& at = antennas_[antenna];
   const auto it = at.slot.find(tag);
-  return it == at.slot.end() ? nullptr : &at.lists[it->second];
+  return it == at.slot.end() ? kNoList : it->second;
 }
 
 std::size_t TagIndex::postings() const {
@@ -82,6 +114,7 @@ std::uint32_t TagIndex::append(std::size_t index, const Fingerprint& f) {
   if (index > std::size_t{0xfffffffeu}) throw std::invalid_argument("TagIndex: index >= 2^32 - 1");
   if (antennas_.size() < f.antennas.size()) antennas_.resize(f.antennas.size());
   const auto added = std::uint32_t(fingerprint_.size());
+  version_ = next_version();
   fingerprint_.push_back(std::uint32_t(index));
   travel_.push_back(f.odometry.travel_m);
   return added;
@@ -138,16 +171,38 @@ std::vector<std::size_t> TagIndex::query(const Fingerprint& f, std::size_t horiz
   const auto below = std::uint32_t(
       std::lower_bound(fingerprint_.begin(), fingerprint_.end(), horizon) - fingerprint_.begin());
   constexpr float kTiny = std::numeric_limits<float>::min();  // a touched score stays > 0
+  // The previous query's cursors, valid while the index is unchanged (entry order: antenna,
+  // then tag, as the loop below visits them).
+  if (scratch.version != version_) scratch.previous.clear();
+  std::vector<Cursor>& current = scratch.current;
+  current.clear();
+  std::size_t seen = 0;  // previous cursors before the current entry
+  const std::vector<Cursor>& previous = scratch.previous;
   for (std::size_t a = 0; a < std::min(f.antennas.size(), antennas_.size()); ++a) {
     const double length = norm(f.antennas[a]);
     if (!(length > 0.0)) continue;
     for (const TagWeight& e : f.antennas[a]) {
       const double w_ia = e.weight / length;
       if (w_ia < min_weight_) continue;
-      const List* found = list(e.tag.value, a);
-      if (found == nullptr) continue;
-      const List& postings = *found;
-      const Posting* end = first_at_or_above(postings, below);
+      const auto here = std::pair(std::uint32_t(a), e.tag.value);
+      while (seen < previous.size() &&
+             std::pair(previous[seen].antenna, previous[seen].tag) < here) {
+        ++seen;
+      }
+      const bool again = seen < previous.size() && previous[seen].antenna == here.first &&
+                         previous[seen].tag == here.second;
+      Cursor c{.tag = e.tag.value, .antenna = std::uint32_t(a),
+               .slot = again ? previous[seen].slot : slot_of(e.tag.value, a), .end = 0};
+      if (c.slot == kNoList) {
+        current.push_back(c);
+        continue;
+      }
+      const List& postings = antennas_[a].lists[c.slot];
+      c.end = std::uint32_t(again ? horizon_from(postings, previous[seen].end, below)
+                                  : std::size_t(first_at_or_above(postings.data(), postings.size(),
+                                                                  below) - postings.data()));
+      current.push_back(c);
+      const Posting* end = postings.data() + c.end;
       const Posting* begin =
           end - std::min<std::ptrdiff_t>(end - postings.data(), std::ptrdiff_t(q.max_posting));
       const auto w = float(w_ia);
@@ -188,6 +243,8 @@ std::vector<std::size_t> TagIndex::query(const Fingerprint& f, std::size_t horiz
     m = std::min(eligible, 2 * m);
   }
   for (auto j = first; j != last; ++j) score[*j] = 0.0f;
+  std::swap(scratch.previous, scratch.current);
+  scratch.version = version_;
   std::vector<std::size_t> out;
   out.reserve(taken.size());
   for (const std::size_t k : taken) out.push_back(fingerprint_[k]);

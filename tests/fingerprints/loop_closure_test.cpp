@@ -28,6 +28,27 @@ std::vector<Fingerprint> tagged(
   return out;
 }
 
+/// n fingerprints `spacing_m` apart in travel, each antenna holding up to `draws` distinct
+/// tags of 0..max_tag with weights uniform in [min_weight, 3].
+std::vector<Fingerprint> random_fingerprints(std::uint64_t seed, int n, std::size_t antennas,
+                                             std::uint64_t max_tag, int draws, double min_weight,
+                                             double spacing_m) {
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<std::uint64_t> tag(0, max_tag);
+  std::uniform_real_distribution<double> weight(min_weight, 3.0);
+  std::vector<Fingerprint> f;
+  for (int i = 0; i < n; ++i) {
+    std::vector<SparseCounts> per_antenna(antennas);
+    for (SparseCounts& c : per_antenna) {
+      std::set<std::uint64_t> ids;
+      for (int k = 0; k < draws; ++k) ids.insert(tag(rng));
+      for (auto id : ids) c.push_back({TagId{id}, weight(rng)});
+    }
+    f.push_back(fingerprint(spacing_m * i, 0.0, per_antenna));
+  }
+  return f;
+}
+
 TEST(LoopHorizon, IsTheFirstFingerprintTooCloseInTravel) {
   const auto f = tagged({{0, {}}, {5, {}}, {19.9, {}}, {20, {}}, {25.5, {}}, {40, {}}});
   EXPECT_EQ(loop_horizon(f, 0, 20.0), 0u);
@@ -108,19 +129,7 @@ TEST(TagIndex, MatchesTagsOnlyOnTheSameAntenna) {
 }
 
 TEST(TagIndex, MatchesBruteForceGreedyBySummedCosine) {
-  std::mt19937_64 rng(3);
-  std::uniform_int_distribution<std::uint64_t> tag(0, 60);
-  std::uniform_real_distribution<double> weight(0.2, 3.0);
-  std::vector<Fingerprint> f;
-  for (int i = 0; i < 300; ++i) {
-    std::vector<SparseCounts> antennas(2);
-    for (SparseCounts& c : antennas) {
-      std::set<std::uint64_t> ids;
-      for (int k = 0; k < 6; ++k) ids.insert(tag(rng));
-      for (auto id : ids) c.push_back({TagId{id}, weight(rng)});
-    }
-    f.push_back(fingerprint(0.5 * i, 0.0, antennas));
-  }
+  const std::vector<Fingerprint> f = random_fingerprints(3, 300, 2, 60, 6, 0.2, 0.5);
   // Without and with a gate (session 8: gated scores are set aside before the sort).
   for (const double gate : {0.0, 0.5}) {
     const IndexQuery q{.count = 5, .max_posting = 100000, .visit_window_m = 1.2, .min_score = gate};
@@ -157,19 +166,7 @@ TEST(TagIndex, MatchesBruteForceGreedyBySummedCosine) {
 TEST(TagIndex, AddAllIsAddOneByOne) {
   // add_all builds each antenna's lists in its own task (session 8); the index must be the
   // one add() builds: same postings, same answers. Three antennas, faint entries skipped.
-  std::mt19937_64 rng(8);
-  std::uniform_int_distribution<std::uint64_t> tag(0, 50);
-  std::uniform_real_distribution<double> weight(0.1, 3.0);
-  std::vector<Fingerprint> f;
-  for (int i = 0; i < 400; ++i) {
-    std::vector<SparseCounts> antennas(3);
-    for (SparseCounts& c : antennas) {
-      std::set<std::uint64_t> ids;
-      for (int k = 0; k < 7; ++k) ids.insert(tag(rng));
-      for (auto id : ids) c.push_back({TagId{id}, weight(rng)});
-    }
-    f.push_back(fingerprint(0.5 * i, 0.0, antennas));
-  }
+  const std::vector<Fingerprint> f = random_fingerprints(8, 400, 3, 50, 7, 0.1, 0.5);
   std::vector<std::size_t> posted;
   TagIndex one_by_one(0.2);
   for (std::size_t i = 0; i < f.size(); i += 2) {
@@ -192,6 +189,45 @@ TEST(TagIndex, AddAllIsAddOneByOne) {
   TagIndex unordered;
   EXPECT_THROW(unordered.add_all(f, {3, 2}), std::invalid_argument);
   EXPECT_THROW(all.add_all(f, {4}), std::invalid_argument);  // not above every added index
+}
+
+TEST(TagIndex, ScratchCursorsAnswerAsAFreshScratchInAnyQueryOrder) {
+  // A scratch keeps the previous query's list horizons and starts from them (session 9): the
+  // answer must not depend on which query came before, near or far, earlier or later, with
+  // the horizon moving forwards or backwards by a little or a lot, or the index growing.
+  const std::vector<Fingerprint> f = random_fingerprints(11, 500, 2, 40, 8, 0.1, 0.25);
+  std::mt19937_64 rng(12);
+  std::vector<std::size_t> posted;
+  for (std::size_t i = 0; i < f.size(); i += 2) posted.push_back(i);
+  TagIndex index(0.15);
+  index.add_all(f, posted);
+  const IndexQuery q{.count = 4, .max_posting = 6, .visit_window_m = 2.0, .min_score = 0.2};
+  std::vector<std::size_t> order;  // in order, then repeated, then back and forth at random
+  for (std::size_t i = 0; i < f.size(); ++i) order.push_back(i);
+  for (std::size_t i = 0; i < f.size(); ++i) order.push_back(i / 2);
+  std::uniform_int_distribution<std::size_t> any(0, f.size() - 1);
+  for (int k = 0; k < 600; ++k) {
+    order.push_back(k % 3 == 0 || order.back() == 0 ? any(rng) : order.back() - 1);
+  }
+  TagIndex::Scratch shared;
+  std::size_t found = 0;
+  for (const std::size_t i : order) {
+    const std::size_t horizon = loop_horizon(f, i, 20.0);
+    TagIndex::Scratch fresh;
+    const auto expected = index.query(f[i], horizon, q, fresh);
+    found += expected.size();
+    EXPECT_EQ(index.query(f[i], horizon, q, shared), expected) << "query " << i;
+  }
+  EXPECT_GT(found, 2000u);
+  // The same scratch on a grown index: its cursors expire.
+  TagIndex growing(0.15);
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    const std::size_t horizon = loop_horizon(f, i, 20.0);
+    TagIndex::Scratch fresh;
+    EXPECT_EQ(growing.query(f[i], horizon, q, shared), growing.query(f[i], horizon, q, fresh))
+        << "growing, query " << i;
+    if (i % 2 == 0) growing.add(i, f[i]);
+  }
 }
 
 TEST(CandidatePairs, IndexBuiltOnceAnswersAsTheGrowingIndex) {

@@ -65,10 +65,23 @@ class TagIndex {
   /// Adds combined[k] for every k of `which` (increasing, above every index added before):
   /// the same index as add() one by one, built one antenna per task.
   void add_all(const std::vector<Fingerprint>& combined, const std::vector<std::size_t>& which);
+  /// Where a query's entry (antenna, tag) found its posting list and that list's horizon.
+  struct Cursor {
+    std::uint64_t tag = 0;
+    std::uint32_t antenna = 0;
+    std::uint32_t slot = 0;  ///< the list, or kNoList
+    std::uint32_t end = 0;   ///< first posting at or above the query's horizon
+  };
   /// Reusable buffers of a query (one per thread).
   struct Scratch {
     std::vector<float> score;            ///< s_ij per added fingerprint (0 when untouched)
     std::vector<std::uint32_t> touched;  ///< added fingerprints with a posting read (a prefix)
+    /// The previous query's cursors in entry order (session 9): successive fingerprints share
+    /// most tags and their horizons move by a posting or two, so a query starts each shared
+    /// list's horizon search where the previous query's ended, without the slot lookup.
+    std::vector<Cursor> previous;
+    std::vector<Cursor> current;
+    std::uint64_t version = 0;  ///< of the index the cursors belong to (0: none)
   };
   /// Up to q.count fingerprints j below `horizon`, greedily by descending s_ij (ties: the
   /// smaller j), skipping any j less than q.visit_window_m of travel from one already taken
@@ -97,13 +110,19 @@ class TagIndex {
     std::vector<List> lists;
     std::size_t postings = 0;
   };
-  const List* list(std::uint64_t tag, std::size_t antenna) const;
   /// Appends fingerprint `added`'s postings of one antenna vector.
   void post(AntennaLists& to, std::uint32_t added, const SparseCounts& v) const;
   /// Records fingerprint `index` as the next added one; returns its order of addition.
   std::uint32_t append(std::size_t index, const Fingerprint& f);
 
+  /// Cursor::slot of an entry whose tag has no list on that antenna.
+  static constexpr std::uint32_t kNoList = 0xffffffffu;
+  /// The slot of (tag, antenna)'s list, or kNoList.
+  std::uint32_t slot_of(std::uint64_t tag, std::size_t antenna) const;
+
   double min_weight_ = 0.0;
+  /// Unique over all indices, renewed whenever postings are added (a scratch's cursors expire).
+  std::uint64_t version_ = 0;
   std::vector<AntennaLists> antennas_;
   std::vector<std::uint32_t> fingerprint_;  ///< per added: its index
   std::vector<double> travel_;              ///< per added: travel_m
