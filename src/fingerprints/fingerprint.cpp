@@ -3,10 +3,13 @@
 #include "rfidslam/fingerprints/fingerprint.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 namespace rfidslam::fingerprints {
@@ -171,13 +174,16 @@ std::size_t antenna_count(const Run& run) {
   return std::size_t{largest} + 1;
 }
 
-std::vector<Fingerprint> make_fingerprints(const Run& run, std::size_t antennas,
-                                           const std::vector<OdometrySample>& odometry) {
+namespace {
+
+/// make_fingerprints' argument checks; the antennas serially, so the error names the first
+/// bad inquiry.
+void check_inquiries(const Run& run, std::size_t antennas,
+                     const std::vector<OdometrySample>& odometry) {
   if (antennas == 0) throw std::invalid_argument("fingerprints: antenna count must be > 0");
   if (odometry.size() != run.uhf_inquiries.size()) {
     throw std::invalid_argument("fingerprints: one odometry sample per inquiry required");
   }
-  // Checked first, serially, so the error names the first bad inquiry.
   for (std::size_t k = 0; k < run.uhf_inquiries.size(); ++k) {
     const UhfInquiry& q = run.uhf_inquiries[k];
     for (const UhfAntennaReads& reads : q.antennas) {
@@ -186,20 +192,41 @@ std::vector<Fingerprint> make_fingerprints(const Run& run, std::size_t antennas,
       }
     }
   }
+}
+
+/// Raw fingerprint F_k of inquiry k into `out` (its vectors cleared and refilled, so a reused
+/// buffer keeps its capacity; a fresh one gets exact sizes, no growth slack).
+void raw_fingerprint(const Run& run, std::size_t k, std::size_t antennas,
+                     const OdometrySample& odometry, Fingerprint& out) {
+  const UhfInquiry& q = run.uhf_inquiries[k];
+  out.inquiry = k;
+  out.odometry = odometry;
+  out.antennas.resize(antennas);
+  for (SparseCounts& a : out.antennas) a.clear();
+  for (const UhfAntennaReads& reads : q.antennas) {
+    out.antennas[reads.antenna].reserve(out.antennas[reads.antenna].size() + reads.tags.size());
+  }
+  for (const UhfAntennaReads& reads : q.antennas) {
+    for (const UhfTagCount& c : reads.tags) {
+      if (c.count > 0) out.antennas[reads.antenna].push_back({c.tag, double(c.count)});
+    }
+  }
+  for (SparseCounts& a : out.antennas) merge_entries(a);
+}
+
+bool has_no_entry(const Fingerprint& f) {
+  return std::all_of(f.antennas.begin(), f.antennas.end(),
+                     [](const SparseCounts& a) { return a.empty(); });
+}
+
+}  // namespace
+
+std::vector<Fingerprint> make_fingerprints(const Run& run, std::size_t antennas,
+                                           const std::vector<OdometrySample>& odometry) {
+  check_inquiries(run, antennas, odometry);
   std::vector<Fingerprint> out(run.uhf_inquiries.size());
   tbb::parallel_for(std::size_t{0}, out.size(), [&](std::size_t k) {
-    const UhfInquiry& q = run.uhf_inquiries[k];
-    std::vector<SparseCounts> per_antenna(antennas);
-    for (const UhfAntennaReads& reads : q.antennas) {  // exact sizes: no growth slack
-      per_antenna[reads.antenna].reserve(per_antenna[reads.antenna].size() + reads.tags.size());
-    }
-    for (const UhfAntennaReads& reads : q.antennas) {
-      for (const UhfTagCount& c : reads.tags) {
-        if (c.count > 0) per_antenna[reads.antenna].push_back({c.tag, double(c.count)});
-      }
-    }
-    for (SparseCounts& a : per_antenna) merge_entries(a);
-    out[k] = Fingerprint{.inquiry = k, .odometry = odometry[k], .antennas = std::move(per_antenna)};
+    raw_fingerprint(run, k, antennas, odometry[k], out[k]);
   });
   return out;
 }
@@ -273,6 +300,41 @@ std::vector<Fingerprint> combine_fingerprints(const std::vector<Fingerprint>& ra
   std::vector<Fingerprint> out(raw.size());  // each G_t depends only on raw: any order
   tbb::parallel_for(std::size_t{0}, raw.size(),
                     [&](std::size_t t) { out[t] = combine_one(raw, t, config); });
+  return out;
+}
+
+CombinedRun combine_run(const Run& run, std::size_t antennas,
+                        const std::vector<OdometrySample>& odometry,
+                        const FingerprintConfig& config) {
+  check_inquiries(run, antennas, odometry);
+  CombinedRun out;
+  out.combined.resize(run.uhf_inquiries.size());
+  std::atomic<std::size_t> empty{0};
+  tbb::enumerable_thread_specific<std::vector<Fingerprint>> buffers;
+  constexpr std::size_t kBlock = 4096;  // inquiries per task; the window adds ~5 to each
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, out.combined.size(), kBlock),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+    // d and r only grow along the run, so no later inquiry's window (Eq. 2) reaches further
+    // back than the block's first one: the raw fingerprints from there on suffice, and
+    // combine_one, walking back from t, stops at the same j as on the whole run's.
+    std::size_t first = r.begin();
+    while (first > 0 &&
+           combination_weight(odometry[r.begin()], odometry[first - 1], config) != 0.0) {
+      --first;
+    }
+    std::vector<Fingerprint>& raw = buffers.local();
+    if (raw.size() < r.end() - first) raw.resize(r.end() - first);
+    std::size_t none = 0;
+    for (std::size_t k = first; k < r.end(); ++k) {
+      raw_fingerprint(run, k, antennas, odometry[k], raw[k - first]);
+      if (k >= r.begin()) none += has_no_entry(raw[k - first]);
+    }
+    for (std::size_t t = r.begin(); t < r.end(); ++t) {
+      out.combined[t] = combine_one(raw, t - first, config);
+    }
+    empty += none;
+  });
+  out.empty_inquiries = empty;
   return out;
 }
 

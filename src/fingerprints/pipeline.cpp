@@ -10,7 +10,6 @@
 #include <utility>
 
 #include <Eigen/Cholesky>
-#include <tbb/parallel_for.h>
 
 #include "rfidslam/fingerprints/reduced_graph.hpp"
 #include "rfidslam/graph/edge_errors.hpp"
@@ -279,14 +278,11 @@ PreparedRun prepare_run(const Run& run, const FingerprintConfig& config) {
   Stopwatch watch;
   PreparedRun p;
   p.antennas = antenna_count(run);
-  {
-    // The raw fingerprints are freed once combined (at scale they are a third of the memory),
-    // in parallel (session 8: their 1 + A blocks per inquiry were freed serially).
-    std::vector<Fingerprint> raw = make_fingerprints(run, p.antennas, odometry_at_inquiries(run));
-    p.empty_inquiries = count_empty(raw);
-    p.combined = combine_fingerprints(raw, config);
-    tbb::parallel_for(std::size_t{0}, raw.size(), [&](std::size_t k) { raw[k] = Fingerprint{}; });
-  }
+  // The raw fingerprints only per block of inquiries (session 9; they were a third of the
+  // memory at scale, formed for the whole run and freed once combined).
+  CombinedRun combined = combine_run(run, p.antennas, odometry_at_inquiries(run), config);
+  p.combined = std::move(combined.combined);
+  p.empty_inquiries = combined.empty_inquiries;
   watch.lap(p.times.fingerprints_s, p.cpu_times.fingerprints_s);
   return prepare_combined(std::move(p), config, watch);
 }

@@ -6,6 +6,7 @@
 
 #include <stdexcept>
 
+#include "rfidslam/fingerprints/synthetic.hpp"
 #include "test_data.hpp"
 
 namespace rfidslam::fingerprints {
@@ -87,6 +88,53 @@ TEST(MakeFingerprints, UnknownAntennaIsAClearError) {
     EXPECT_NE(std::string(e.what()).find("inquiry 1"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("antenna 5 is unknown"), std::string::npos) << e.what();
   }
+}
+
+TEST(CombineRun, IsMakeThenCombineBitwiseAcrossItsBlocks) {
+  // combine_run forms raw fingerprints per block of 4096 inquiries (session 9); the windows of
+  // Eq. (2) cross the block boundaries (0.25 m apart, theta_d 1 m), and turns end some early.
+  const rfidslam::Run run = synthetic_uhf_run(SyntheticConfig{.seed = 2, .inquiries = 4400});
+  const auto odo = odometry_at_inquiries(run);
+  ASSERT_NE(combination_weight(odo[4096], odo[4093], {}), 0.0);
+  const std::size_t antennas = antenna_count(run);
+  const std::vector<Fingerprint> raw = make_fingerprints(run, antennas, odo);
+  const std::vector<Fingerprint> expected = combine_fingerprints(raw, {});
+  const CombinedRun got = combine_run(run, antennas, odo, {});
+  std::size_t empty = 0;
+  for (const Fingerprint& f : raw) empty += distinct_tags(f) == 0;
+  EXPECT_EQ(got.empty_inquiries, empty);
+  ASSERT_EQ(got.combined.size(), expected.size());
+  std::size_t entries = 0;
+  for (std::size_t t = 0; t < expected.size(); ++t) {
+    EXPECT_EQ(got.combined[t].inquiry, t);
+    EXPECT_EQ(got.combined[t].odometry.travel_m, expected[t].odometry.travel_m);
+    ASSERT_EQ(got.combined[t].antennas.size(), antennas);
+    for (std::size_t a = 0; a < antennas; ++a) {
+      const SparseCounts& x = got.combined[t].antennas[a];
+      const SparseCounts& y = expected[t].antennas[a];
+      ASSERT_EQ(x.size(), y.size()) << "fingerprint " << t << " antenna " << a;
+      for (std::size_t n = 0; n < x.size(); ++n) {
+        EXPECT_EQ(x[n].tag, y[n].tag);
+        EXPECT_EQ(x[n].weight, y[n].weight);  // bitwise: the same sums in the same order
+      }
+      entries += x.size();
+    }
+  }
+  EXPECT_GT(entries, 100u * expected.size());
+}
+
+TEST(CombineRun, UnknownAntennaIsTheSameClearError) {
+  rfidslam::Run run = two_antenna_run();
+  run.uhf_inquiries[1].antennas.push_back({.antenna = 5, .tags = {{TagId{1}, 1}}});
+  const auto odo = odometry_at_inquiries(run);
+  try {
+    combine_run(run, antenna_count(run), odo, {});
+    FAIL() << "expected an error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("inquiry 1"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("antenna 5 is unknown"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(combine_run(two_antenna_run(), 2, odo, {}).empty_inquiries, 1u);
 }
 
 TEST(AntennaCount, FromDescriptionOrLargestIndexAndErrorWithoutInquiries) {

@@ -59,6 +59,21 @@ double combination_weight(const OdometrySample& t, const OdometrySample& j,
 std::vector<Fingerprint> combine_fingerprints(const std::vector<Fingerprint>& raw,
                                               const FingerprintConfig& config);
 
+/// Combined fingerprints of a run and how many of its inquiries detected no tag.
+struct CombinedRun {
+  std::vector<Fingerprint> combined;
+  std::size_t empty_inquiries = 0;
+};
+
+/// combine_fingerprints(make_fingerprints(run, antennas, odometry), config) and the number of
+/// raw fingerprints without any entry, bitwise the same, without holding the raw fingerprints
+/// of the whole run: each block of inquiries forms those of its combination windows in a
+/// buffer of its own (prepare_run, session 9: at 10^6 inquiries the raw fingerprints were a
+/// gigabyte of fresh pages). Throws as make_fingerprints does.
+CombinedRun combine_run(const Run& run, std::size_t antennas,
+                        const std::vector<OdometrySample>& odometry,
+                        const FingerprintConfig& config);
+
 /// Combined fingerprint of raw[t] alone (for online use: needs only raw[0..t]).
 Fingerprint combine_one(const std::vector<Fingerprint>& raw, std::size_t t,
                         const FingerprintConfig& config);
