@@ -261,7 +261,8 @@ nlohmann::ordered_json tracker_config_json(const tracking::TrackerConfig& c) {
             {"max_far_fraction", s.max_far_fraction},
             {"max_point_range_m", s.max_point_range_m},
             {"min_score", s.min_score},
-            {"covariance_scale", s.covariance_scale}}}};
+            {"covariance_scale", s.covariance_scale},
+            {"normal_angle_limit_rad", s.normal_angle_limit_rad}}}};
 }
 
 void write_track_outputs(const std::filesystem::path& out_dir, const Run& run,

@@ -3,10 +3,12 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "rfidslam/core/errors.hpp"
 
@@ -59,27 +61,106 @@ struct FastTransform {
   Vec2 t;
 };
 
-// Cells of the points rotated by yaw and placed at `translation` (offset (0, 0) of the lattice).
-std::vector<CellIndex> rotated_cells(const LikelihoodField& field, const std::vector<Vec2>& points,
-                                     double yaw, const Vec2& translation) {
-  const FastTransform T(Pose2(translation, yaw));
+constexpr double kSectorsPerRad = kNormalSectors / (2.0 * kPi);
+
+// The sector 0..7 of a direction given in sectors (angle x kSectorsPerRad): sector 0 starts at
+// -pi, as wrap_angle's range does.
+int normal_sector(double angle_sectors) {
+  return (static_cast<int>(std::floor(angle_sectors)) + kNormalSectors / 2) & (kNormalSectors - 1);
+}
+
+// Per sector, the bits of the sectors at most `sectors_apart` from it (all from 4 on).
+std::array<std::uint8_t, kNormalSectors> sector_masks(int sectors_apart) {
+  std::array<std::uint8_t, kNormalSectors> masks{};
+  for (int s = 0; s < kNormalSectors; ++s) {
+    unsigned bits = 0;
+    for (int k = -sectors_apart; k <= sectors_apart; ++k) {
+      bits |= 1u << ((s + k + 2 * kNormalSectors) % kNormalSectors);
+    }
+    masks[static_cast<std::size_t>(s)] = sectors_apart >= kNormalSectors / 2
+                                             ? LikelihoodField::kAllNormalSectors
+                                             : static_cast<std::uint8_t>(bits);
+  }
+  return masks;
+}
+
+// A scan's points (robot frame) with the direction of each one's surface normal (robot frame,
+// NaN: unknown): at a pose's yaw, the normal sectors whose map cells it may match
+// (ScanMatcherConfig::normal_angle_limit_rad).
+struct ViewedPoints {
+  ViewedPoints(std::vector<Vec2> p, std::vector<double> normals_rad, int sectors_apart)
+      : points(std::move(p)), normals(std::move(normals_rad)), apart(sectors_apart),
+        masks(sector_masks(sectors_apart)) {
+    if (apart >= kNormalSectors / 2) normals.clear();  // every sector matches
+    for (double& n : normals) n *= kSectorsPerRad;
+  }
+  std::uint8_t compatible(std::size_t i, double yaw) const {
+    if (normals.empty() || std::isnan(normals[i])) return LikelihoodField::kAllNormalSectors;
+    return masks[static_cast<std::size_t>(normal_sector(normals[i] + yaw * kSectorsPerRad))];
+  }
+  std::vector<Vec2> points;
+  std::vector<double> normals;  // in sectors (radians x kSectorsPerRad)
+  int apart = kNormalSectors / 2;
+  std::array<std::uint8_t, kNormalSectors> masks;
+};
+
+// The points with their normals when the config compares them (normal_angle_limit_rad < pi).
+ViewedPoints viewed(const std::vector<Vec2>& points, const ScanMatcherConfig& config) {
+  const int apart = normal_sectors_apart(config);
+  if (apart >= kNormalSectors / 2) return {points, {}, apart};
+  return {points, surface_normals(points), apart};
+}
+
+// At most `count` of the points, evenly strided as strided() does, with their normals.
+ViewedPoints strided(const ViewedPoints& view, std::size_t count) {
+  ViewedPoints out{strided(view.points, count), {}, view.apart};
+  if (view.normals.empty()) return out;
+  if (view.points.size() <= count || count == 0) return view;
+  const double step = static_cast<double>(view.points.size()) / static_cast<double>(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    out.normals.push_back(view.normals[static_cast<std::size_t>(static_cast<double>(i) * step)]);
+  }
+  return out;
+}
+
+// Cells of the points rotated by yaw and placed at `translation` (offset (0, 0) of the lattice),
+// with the normal sectors each may match at that yaw (empty: all).
+struct RotatedPoints {
   std::vector<CellIndex> cells;
-  cells.reserve(points.size());
-  for (const Vec2& p : points) cells.push_back(field.limits().cell_of(T(p)));
-  return cells;
+  std::vector<std::uint8_t> compatible;
+};
+
+RotatedPoints rotated_cells(const LikelihoodField& field, const ViewedPoints& view, double yaw,
+                            const Vec2& translation) {
+  const FastTransform T(Pose2(translation, yaw));
+  RotatedPoints out;
+  out.cells.reserve(view.points.size());
+  for (const Vec2& p : view.points) out.cells.push_back(field.limits().cell_of(T(p)));
+  if (view.normals.empty()) return out;  // every cell matches: compatible stays empty
+  out.compatible.reserve(view.points.size());
+  for (std::size_t i = 0; i < view.points.size(); ++i) {
+    out.compatible.push_back(view.compatible(i, yaw));
+  }
+  return out;
 }
 
-double fine_score(const LikelihoodField& field, const std::vector<CellIndex>& cells, int ox, int oy) {
+double fine_score(const LikelihoodField& field, const RotatedPoints& r, int ox, int oy) {
   double sum = 0.0;
-  for (const CellIndex& c : cells) sum += field.cell(c.x + ox, c.y + oy);
-  return sum / static_cast<double>(cells.size());
+  if (r.compatible.empty()) {
+    for (const CellIndex& c : r.cells) sum += field.cell(c.x + ox, c.y + oy);
+  } else {
+    for (std::size_t i = 0; i < r.cells.size(); ++i) {
+      sum += field.cell(r.cells[i].x + ox, r.cells[i].y + oy, r.compatible[i]);
+    }
+  }
+  return sum / static_cast<double>(r.cells.size());
 }
 
-double coarse_score(const LikelihoodField& field, const std::vector<CellIndex>& cells, int ox,
-                    int oy) {
+// The bound ignores the normal sectors: a cell that a sector hides only scores lower.
+double coarse_score(const LikelihoodField& field, const RotatedPoints& r, int ox, int oy) {
   double sum = 0.0;
-  for (const CellIndex& c : cells) sum += field.coarse_cell(c.x + ox, c.y + oy);
-  return sum / static_cast<double>(cells.size());
+  for (const CellIndex& c : r.cells) sum += field.coarse_cell(c.x + ox, c.y + oy);
+  return sum / static_cast<double>(r.cells.size());
 }
 
 Pose2 lattice_pose(const Pose2& guess, double yaw, int ox, int oy, double res) {
@@ -108,16 +189,17 @@ struct Refinement {
   int iterations = 0;
 };
 
-Refinement evaluate(const LikelihoodField& field, const std::vector<Vec2>& points, const Pose2& T,
+Refinement evaluate(const LikelihoodField& field, const ViewedPoints& view, const Pose2& T,
                     Vec3* gradient_sum) {
   Refinement out{.pose = T};
   Vec3 b = Vec3::Zero();
   const FastTransform F(T);
   const double c = F.c;
   const double s = F.s;
-  for (const Vec2& p : points) {
+  for (std::size_t i = 0; i < view.points.size(); ++i) {
+    const Vec2& p = view.points[i];
     Vec2 grad;
-    const double m = field.interpolate(F(p), &grad);
+    const double m = field.interpolate(F(p), view.compatible(i, T.yaw()), &grad);
     const double r = 1.0 - m;
     // dq/dyaw = dR/dyaw p
     const Vec2 dq_dyaw(-s * p.x() - c * p.y(), c * p.x() - s * p.y());
@@ -131,17 +213,17 @@ Refinement evaluate(const LikelihoodField& field, const std::vector<Vec2>& point
 }
 
 // The cost sum r_i^2 alone (line search), without the Jacobians.
-double cost_at(const LikelihoodField& field, const std::vector<Vec2>& points, const Pose2& T) {
+double cost_at(const LikelihoodField& field, const ViewedPoints& view, const Pose2& T) {
   const FastTransform F(T);
   double cost = 0.0;
-  for (const Vec2& p : points) {
-    const double r = 1.0 - field.interpolate(F(p));
+  for (std::size_t i = 0; i < view.points.size(); ++i) {
+    const double r = 1.0 - field.interpolate(F(view.points[i]), view.compatible(i, T.yaw()));
     cost += r * r;
   }
   return cost;
 }
 
-Refinement refine(const LikelihoodField& field, const std::vector<Vec2>& points, const Pose2& start,
+Refinement refine(const LikelihoodField& field, const ViewedPoints& points, const Pose2& start,
                   int max_iterations) {
   Vec3 b;
   Refinement current = evaluate(field, points, start, &b);
@@ -205,6 +287,52 @@ Cov3 match_covariance(const Cov3& hessian, const std::optional<Cov3>& lattice,
 
 }  // namespace
 
+std::uint8_t normal_sector_bit(double angle_rad) {
+  if (!std::isfinite(angle_rad)) throw std::invalid_argument("normal_sector_bit: angle not finite");
+  return static_cast<std::uint8_t>(1u << normal_sector(wrap_angle(angle_rad) * kSectorsPerRad));
+}
+
+std::uint8_t compatible_normal_sectors(double angle_rad, int sectors_apart) {
+  if (!std::isfinite(angle_rad)) {
+    throw std::invalid_argument("compatible_normal_sectors: angle not finite");
+  }
+  const int sector = normal_sector(wrap_angle(angle_rad) * kSectorsPerRad);
+  return sector_masks(sectors_apart)[static_cast<std::size_t>(sector)];
+}
+
+std::vector<double> surface_normals(const std::vector<Vec2>& points_robot) {
+  constexpr int kNeighbours = 4;          // on each side, in scan order
+  constexpr double kNeighbourhoodM = 0.15;  // farther points belong to another surface
+  std::vector<double> out(points_robot.size(), std::numeric_limits<double>::quiet_NaN());
+  const auto n = static_cast<int>(points_robot.size());
+  for (int i = 0; i < n; ++i) {
+    const Vec2& p = points_robot[static_cast<std::size_t>(i)];
+    // The farthest neighbour on each side that is still on p's surface (or p itself).
+    const auto reach = [&](int direction) {
+      Vec2 end = p;
+      for (int k = 1; k <= kNeighbours; ++k) {
+        const int j = i + direction * k;
+        if (j < 0 || j >= n) break;
+        const Vec2& q = points_robot[static_cast<std::size_t>(j)];
+        if ((q - p).norm() > kNeighbourhoodM) break;
+        end = q;
+      }
+      return end;
+    };
+    const Vec2 tangent = reach(1) - reach(-1);
+    if (tangent.norm() < 1e-6) continue;  // an isolated point: no normal
+    Vec2 normal(-tangent.y(), tangent.x());
+    if (normal.dot(-p) < 0.0) normal = -normal;  // towards the robot
+    out[static_cast<std::size_t>(i)] = std::atan2(normal.y(), normal.x());
+  }
+  return out;
+}
+
+int normal_sectors_apart(const ScanMatcherConfig& config) {
+  const long apart = std::lround(config.normal_angle_limit_rad / (2.0 * kPi / kNormalSectors));
+  return static_cast<int>(std::clamp(apart, 0L, static_cast<long>(kNormalSectors / 2)));
+}
+
 void ScanMatcherConfig::validate() const {
   const auto positive = [](double v, const char* name) {
     if (!(v > 0.0) || !std::isfinite(v)) throw ConfigError(std::string("ScanMatcherConfig.") + name + " must be positive");
@@ -234,6 +362,9 @@ void ScanMatcherConfig::validate() const {
   }
   if (max_iterations < 0) throw ConfigError("ScanMatcherConfig.max_iterations must be >= 0");
   if (!(min_score >= 0.0 && min_score <= 1.0)) throw ConfigError("ScanMatcherConfig.min_score must lie in [0, 1]");
+  if (!(normal_angle_limit_rad >= 0.0 && normal_angle_limit_rad <= kPi)) {
+    throw ConfigError("ScanMatcherConfig.normal_angle_limit_rad must lie in [0, pi]");
+  }
   if (!(min_sigma_xy_m >= 0.0) || !(min_sigma_yaw_rad >= 0.0)) {
     throw ConfigError("ScanMatcherConfig.min_sigma_* must be >= 0");
   }
@@ -299,8 +430,14 @@ std::vector<Vec2> ScanPoints::points_within(double range_m, const Pose2& T_robot
 }
 
 LikelihoodField::LikelihoodField(const std::vector<Vec2>& points_world, double resolution_m,
-                                 double sigma_m, double margin_m, int coarse_factor)
+                                 double sigma_m, double margin_m, int coarse_factor,
+                                 const std::vector<std::uint8_t>& normal_bits)
     : coarse_factor_(std::max(1, coarse_factor)) {
+  if (!normal_bits.empty() && normal_bits.size() != points_world.size()) {
+    throw std::invalid_argument("LikelihoodField: " + std::to_string(normal_bits.size()) +
+                                " normal sectors for " + std::to_string(points_world.size()) +
+                                " points");
+  }
   Vec2 lo = Vec2::Zero();
   Vec2 hi = Vec2::Zero();
   if (!points_world.empty()) {
@@ -322,16 +459,23 @@ LikelihoodField::LikelihoodField(const std::vector<Vec2>& points_world, double r
   const double radius = 3.0 * sigma_m;
   const int radius_cells = static_cast<int>(std::ceil(radius / resolution_m));
   GridMap<float> d2(limits, std::numeric_limits<float>::infinity());
+  normal_bits_.assign(limits.cell_count(), kAllNormalSectors);
   std::vector<std::uint8_t> seen(limits.cell_count(), 0);
-  for (const Vec2& p : points_world) {
+  for (std::size_t k = 0; k < points_world.size(); ++k) {
+    const Vec2& p = points_world[k];
+    const std::uint8_t bit = normal_bits.empty() ? kAllNormalSectors : normal_bits[k];
     const CellIndex c = limits.cell_of(p);
     if (!limits.contains(c) || seen[limits.linear(c)] != 0) continue;  // one point per cell
     seen[limits.linear(c)] = 1;
     for (int y = std::max(0, c.y - radius_cells); y <= std::min(height - 1, c.y + radius_cells); ++y) {
       for (int x = std::max(0, c.x - radius_cells); x <= std::min(width - 1, c.x + radius_cells); ++x) {
         const Vec2 d = limits.center_of({x, y}) - p;
+        const auto distance2 = static_cast<float>(d.squaredNorm());
         float& cell = d2.at({x, y});
-        cell = std::min(cell, static_cast<float>(d.squaredNorm()));
+        if (distance2 < cell) {
+          cell = distance2;
+          normal_bits_[limits.linear({x, y})] = bit;
+        }
       }
     }
   }
@@ -380,11 +524,12 @@ std::pair<Pose2, double> correlative_search_brute_force(const LikelihoodField& f
   if (points_robot.empty()) return {guess, 0.0};
   const SearchLattice lattice = make_lattice(points_robot, config);
   const double res = field.limits().resolution_m();
+  const ViewedPoints view = viewed(points_robot, config);
   Pose2 best_pose = guess;
   double best = -1.0;
   for (int k = -lattice.angle_steps; k <= lattice.angle_steps; ++k) {
     const double yaw = guess.yaw() + k * lattice.angle_step_rad;
-    const std::vector<CellIndex> cells = rotated_cells(field, points_robot, yaw, guess.translation());
+    const RotatedPoints cells = rotated_cells(field, view, yaw, guess.translation());
     for (int oy = -lattice.linear_cells; oy <= lattice.linear_cells; ++oy) {
       for (int ox = -lattice.linear_cells; ox <= lattice.linear_cells; ++ox) {
         const double s = fine_score(field, cells, ox, oy);
@@ -411,11 +556,13 @@ Cov3 covering(const Cov3& a, const Cov3& b) {
   return cov;
 }
 
-Cov3 lattice_covariance(const LikelihoodField& field, const std::vector<Vec2>& points_robot,
-                        const Pose2& guess, const ScanMatcherConfig& config,
-                        double information_per_cost) {
-  if (points_robot.empty()) return Cov3::Zero();
-  const SearchLattice lattice = make_lattice(points_robot, config);
+namespace {
+
+Cov3 lattice_covariance_of(const LikelihoodField& field, const ViewedPoints& view,
+                           const Pose2& guess, const ScanMatcherConfig& config,
+                           double information_per_cost) {
+  if (view.points.empty()) return Cov3::Zero();
+  const SearchLattice lattice = make_lattice(view.points, config);
   const double res = field.limits().resolution_m();
   const int w = lattice.linear_cells;
   std::vector<std::pair<Vec3, double>> nodes;  // offset from the guess, cost
@@ -426,7 +573,7 @@ Cov3 lattice_covariance(const LikelihoodField& field, const std::vector<Vec2>& p
       for (int ox = -w; ox <= w; ++ox) {
         const Vec3 offset(ox * res, oy * res, k * lattice.angle_step_rad);
         const Pose2 T(guess.translation() + offset.head<2>(), guess.yaw() + offset.z());
-        nodes.emplace_back(offset, cost_at(field, points_robot, T));
+        nodes.emplace_back(offset, cost_at(field, view, T));
         lowest = std::min(lowest, nodes.back().second);
       }
     }
@@ -447,20 +594,29 @@ Cov3 lattice_covariance(const LikelihoodField& field, const std::vector<Vec2>& p
   return cov;
 }
 
+}  // namespace
+
+Cov3 lattice_covariance(const LikelihoodField& field, const std::vector<Vec2>& points_robot,
+                        const Pose2& guess, const ScanMatcherConfig& config,
+                        double information_per_cost) {
+  return lattice_covariance_of(field, viewed(points_robot, config), guess, config,
+                               information_per_cost);
+}
+
 namespace {
 
-SearchResult search(const LikelihoodField& field, const std::vector<Vec2>& points_robot,
-                    const Pose2& guess, const ScanMatcherConfig& config) {
-  if (points_robot.empty()) return {guess, 0.0, false};
-  const SearchLattice lattice = make_lattice(points_robot, config);
+SearchResult search(const LikelihoodField& field, const ViewedPoints& view, const Pose2& guess,
+                    const ScanMatcherConfig& config) {
+  if (view.points.empty()) return {guess, 0.0, false};
+  const SearchLattice lattice = make_lattice(view.points, config);
   const double res = field.limits().resolution_m();
   const int f = field.coarse_factor();
   const int w = lattice.linear_cells;
-  std::vector<std::vector<CellIndex>> cells_per_angle;
+  std::vector<RotatedPoints> cells_per_angle;
   std::vector<Candidate> coarse;
   for (int k = -lattice.angle_steps; k <= lattice.angle_steps; ++k) {
     const double yaw = guess.yaw() + k * lattice.angle_step_rad;
-    cells_per_angle.push_back(rotated_cells(field, points_robot, yaw, guess.translation()));
+    cells_per_angle.push_back(rotated_cells(field, view, yaw, guess.translation()));
     const int angle = static_cast<int>(cells_per_angle.size()) - 1;
     for (int oy = -w; oy <= w; oy += f) {
       for (int ox = -w; ox <= w; ox += f) {
@@ -492,21 +648,25 @@ SearchResult search(const LikelihoodField& field, const std::vector<Vec2>& point
 
 // Refinement of the correlative search's best pose, score and covariance.
 // `window`: the search window around `guess` that found it (the lattice of the covariance).
-std::optional<ScanMatch> refine_found(const LikelihoodField& field,
-                                      const std::vector<Vec2>& points_robot, const Pose2& guess,
-                                      const SearchResult& found, const ScanMatcherConfig& window,
+std::optional<ScanMatch> refine_found(const LikelihoodField& field, const ViewedPoints& all,
+                                      const Pose2& guess, const SearchResult& found,
+                                      const ScanMatcherConfig& window,
                                       const ScanMatcherConfig& config, double point_weight) {
   const Pose2& coarse_pose = found.pose;
   const double coarse_score = found.score;
+  const std::vector<Vec2>& points_robot = all.points;
   // Refine on the inliers at the search's pose: points far from any map point (newly seen
   // walls) sit on the tails of the field and would pull the pose towards the map's edges.
-  std::vector<Vec2> inliers;
-  inliers.reserve(points_robot.size());
+  ViewedPoints inliers{{}, {}, all.apart};
+  inliers.points.reserve(points_robot.size());
   const FastTransform at_coarse(coarse_pose);
-  for (const Vec2& p : points_robot) {
-    if (field.interpolate(at_coarse(p)) >= kInlierLikelihood) inliers.push_back(p);
+  for (std::size_t i = 0; i < points_robot.size(); ++i) {
+    const std::uint8_t compatible = all.compatible(i, coarse_pose.yaw());
+    if (field.interpolate(at_coarse(points_robot[i]), compatible) < kInlierLikelihood) continue;
+    inliers.points.push_back(points_robot[i]);
+    if (!all.normals.empty()) inliers.normals.push_back(all.normals[i]);
   }
-  if (inliers.size() < config.min_points) return std::nullopt;
+  if (inliers.points.size() < config.min_points) return std::nullopt;
   Refinement r = refine(field, inliers, coarse_pose, config.max_iterations);
   // The refinement must stay in the basin the search found: about one lattice cell.
   const double moved = (r.pose.translation() - coarse_pose.translation()).norm();
@@ -517,15 +677,17 @@ std::optional<ScanMatch> refine_found(const LikelihoodField& field,
   const double n = static_cast<double>(points_robot.size());
   double score = 0.0;
   const FastTransform at_match(r.pose);
-  for (const Vec2& p : points_robot) score += field.interpolate(at_match(p));
+  for (std::size_t i = 0; i < points_robot.size(); ++i) {
+    score += field.interpolate(at_match(points_robot[i]), all.compatible(i, r.pose.yaw()));
+  }
   score /= n;
   if (score < config.min_score) return std::nullopt;
   ScanMatch match;
-  const double information = information_per_cost(r, inliers.size(), point_weight);
+  const double information = information_per_cost(r, inliers.points.size(), point_weight);
   match.hessian_cov = hessian_covariance(r, information);
   std::optional<Cov3> lattice;
   if (config.cover_with_lattice) {
-    lattice = lattice_covariance(field, points_robot, guess, window, information);
+    lattice = lattice_covariance_of(field, all, guess, window, information);
     match.lattice_cov = *lattice;
   }
   match.pose = {r.pose, match_covariance(match.hessian_cov, lattice, config)};
@@ -555,7 +717,7 @@ ScanMatcherConfig narrowed(const ScanMatcherConfig& config, const Cov3& prior) {
 std::pair<Pose2, double> correlative_search(const LikelihoodField& field,
                                             const std::vector<Vec2>& points_robot,
                                             const Pose2& guess, const ScanMatcherConfig& config) {
-  const SearchResult r = search(field, points_robot, guess, config);
+  const SearchResult r = search(field, viewed(points_robot, config), guess, config);
   return {r.pose, r.score};
 }
 
@@ -563,10 +725,12 @@ std::optional<ScanMatch> match_scan(const LikelihoodField& field,
                                     const std::vector<Vec2>& points_robot, const Pose2& guess,
                                     const ScanMatcherConfig& config, const Cov3* prior_cov) {
   if (points_robot.size() < config.min_points) return std::nullopt;
-  const std::vector<Vec2> search_points = strided(points_robot, config.max_search_points);
-  const std::vector<Vec2> refine_points = strided(points_robot, config.max_refine_points);
+  // Normals from the whole scan (neighbours in scan order), then strided with their points.
+  const ViewedPoints all = viewed(points_robot, config);
+  const ViewedPoints search_points = strided(all, config.max_search_points);
+  const ViewedPoints refine_points = strided(all, config.max_refine_points);
   const double weight =
-      static_cast<double>(points_robot.size()) / static_cast<double>(refine_points.size());
+      static_cast<double>(points_robot.size()) / static_cast<double>(refine_points.points.size());
   if (prior_cov != nullptr && config.window_sigmas > 0.0 && prior_cov->allFinite()) {
     // Widen the window twofold until the best pose lies inside it (or it is the full one).
     ScanMatcherConfig window = narrowed(config, *prior_cov);
@@ -607,13 +771,22 @@ void ScanMatcher::insert(const std::vector<Vec2>& points_robot, const Pose2& pos
   Keyframe k{.pose = pose};
   k.points_world.reserve(points_robot.size());
   const FastTransform T(pose);
+  const bool with_normals = normal_sectors_apart(config_) < kNormalSectors / 2;
   for (const Vec2& p : points_robot) k.points_world.push_back(T(p));
+  if (with_normals) {
+    // Each point's surface normal in the world frame (unknown: matches every sector).
+    for (const double normal : surface_normals(points_robot)) {
+      k.normal_bits.push_back(std::isnan(normal) ? LikelihoodField::kAllNormalSectors
+                                                 : normal_sector_bit(pose.yaw() + normal));
+    }
+  }
   keyframes_.push_back(std::move(k));
   while (keyframes_.size() > config_.window_keyframes) keyframes_.pop_front();
   const double margin = config_.search_linear_m + 3.0 * config_.likelihood_sigma_m +
                         (config_.coarse_factor + 2) * config_.resolution_m;
   field_.emplace(map_points(), config_.resolution_m, config_.likelihood_sigma_m, margin,
-                 config_.coarse_factor);
+                 config_.coarse_factor,
+                 with_normals ? map_normal_bits() : std::vector<std::uint8_t>{});
 }
 
 void ScanMatcher::clear() {
@@ -624,6 +797,14 @@ void ScanMatcher::clear() {
 const Pose2& ScanMatcher::last_keyframe_pose() const {
   if (keyframes_.empty()) throw std::logic_error("ScanMatcher: the map is empty");
   return keyframes_.back().pose;
+}
+
+std::vector<std::uint8_t> ScanMatcher::map_normal_bits() const {
+  std::vector<std::uint8_t> bits;
+  for (auto it = keyframes_.rbegin(); it != keyframes_.rend(); ++it) {
+    bits.insert(bits.end(), it->normal_bits.begin(), it->normal_bits.end());
+  }
+  return bits;
 }
 
 std::vector<Vec2> ScanMatcher::map_points() const {

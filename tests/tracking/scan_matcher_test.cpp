@@ -4,6 +4,8 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "rfidslam/core/errors.hpp"
@@ -277,6 +279,90 @@ TEST(ScanMatcher, CovarianceCoversTheHessiansAndTheLattices) {
   EXPECT_LT((hessian.pose.cov - hessian.hessian_cov - floors).cwiseAbs().maxCoeff(),
             1e-9 * hessian.pose.cov.norm());
   EXPECT_EQ(hessian.lattice_cov, Cov3::Zero());
+}
+
+// Normals are perpendicular to the surface and turned towards the robot; a point without a
+// neighbour within 0.15 m in scan order has none.
+TEST(SurfaceNormals, FaceTheRobotAndAreUnknownForAnIsolatedPoint) {
+  std::vector<Vec2> points;
+  for (int i = -20; i <= 20; ++i) points.emplace_back(2.0, 0.02 * i);      // a wall ahead
+  points.emplace_back(-1.0, 3.0);                                          // alone
+  for (int i = 0; i <= 20; ++i) points.emplace_back(-0.02 * i - 1.0, -1.0);  // a wall on the right
+  const std::vector<double> n = surface_normals(points);
+  ASSERT_EQ(n.size(), points.size());
+  for (std::size_t i = 0; i < 41; ++i) {
+    EXPECT_NEAR(std::abs(wrap_angle(n[i] - kPi)), 0.0, 1e-9) << i;
+  }
+  EXPECT_TRUE(std::isnan(n[41]));
+  for (std::size_t i = 42; i < n.size(); ++i) {
+    EXPECT_NEAR(wrap_angle(n[i] - kPi / 2.0), 0.0, 1e-9) << i;
+  }
+}
+
+TEST(NormalSectors, MatchWithinTheLimitAndNeverOpposite) {
+  EXPECT_EQ(normal_sector_bit(-kPi + 0.01), 1u);
+  EXPECT_EQ(normal_sector_bit(kPi - 0.01), 1u << 7);
+  EXPECT_EQ(compatible_normal_sectors(0.1, 4), LikelihoodField::kAllNormalSectors);
+  EXPECT_EQ(normal_sector_bit(0.1 + 6.0 * kPi), normal_sector_bit(0.1));
+  EXPECT_THROW(normal_sector_bit(std::nan("")), std::invalid_argument);
+  EXPECT_THROW(LikelihoodField({{0.0, 0.0}, {1.0, 0.0}}, 0.05, 0.05, 0.3, 4, {1}),
+               std::invalid_argument);
+  EXPECT_EQ(normal_sectors_apart(ScanMatcherConfig{}), 4);  // off by default
+  EXPECT_EQ(normal_sectors_apart(ScanMatcherConfig{.normal_angle_limit_rad = kPi / 2.0}), 2);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> angle(-kPi, kPi);
+  for (int trial = 0; trial < 2000; ++trial) {
+    const double a = angle(rng);
+    const double b = angle(rng);
+    const double apart = std::abs(wrap_angle(a - b));
+    const bool match = (compatible_normal_sectors(a, 2) & normal_sector_bit(b)) != 0;
+    if (apart < deg_to_rad(90.0)) {
+      EXPECT_TRUE(match) << a << " " << b;
+    }
+    if (apart >= deg_to_rad(135.0)) {
+      EXPECT_FALSE(match) << a << " " << b;
+    }
+    EXPECT_EQ(match, (compatible_normal_sectors(b, 2) & normal_sector_bit(a)) != 0);
+  }
+}
+
+// A robot that came through a door in a 16 cm thick wall sees the wall's back face behind it;
+// the map, built from keyframes before the door, holds the front face only. Along the corridor
+// beyond the door, the back face and two pillars' edges fix the position; without normals the
+// back face fits the front face and pulls the match back. With normals it matches nothing, and
+// the pillars keep the match at the truth.
+TEST(ScanMatcher, TheBackOfAWallDoesNotFitItsFrontFace) {
+  const RobotDescription robot = testing::test_robot();
+  std::vector<testing::Segment> walls;
+  for (const double side : {-1.0, 1.0}) {
+    walls.push_back({{0.0, side * 0.45}, {0.0, side * 3.0}});     // front face (room side)
+    walls.push_back({{-0.16, side * 0.45}, {-0.16, side * 1.3}});  // back face (corridor side)
+    walls.push_back({{0.0, side * 0.45}, {-0.16, side * 0.45}});   // the door's jamb
+    walls.push_back({{-0.16, side * 1.3}, {-8.0, side * 1.3}});    // the corridor's wall
+    walls.push_back({{-2.0, side * 1.3}, {-2.0, side * 1.1}});     // a pillar's edge in it
+    walls.push_back({{0.0, side * 3.0}, {4.0, side * 3.0}});       // the room's walls
+  }
+  walls.push_back({{4.0, -3.0}, {4.0, 3.0}});
+  const Pose2 truth(-0.24, 0.0, kPi);  // 8 cm past the back face, driving along -x
+  const auto error_along = [&](double limit_rad) {
+    const ScanMatcherConfig config{.normal_angle_limit_rad = limit_rad};
+    ScanMatcher matcher(config);
+    for (double x = 1.5; x > 0.1; x -= 0.25) {
+      const Pose2 keyframe(x, 0.0, kPi);
+      matcher.insert(points_of(make_scan(walls, keyframe, robot.T_robot_laser), robot, config),
+                     keyframe);
+    }
+    const std::optional<ScanMatch> m = matcher.match(
+        points_of(make_scan(walls, truth, robot.T_robot_laser), robot, config), truth);
+    EXPECT_TRUE(m.has_value());
+    return m ? m->pose.pose.x() - truth.x() : std::nan("");
+  };
+  const double without = error_along(kPi);
+  const double with = error_along(kPi / 2.0);
+  std::printf("match error along the corridor: without normals %+.3f m, with %+.3f m\n", without,
+              with);
+  EXPECT_GT(without, 0.05);  // behind the truth (+x) by most of the wall's thickness
+  EXPECT_LT(std::abs(with), 0.02);
 }
 
 TEST(ScanMatcher, RejectsAScanOfAnotherPlace) {

@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <deque>
 #include <optional>
 #include <vector>
@@ -62,11 +63,36 @@ struct ScanMatcherConfig {
   /// search window, large along a corridor and for several optima) as well as the Hessian's;
   /// false: the Hessian's alone (the Gauss-Newton curvature at the optimum).
   bool cover_with_lattice = false;
+  /// A scan point is scored only against map points whose surface normal (surface_normals,
+  /// turned towards the robot that saw it; world frame) points about the same way as its own:
+  /// the back of a wall, first seen when the robot has passed a door, must not fit the front
+  /// face that the keyframes behind the wall mapped (that pulls the scan back by the wall's
+  /// thickness; docs/tags.md, session 9). Normals are compared in kNormalSectors sectors of
+  /// 45 deg: with m = round(limit / 45 deg), normals whose sectors lie at most m apart match,
+  /// so pairs less than m x 45 deg apart always match and pairs (m + 1) x 45 deg or more apart
+  /// never. pi (m = 4): off, every map point matches every scan point. Off by default: on the
+  /// simulated 1240 m^2 building it halves the matches' NEES and removes their lag, but leaves
+  /// the corrected error where it was, costs ~20-30 % tracking time, and on the Intel log's
+  /// sparse 180-beam scans its normals are too rough (relation error 0.182 -> 0.287 m).
+  double normal_angle_limit_rad = kPi;
   double min_sigma_xy_m = 0.01;           ///< floor of the match's standard deviations
   double min_sigma_yaw_rad = deg_to_rad(0.3);
   /// Throws ConfigError naming the bad field.
   void validate() const;
 };
+
+/// Surface normals (directions, world frame) are compared in this many sectors of 45 deg.
+inline constexpr int kNormalSectors = 8;
+/// A direction's sector as a bit (1 << sector).
+std::uint8_t normal_sector_bit(double angle_rad);
+/// The sectors (bits) at most `sectors_apart` from a direction's own; all eight from 4.
+std::uint8_t compatible_normal_sectors(double angle_rad, int sectors_apart);
+/// The config's normal_angle_limit_rad as the sectors a compatible pair may lie apart (0..4).
+int normal_sectors_apart(const ScanMatcherConfig& config);
+/// The direction [rad] of each scan point's surface normal in the robot frame, turned towards
+/// the robot's origin: perpendicular to the chord between its farthest neighbours in scan order
+/// (up to 4 on each side, within 0.15 m of it). NaN for a point without such a neighbour.
+std::vector<double> surface_normals(const std::vector<Vec2>& points_robot);
 
 /// A scan converted to points in the robot frame, thinned, with its far-beam count.
 struct ScanPoints {
@@ -85,19 +111,31 @@ ScanPoints scan_points(const LaserScan& scan, const Pose2& T_robot_laser,
                        const ScanMatcherConfig& config);
 
 /// A smoothed likelihood field over points: value exp(-d^2 / 2 sigma^2) of the distance d to
-/// the nearest point (in [0, 1]), and a max-pooled copy for the correlative bound.
+/// the nearest point (in [0, 1]), and a max-pooled copy for the correlative bound. Each cell
+/// also keeps the sector of its nearest point's surface normal (normal_sector_bit), so that a
+/// lookup can ignore cells whose nearest point lies on a surface facing another way
+/// (ScanMatcherConfig::normal_angle_limit_rad).
 class LikelihoodField {
  public:
-  /// Field covering the points plus `margin_m`.
+  /// Field covering the points plus `margin_m`. normal_bits: one normal_sector_bit per point
+  /// (kAllNormalSectors: unknown), or empty (no normals: every lookup matches).
   LikelihoodField(const std::vector<Vec2>& points_world, double resolution_m, double sigma_m,
-                  double margin_m, int coarse_factor);
+                  double margin_m, int coarse_factor,
+                  const std::vector<std::uint8_t>& normal_bits = {});
 
   const MapLimits& limits() const { return fine_.limits(); }
   /// Cell value; 0 outside the grid.
   float cell(int x, int y) const {
     if (x < 0 || y < 0 || x >= fine_.width() || y >= fine_.height()) return 0.0f;
-    return fine_.data()[static_cast<std::size_t>(y) * static_cast<std::size_t>(fine_.width()) +
-                        static_cast<std::size_t>(x)];
+    return fine_.data()[index(x, y)];
+  }
+  /// Cell value for a point whose normal may match the sectors `compatible`
+  /// (compatible_normal_sectors): 0 when the cell's nearest map point's normal lies in none of
+  /// them, or outside the grid.
+  float cell(int x, int y, std::uint8_t compatible) const {
+    if (x < 0 || y < 0 || x >= fine_.width() || y >= fine_.height()) return 0.0f;
+    const std::size_t i = index(x, y);
+    return (normal_bits_[i] & compatible) != 0 ? fine_.data()[i] : 0.0f;
   }
   /// Upper bound of cell(x + i, y + j) over 0 <= i, j < coarse_factor; 0 outside.
   float coarse_cell(int x, int y) const {
@@ -109,6 +147,10 @@ class LikelihoodField {
   }
   /// Bilinear interpolation at a world point, with its gradient [1/m].
   double interpolate(const Vec2& p, Vec2* gradient = nullptr) const {
+    return interpolate(p, kAllNormalSectors, gradient);
+  }
+  /// The same over the cells whose normal lies in the sectors `compatible` (the others count 0).
+  double interpolate(const Vec2& p, std::uint8_t compatible, Vec2* gradient = nullptr) const {
     // Continuous cell coordinates relative to cell centres.
     const double gx = (p.x() - origin_x_) * inv_resolution_ - 0.5;
     const double gy = (p.y() - origin_y_) * inv_resolution_ - 0.5;
@@ -126,11 +168,19 @@ class LikelihoodField {
       v10 = row[1];
       v01 = row[fine_.width()];
       v11 = row[fine_.width() + 1];
+      if (compatible != kAllNormalSectors) {
+        const std::uint8_t* bits = normal_bits_.data() + index(x0, y0);
+        const auto w = static_cast<std::size_t>(fine_.width());
+        v00 = (bits[0] & compatible) != 0 ? v00 : 0.0;
+        v10 = (bits[1] & compatible) != 0 ? v10 : 0.0;
+        v01 = (bits[w] & compatible) != 0 ? v01 : 0.0;
+        v11 = (bits[w + 1] & compatible) != 0 ? v11 : 0.0;
+      }
     } else {
-      v00 = cell(x0, y0);
-      v10 = cell(x0 + 1, y0);
-      v01 = cell(x0, y0 + 1);
-      v11 = cell(x0 + 1, y0 + 1);
+      v00 = cell(x0, y0, compatible);
+      v10 = cell(x0 + 1, y0, compatible);
+      v01 = cell(x0, y0 + 1, compatible);
+      v11 = cell(x0 + 1, y0 + 1, compatible);
     }
     if (gradient != nullptr) {
       gradient->x() = ((v10 - v00) * (1.0 - fy) + (v11 - v01) * fy) * inv_resolution_;
@@ -140,10 +190,17 @@ class LikelihoodField {
   }
   int coarse_factor() const { return coarse_factor_; }
 
+  static constexpr std::uint8_t kAllNormalSectors = 0xFF;
+
  private:
   float coarse_cell_outside(int x, int y) const;  // windows reaching beyond the grid
+  std::size_t index(int x, int y) const {
+    return static_cast<std::size_t>(y) * static_cast<std::size_t>(fine_.width()) +
+           static_cast<std::size_t>(x);
+  }
 
   GridMap<float> fine_;
+  std::vector<std::uint8_t> normal_bits_;  // per fine cell: its nearest point's normal_sector_bit
   GridMap<float> coarse_;
   int coarse_factor_ = 1;
   double origin_x_ = 0.0;
@@ -222,7 +279,9 @@ class ScanMatcher {
   struct Keyframe {
     Pose2 pose;
     std::vector<Vec2> points_world;
+    std::vector<std::uint8_t> normal_bits;  // normal_sector_bit of each point's normal
   };
+  std::vector<std::uint8_t> map_normal_bits() const;  // in map_points() order
   ScanMatcherConfig config_;
   std::deque<Keyframe> keyframes_;
   std::optional<LikelihoodField> field_;
