@@ -175,7 +175,13 @@ std::vector<std::size_t> TagIndex::query(const Fingerprint& f, std::size_t horiz
   // then tag, as the loop below visits them).
   if (scratch.version != version_) scratch.previous.clear();
   std::vector<Cursor>& current = scratch.current;
+  std::vector<float>& weight = scratch.weight;
   current.clear();
+  weight.clear();
+  constexpr std::uint32_t kUnknown = 0xffffffffu;  // an entry the previous query did not have
+  // Three passes over the entries (session 9): the slots, the horizons, the postings. A list
+  // new to the query is cold; with its lookup and horizon search between long posting loops
+  // their cache misses came one after another, in passes of their own they overlap.
   std::size_t seen = 0;  // previous cursors before the current entry
   const std::vector<Cursor>& previous = scratch.previous;
   for (std::size_t a = 0; a < std::min(f.antennas.size(), antennas_.size()); ++a) {
@@ -191,27 +197,34 @@ std::vector<std::size_t> TagIndex::query(const Fingerprint& f, std::size_t horiz
       }
       const bool again = seen < previous.size() && previous[seen].antenna == here.first &&
                          previous[seen].tag == here.second;
-      Cursor c{.tag = e.tag.value, .antenna = std::uint32_t(a),
-               .slot = again ? previous[seen].slot : slot_of(e.tag.value, a), .end = 0};
-      if (c.slot == kNoList) {
-        current.push_back(c);
-        continue;
-      }
-      const List& postings = antennas_[a].lists[c.slot];
-      c.end = std::uint32_t(again ? horizon_from(postings, previous[seen].end, below)
-                                  : std::size_t(first_at_or_above(postings.data(), postings.size(),
-                                                                  below) - postings.data()));
-      current.push_back(c);
-      const Posting* end = postings.data() + c.end;
-      const Posting* begin =
-          end - std::min<std::ptrdiff_t>(end - postings.data(), std::ptrdiff_t(q.max_posting));
-      const auto w = float(w_ia);
-      for (auto p = begin; p != end; ++p) {
-        float& s = score[p->added];
-        touched[count] = p->added;
-        count += s == 0.0f;
-        s += std::max(w * p->weight, kTiny);
-      }
+      current.push_back({.tag = e.tag.value, .antenna = std::uint32_t(a),
+                         .slot = again ? previous[seen].slot : slot_of(e.tag.value, a),
+                         .end = again ? previous[seen].end : kUnknown});
+      weight.push_back(float(w_ia));
+    }
+  }
+  for (Cursor& c : current) {
+    if (c.slot == kNoList) continue;
+    const List& postings = antennas_[c.antenna].lists[c.slot];
+    c.end = std::uint32_t(
+        c.end != kUnknown
+            ? horizon_from(postings, c.end, below)
+            : std::size_t(first_at_or_above(postings.data(), postings.size(), below) -
+                          postings.data()));
+  }
+  for (std::size_t n = 0; n < current.size(); ++n) {
+    const Cursor& c = current[n];
+    if (c.slot == kNoList) continue;
+    const Posting* first_posting = antennas_[c.antenna].lists[c.slot].data();
+    const Posting* end = first_posting + c.end;
+    const Posting* begin =
+        end - std::min<std::ptrdiff_t>(end - first_posting, std::ptrdiff_t(q.max_posting));
+    const float w = weight[n];
+    for (auto p = begin; p != end; ++p) {
+      float& s = score[p->added];
+      touched[count] = p->added;
+      count += s == 0.0f;
+      s += std::max(w * p->weight, kTiny);
     }
   }
   // The order of addition is the order of the fingerprints: ties by the smaller j.

@@ -81,6 +81,7 @@ class TagIndex {
     /// list's horizon search where the previous query's ended, without the slot lookup.
     std::vector<Cursor> previous;
     std::vector<Cursor> current;
+    std::vector<float> weight;  ///< the current query's weight / norm per cursor
     std::uint64_t version = 0;  ///< of the index the cursors belong to (0: none)
   };
   /// Up to q.count fingerprints j below `horizon`, greedily by descending s_ij (ties: the
