@@ -168,12 +168,13 @@ void fig3c_report(const std::vector<RunResult>& results, const fs::path& out) {
 // default here is fig3c_config()'s 0, a fixed spacing until the magazine is empty), sat
 // (saturating penalty), open (UtilityVariant::kOpenIgnoresPast), unseen (kUnseenOnly), los
 // (kLineOfSight), once (kCountPlaceOnce), own (kSkipOwnPlaces), at most one of these,
-// k<k(f) radius [m]> (k0: no k(f)), d<tag drop stop [s]>; "rfid" alone is the default.
+// k<k(f) radius [m]> (k0: no k(f)), d<tag drop stop [s]>, n<narrow-passage spacing [m]> (after
+// s: s2_n1 drops every 2 m, every 1 m in narrow passages); "rfid" alone is the default.
 const std::vector<std::string> kUtilitySettings{
     "none",        "full",          "rfid",       "rfid_g0.3", "rfid_g3", "rfid_r2.5",
     "rfid_g3_r2.5", "rfid_s4",      "rfid_s1",    "rfid_sat",  "rfid_g3_sat", "rfid_m0.5",
     "rfid_m1",     "rfid_open",     "rfid_unseen", "rfid_los", "rfid_once", "rfid_own",
-    "rfid_k0",     "rfid_d0"};
+    "rfid_k0",     "rfid_d0",       "rfid_s1.5",  "rfid_s2_n1"};
 // The cells where session 3 could not tell rfid from none, and two where it could; the two
 // teams of two on the large maps, where the magazine runs out, and two cells session 4 left
 // undecided (session 5); the default sweep's three undecided cells and the largest team on
@@ -218,6 +219,8 @@ explore::ExploreConfig utility_setting(const std::string& setting) {
       c.utility.visit_radius_m = std::stod(token.substr(1));
     } else if (token.size() > 1 && token[0] == 'm') {
       c.magazine_reserve = std::stod(token.substr(1));
+    } else if (token.size() > 1 && token[0] == 'n') {
+      c.drop_narrow_spacing_m = std::stod(token.substr(1));
     } else if (token.size() > 1 && token[0] == 's') {
       c.drop_spacing_m = std::stod(token.substr(1));
       c.drop_narrow_spacing_m = c.drop_spacing_m;

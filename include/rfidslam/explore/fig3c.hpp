@@ -35,7 +35,7 @@ ExploreConfig fig3c_config();
 std::map<std::string, double> summary_metrics(const ExplorationResult& result);
 
 /// Per robot that started (robot i: "robot<i>.<name>"): distance_m, new_m2 (area its laser saw
-/// first), seen_m2 (area its laser saw), news_s (from its start until it first learnt of
+/// first), seen_m2 (area its laser added to its own map), news_s (from its start until it first learnt of
 /// another robot; absent when it never did), tags (dropped) and tags_beside_unread (dropped
 /// within the spacing of a tag it had never read), for telling where a mode's score is lost.
 std::map<std::string, double> robot_metrics(const ExplorationResult& result);

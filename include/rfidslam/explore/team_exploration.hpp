@@ -26,7 +26,9 @@ struct RobotTrack {
   std::vector<StampedPose> path;  ///< one pose per simulation step while active
   double distance_m = 0.0;
   double explored_m2 = 0.0;  ///< free area this robot's laser saw first
-  double seen_m2 = 0.0;      ///< free area this robot's laser saw, first or after others
+  /// Free area this robot's laser added to its own map, first or after others (kFull: the
+  /// predecessor's map it started with is not counted; kRadio: nor what came by radio)
+  double seen_m2 = 0.0;
   /// When it first learnt of another robot (kRfid: a tag holding others' visits or frontier
   /// cells; kFull: its start, with the predecessor's map; kRadio: the first exchange); NaN: never
   double first_news_s = std::numeric_limits<double>::quiet_NaN();
