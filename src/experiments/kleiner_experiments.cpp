@@ -294,10 +294,10 @@ struct LaserSums {
   std::size_t steps = 0;
 };
 
-void add_accepted(const tracking::ScanLogEntry& s, const Pose2& truth,
+void add_accepted(const tracking::ScanLogEntry& s, const Pose2& truth, double match_nees,
                   const PoseWithCovariance& fused_step, LaserSums& sums) {
   const Vec2 error = s.match_relative.pose.translation() - truth.translation();
-  sums.accepted_nees += relative_nees(s.match_relative, truth);
+  sums.accepted_nees += match_nees;
   sums.along2 += error.x() * error.x();
   sums.across2 += error.y() * error.y();
   ++sums.accepted;
@@ -318,14 +318,15 @@ void add_gated(const tracking::ScanLogEntry& s, const Pose2& truth, LaserSums& s
 // One matched or gated scan against the true motion since its keyframe.
 void add_scored(const tracking::ScanLogEntry& s, const Pose2& truth, LaserSums& sums) {
   const PoseWithCovariance fused_step = fuse(s.odometry_relative, s.match_relative);
-  sums.match_nees += relative_nees(s.match_relative, truth);
+  const double match_nees = relative_nees(s.match_relative, truth);
+  sums.match_nees += match_nees;
   sums.odometry_nees += relative_nees(s.odometry_relative, truth);
   sums.fused_nees += relative_nees(fused_step, truth);
   ++sums.scored;
   if (s.gated) {
     add_gated(s, truth, sums);
   } else {
-    add_accepted(s, truth, fused_step, sums);
+    add_accepted(s, truth, match_nees, fused_step, sums);
   }
 }
 

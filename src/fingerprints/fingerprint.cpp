@@ -214,12 +214,12 @@ void raw_fingerprint(const Run& run, std::size_t k, std::size_t antennas,
   for (SparseCounts& a : out.antennas) merge_entries(a);
 }
 
+}  // namespace
+
 bool has_no_entry(const Fingerprint& f) {
   return std::all_of(f.antennas.begin(), f.antennas.end(),
                      [](const SparseCounts& a) { return a.empty(); });
 }
-
-}  // namespace
 
 std::vector<Fingerprint> make_fingerprints(const Run& run, std::size_t antennas,
                                            const std::vector<OdometrySample>& odometry) {

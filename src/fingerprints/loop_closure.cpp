@@ -71,8 +71,8 @@ const Posting* first_at_or_above(const Posting* first, std::size_t length, std::
 }
 
 /// The first posting of `list` at or above `added`, searched from `from` (the previous query's
-/// answer, session 9): successive queries' horizons lie a posting or two apart, so a few steps
-/// from there replace the binary search over the whole list (41 % of a query's samples at
+/// answer, session 9): successive queries' horizons lie at most a few postings apart (the
+/// reused ones did not move at all at 10^4), so a few steps from there replace the binary search over the whole list (41 % of a query's samples at
 /// 10^5, its loads missing the cache); beyond kSteps the rest is searched as before.
 template <class Posting>
 std::size_t horizon_from(const std::vector<Posting>& list, std::size_t from, std::uint32_t added) {

@@ -42,10 +42,7 @@ class Stopwatch {
 /// Fingerprints with no tag on any antenna (distinct_tags 0, without forming the tag set:
 /// session 8, this serial pass sorted every fingerprint's ids).
 std::size_t count_empty(const std::vector<Fingerprint>& raw) {
-  return static_cast<std::size_t>(std::count_if(raw.begin(), raw.end(), [](const Fingerprint& f) {
-    return std::all_of(f.antennas.begin(), f.antennas.end(),
-                       [](const SparseCounts& a) { return a.empty(); });
-  }));
+  return static_cast<std::size_t>(std::count_if(raw.begin(), raw.end(), has_no_entry));
 }
 
 /// Loop closures for the screened candidates, with the covariance of their posterior's bin.

@@ -459,11 +459,12 @@ LikelihoodField::LikelihoodField(const std::vector<Vec2>& points_world, double r
   const double radius = 3.0 * sigma_m;
   const int radius_cells = static_cast<int>(std::ceil(radius / resolution_m));
   GridMap<float> d2(limits, std::numeric_limits<float>::infinity());
-  normal_bits_.assign(limits.cell_count(), kAllNormalSectors);
+  const bool with_normals = !normal_bits.empty();
+  if (with_normals) normal_bits_.assign(limits.cell_count(), kAllNormalSectors);
   std::vector<std::uint8_t> seen(limits.cell_count(), 0);
   for (std::size_t k = 0; k < points_world.size(); ++k) {
     const Vec2& p = points_world[k];
-    const std::uint8_t bit = normal_bits.empty() ? kAllNormalSectors : normal_bits[k];
+    const std::uint8_t bit = with_normals ? normal_bits[k] : kAllNormalSectors;
     const CellIndex c = limits.cell_of(p);
     if (!limits.contains(c) || seen[limits.linear(c)] != 0) continue;  // one point per cell
     seen[limits.linear(c)] = 1;
@@ -474,7 +475,7 @@ LikelihoodField::LikelihoodField(const std::vector<Vec2>& points_world, double r
         float& cell = d2.at({x, y});
         if (distance2 < cell) {
           cell = distance2;
-          normal_bits_[limits.linear({x, y})] = bit;
+          if (with_normals) normal_bits_[limits.linear({x, y})] = bit;
         }
       }
     }

@@ -59,6 +59,9 @@ double combination_weight(const OdometrySample& t, const OdometrySample& j,
 std::vector<Fingerprint> combine_fingerprints(const std::vector<Fingerprint>& raw,
                                               const FingerprintConfig& config);
 
+/// True when no antenna of f holds a tag (an inquiry that detected nothing).
+bool has_no_entry(const Fingerprint& f);
+
 /// Combined fingerprints of a run and how many of its inquiries detected no tag.
 struct CombinedRun {
   std::vector<Fingerprint> combined;

@@ -77,7 +77,7 @@ class TagIndex {
     std::vector<float> score;            ///< s_ij per added fingerprint (0 when untouched)
     std::vector<std::uint32_t> touched;  ///< added fingerprints with a posting read (a prefix)
     /// The previous query's cursors in entry order (session 9): successive fingerprints share
-    /// most tags and their horizons move by a posting or two, so a query starts each shared
+    /// most tags and their horizons hardly move (at 10^4 the reused ones did not move at all), so a query starts each shared
     /// list's horizon search where the previous query's ended, without the slot lookup.
     std::vector<Cursor> previous;
     std::vector<Cursor> current;

@@ -135,6 +135,7 @@ class LikelihoodField {
   float cell(int x, int y, std::uint8_t compatible) const {
     if (x < 0 || y < 0 || x >= fine_.width() || y >= fine_.height()) return 0.0f;
     const std::size_t i = index(x, y);
+    if (compatible == kAllNormalSectors || normal_bits_.empty()) return fine_.data()[i];
     return (normal_bits_[i] & compatible) != 0 ? fine_.data()[i] : 0.0f;
   }
   /// Upper bound of cell(x + i, y + j) over 0 <= i, j < coarse_factor; 0 outside.
@@ -168,7 +169,7 @@ class LikelihoodField {
       v10 = row[1];
       v01 = row[fine_.width()];
       v11 = row[fine_.width() + 1];
-      if (compatible != kAllNormalSectors) {
+      if (compatible != kAllNormalSectors && !normal_bits_.empty()) {
         const std::uint8_t* bits = normal_bits_.data() + index(x0, y0);
         const auto w = static_cast<std::size_t>(fine_.width());
         v00 = (bits[0] & compatible) != 0 ? v00 : 0.0;
@@ -200,7 +201,9 @@ class LikelihoodField {
   }
 
   GridMap<float> fine_;
-  std::vector<std::uint8_t> normal_bits_;  // per fine cell: its nearest point's normal_sector_bit
+  // Per fine cell: its nearest point's normal_sector_bit; empty when built without normals
+  // (every lookup matches, and the field costs what it did before normals).
+  std::vector<std::uint8_t> normal_bits_;
   GridMap<float> coarse_;
   int coarse_factor_ = 1;
   double origin_x_ = 0.0;
