@@ -4,6 +4,7 @@
 // metrics.json (errors against ground truth and relation files) and a map picture.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -37,10 +38,21 @@ struct TrackArgs {
   double likelihood_sigma_m = -1.0;
   double keyframe_distance_m = -1.0;
   int window_keyframes = -1;
+  std::optional<double> normal_angle_limit_deg;
   double relation_gap_s = 1.0;
 };
 
-tracking::TrackerConfig make_config(const TrackArgs& a, const Run& run) {
+// --normal-angle-limit in degrees: a number in [0, 180] (180 = off, the default).
+double normal_angle_limit_rad(double deg) {
+  if (!std::isfinite(deg) || deg < 0.0 || deg > 180.0) {
+    throw UsageError("track: --normal-angle-limit must be a number of degrees in [0, 180] (180 = off), got " +
+                     std::to_string(deg));
+  }
+  return deg_to_rad(deg);
+}
+
+tracking::TrackerConfig make_config(const TrackArgs& a, const Run& run,
+                                    std::optional<double> normal_limit_rad) {
   tracking::TrackerConfig config = ex::default_tracker_config(run, !a.default_motion_noise);
   config.use_slip_detector = !a.no_slip;
   config.use_scan_matching = !a.no_scan_matching;
@@ -53,14 +65,18 @@ tracking::TrackerConfig make_config(const TrackArgs& a, const Run& run) {
   if (a.likelihood_sigma_m > 0.0) config.scan_matcher.likelihood_sigma_m = a.likelihood_sigma_m;
   if (a.keyframe_distance_m > 0.0) config.scan_matcher.keyframe_distance_m = a.keyframe_distance_m;
   if (a.window_keyframes > 0) config.scan_matcher.window_keyframes = static_cast<std::size_t>(a.window_keyframes);
+  if (normal_limit_rad) config.scan_matcher.normal_angle_limit_rad = *normal_limit_rad;
   config.validate();
   return config;
 }
 
 void run_track(const TrackArgs& a) {
+  // Checked before the run is read, so that a bad value is reported as such.
+  std::optional<double> normal_limit_rad;
+  if (a.normal_angle_limit_deg) normal_limit_rad = normal_angle_limit_rad(*a.normal_angle_limit_deg);
   Run run = io::read_any_run(a.run);
   if (a.laser_range_m > 0.0) io::clip_laser_range(run, a.laser_range_m);
-  const tracking::TrackerConfig config = make_config(a, run);
+  const tracking::TrackerConfig config = make_config(a, run, normal_limit_rad);
   const std::optional<tracking::SlipModel> model = ex::read_slip_model(a.slip_model);
   const auto start = std::chrono::steady_clock::now();
   const tracking::TrackResult result = tracking::track(run, config, model ? &*model : nullptr);
@@ -108,6 +124,9 @@ void add_track_command(CLI::App& app) {
   cmd->add_option("--likelihood-sigma", a->likelihood_sigma_m, "smoothing of the scan matcher's likelihood field [m]");
   cmd->add_option("--keyframe-distance", a->keyframe_distance_m, "new local-map keyframe after this travel [m]");
   cmd->add_option("--window-keyframes", a->window_keyframes, "keyframe scans in the local map");
+  cmd->add_option("--normal-angle-limit", a->normal_angle_limit_deg,
+                  "match a scan point only to map cells whose surface normal lies within this many "
+                  "degrees of its own (45-degree sectors; 180 = off, the default)");
   cmd->callback([a] { run_track(*a); });
 }
 

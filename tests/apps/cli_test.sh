@@ -188,6 +188,35 @@ G2O
     grep -q "missing/plans.csv" "$tmp/err" || fail "error does not name the path: $(cat "$tmp/err")"
     [[ ! -e "$tmp/bad" && ! -e "$tmp/missing" ]] || fail "output left behind after an error"
     ;;
+  track_normal_angle)
+    # --normal-angle-limit reaches the scan matcher (config.json, in radians), 180 deg is the
+    # default (off: the same trajectory), 90 deg changes the matches; values outside [0, 180]
+    # or not numbers are usage errors that leave no output.
+    "$rfidslam" simulate --generate 120 --preset kleiner --tour-length 30 --seed 5 \
+      --out "$tmp/run" > /dev/null || fail "simulate exited $?"
+    "$rfidslam" track "$tmp/run" --out "$tmp/default" > /dev/null || fail "track exited $?"
+    for deg in 180 90; do
+      "$rfidslam" track "$tmp/run" --normal-angle-limit $deg --out "$tmp/n$deg" > /dev/null \
+        || fail "track --normal-angle-limit $deg exited $?"
+    done
+    grep -Eq '"normal_angle_limit_rad": *3\.14159' "$tmp/n180/config.json" \
+      || fail "180 deg: $(grep -o '"normal_angle_limit_rad": *[^,}]*' "$tmp/n180/config.json")"
+    grep -Eq '"normal_angle_limit_rad": *1\.570796' "$tmp/n90/config.json" \
+      || fail "90 deg: $(grep -o '"normal_angle_limit_rad": *[^,}]*' "$tmp/n90/config.json")"
+    cmp -s "$tmp/default/trajectory.tum" "$tmp/n180/trajectory.tum" \
+      || fail "180 deg (off) tracked another trajectory than the default"
+    cmp -s "$tmp/default/trajectory.tum" "$tmp/n90/trajectory.tum" \
+      && fail "90 deg tracked the same trajectory as off"
+    for bad in -1 180.5 nan inf ninety; do
+      "$rfidslam" track "$tmp/run" --normal-angle-limit $bad --out "$tmp/bad" > /dev/null 2> "$tmp/err"
+      code=$?
+      [[ $code -eq 2 ]] || fail "--normal-angle-limit $bad exited $code, expected 2"
+      grep -q "normal-angle-limit" "$tmp/err" || fail "error for $bad does not name the flag: $(cat "$tmp/err")"
+      # CLI11 adds a --help hint to its own conversion error; the range check is one line.
+      [[ $bad == ninety || $(wc -l < "$tmp/err") -eq 1 ]] || fail "error for $bad is not one line: $(cat "$tmp/err")"
+      [[ ! -e "$tmp/bad" ]] || fail "output left behind for $bad"
+    done
+    ;;
   *)
     fail "unknown case $case_name"
     ;;
