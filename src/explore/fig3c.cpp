@@ -71,6 +71,7 @@ std::map<std::string, double> robot_metrics(const ExplorationResult& r) {
     m[robot + "tags"] = t.tags_dropped;
     m[robot + "tags_beside_unread"] = t.tags_beside_unread;
     if (std::isfinite(t.first_news_s)) m[robot + "news_s"] = t.first_news_s - t.start_s;
+    if (std::isfinite(t.coarse_read_m2)) m[robot + "coarse_read_m2"] = t.coarse_read_m2;
   }
   return m;
 }

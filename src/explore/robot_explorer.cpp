@@ -416,6 +416,37 @@ bool RobotExplorer::is_open(const Vec2& p) const {
   return false;
 }
 
+bool RobotExplorer::coarse_explored(const CellIndex& lattice_cell) const {
+  const MapLimits& lattice = memory_.coarse_limits();
+  const MapLimits& limits = map_.limits();
+  if (!lattice.contains(lattice_cell)) return false;
+  // The map cells whose centres lie in the lattice cell: x + 0.5 >= (lo - origin) / res.
+  const Vec2 lo = lattice.center_of(lattice_cell) - 0.5 * Vec2::Constant(lattice.resolution_m());
+  const Vec2 hi = lo + Vec2::Constant(lattice.resolution_m());
+  auto first = [&](double v, double origin) {
+    return static_cast<int>(std::ceil((v - origin) / limits.resolution_m() - 0.5));
+  };
+  const int x0 = std::max(first(lo.x(), limits.origin_m().x()), 0);
+  const int x1 = std::min(first(hi.x(), limits.origin_m().x()), limits.width());
+  const int y0 = std::max(first(lo.y(), limits.origin_m().y()), 0);
+  const int y1 = std::min(first(hi.y(), limits.origin_m().y()), limits.height());
+  std::size_t free = 0;
+  std::size_t unknown = 0;
+  for (int y = y0; y < y1; ++y) {
+    for (int x = x0; x < x1; ++x) {
+      const CellState state = map_.state({x, y});
+      if (state == CellState::kUnknown) {
+        ++unknown;
+      } else if (state == CellState::kFree) {
+        if (frontiers_.contains({x, y})) return false;
+        ++free;
+      }
+    }
+  }
+  const auto cells = static_cast<double>(std::max(0, x1 - x0) * std::max(0, y1 - y0));
+  return free > 0 && static_cast<double>(unknown) <= config_.memory.coarse_max_unknown * cells;
+}
+
 std::vector<Vec2> RobotExplorer::frontiers_within(const Vec2& p, double radius) const {
   std::vector<Vec2> out;
   for (const CellIndex& f : frontiers_.cells()) {

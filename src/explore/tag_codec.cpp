@@ -88,8 +88,50 @@ Layout make_layout(std::uint32_t resolution_cm, std::uint32_t epsilon_dm) {
   return l;
 }
 
-std::size_t image_bits(std::size_t visited, std::size_t frontiers, const Layout& l) {
-  return kTagHeaderBits + visited * l.visited_bits + frontiers * l.frontier_bits + kTagCrcBits;
+/// `fixed_bits`: the header and, in version 2, the coarse window's header and cells.
+std::size_t image_bits(std::size_t visited, std::size_t frontiers, const Layout& l,
+                       std::size_t fixed_bits) {
+  return fixed_bits + visited * l.visited_bits + frontiers * l.frontier_bits + kTagCrcBits;
+}
+
+/// Header and coarse bits of an image with a coarse window of side `cells` (0: version 1).
+std::size_t fixed_bits(int cells) {
+  if (cells <= 0) return kTagHeaderBits;
+  return kTagHeaderBits + kTagCoarseHeaderBits + static_cast<std::size_t>(cells * cells);
+}
+
+constexpr std::uint32_t kMaxCornerCm = (1u << 12) - 1;
+
+/// A coarse window's fields as stored: cell in dm, corner's distance to the tag in cm.
+struct CoarseFields {
+  std::uint32_t cell_dm = 0;
+  std::uint32_t cells = 0;
+  std::uint32_t corner_x_cm = 0;  ///< -corner_m.x in cm
+  std::uint32_t corner_y_cm = 0;
+};
+
+/// The window's fields, or std::invalid_argument when the layout cannot hold it.
+CoarseFields coarse_fields(const CoarseWindow& w) {
+  const long cell_dm = std::lround(w.cell_m * 10.0);
+  const long x_cm = std::lround(-w.corner_m.x() * 100.0);
+  const long y_cm = std::lround(-w.corner_m.y() * 100.0);
+  const long side_cm = cell_dm * 10 * w.cells;
+  if (w.cells > kMaxCoarseCells || cell_dm < 1 || cell_dm > 255 ||
+      std::abs(static_cast<double>(cell_dm) / 10.0 - w.cell_m) > 1e-6 ||
+      w.explored.size() != static_cast<std::size_t>(w.cells * w.cells) || x_cm < 0 ||
+      y_cm < 0 || x_cm > side_cm || y_cm > side_cm || x_cm > long{kMaxCornerCm} ||
+      y_cm > long{kMaxCornerCm}) {
+    throw std::invalid_argument("encode_tag: the coarse window does not fit the layout");
+  }
+  return {static_cast<std::uint32_t>(cell_dm), static_cast<std::uint32_t>(w.cells),
+          static_cast<std::uint32_t>(x_cm), static_cast<std::uint32_t>(y_cm)};
+}
+
+/// True when a stored window is one the encoder could have written.
+bool valid_coarse(const CoarseFields& f) {
+  const std::uint32_t side_cm = f.cell_dm * 10 * f.cells;
+  return f.cell_dm > 0 && f.cells > 0 && f.cells <= static_cast<std::uint32_t>(kMaxCoarseCells) &&
+         f.corner_x_cm <= side_cm && f.corner_y_cm <= side_cm;
 }
 
 std::size_t blocks_for_bits(std::size_t bits) { return (bits + 31) / 32; }
@@ -97,8 +139,8 @@ std::size_t blocks_for_bits(std::size_t bits) { return (bits + 31) / 32; }
 /// Entry counts that fit: frontiers get up to half the payload, visited the rest, and the
 /// unused share of either side goes to the other.
 std::pair<std::size_t, std::size_t> fitting_counts(std::size_t visited, std::size_t frontiers,
-                                                   const Layout& l) {
-  const std::size_t payload = kTagMemoryBytes * 8 - kTagHeaderBits - kTagCrcBits;
+                                                   const Layout& l, std::size_t fixed) {
+  const std::size_t payload = kTagMemoryBytes * 8 - fixed - kTagCrcBits;
   visited = std::min(visited, kMaxCount);
   frontiers = std::min(frontiers, kMaxCount);
   std::size_t f = std::min(frontiers, payload / 2 / l.frontier_bits);
@@ -122,14 +164,14 @@ void TagCodecConfig::validate() const {
   if (!bad.empty()) throw ConfigError("TagCodecConfig: invalid" + bad);
 }
 
-TagCapacity tag_capacity(double resolution_m, double epsilon_m) {
+TagCapacity tag_capacity(double resolution_m, double epsilon_m, int coarse_cells) {
   const Layout l = make_layout(static_cast<std::uint32_t>(std::lround(resolution_m * 100.0)),
                                static_cast<std::uint32_t>(std::lround(epsilon_m * 10.0)));
   TagCapacity c;
   c.coordinate_bits = l.coordinate_bits;
   c.visited_bits = l.visited_bits;
   c.frontier_bits = l.frontier_bits;
-  c.payload_bits = kTagMemoryBytes * 8 - kTagHeaderBits - kTagCrcBits;
+  c.payload_bits = kTagMemoryBytes * 8 - fixed_bits(coarse_cells) - kTagCrcBits;
   c.max_visited = std::min(kMaxCount, c.payload_bits / c.visited_bits);
   c.max_frontiers = std::min(kMaxCount, c.payload_bits / c.frontier_bits);
   return c;
@@ -167,15 +209,20 @@ EncodeResult encode_tag(const TagContent& content, const TagCodecConfig& config)
   }
   std::stable_sort(frontiers.begin(), frontiers.end(),
                    [](const Vec2& a, const Vec2& b) { return a.norm() < b.norm(); });
-  const auto [n_visited, n_frontiers] = fitting_counts(visited.size(), frontiers.size(), l);
-  const std::size_t blocks = blocks_for_bits(image_bits(n_visited, n_frontiers, l));
+  const CoarseWindow& window = content.coarse;
+  const bool coarse = window.cells > 0;
+  const CoarseFields fields = coarse ? coarse_fields(window) : CoarseFields{};
+  const std::size_t fixed = fixed_bits(window.cells);
+  const auto [n_visited, n_frontiers] =
+      fitting_counts(visited.size(), frontiers.size(), l, fixed);
+  const std::size_t blocks = blocks_for_bits(image_bits(n_visited, n_frontiers, l, fixed));
 
   const std::uint32_t time_ds =
       static_cast<std::uint32_t>(std::min<double>(std::round(content.t_s * 10.0), kMaxTimeDs));
   const double header_t = time_ds / 10.0;
   BitWriter w;
   w.put(kTagMagic, 16);
-  w.put(kTagVersion, 4);
+  w.put(coarse ? 2 : 1, 4);
   w.put(0, 4);  // reserved flags
   w.put(content.writer.value, 8);
   w.put(content.sequence, 8);
@@ -185,6 +232,13 @@ EncodeResult encode_tag(const TagContent& content, const TagCodecConfig& config)
   w.put(n_visited, 8);
   w.put(n_frontiers, 8);
   w.put(blocks, 8);
+  if (coarse) {
+    w.put(fields.cell_dm, 8);
+    w.put(fields.cells, 8);
+    w.put(fields.corner_x_cm, 12);
+    w.put(fields.corner_y_cm, 12);
+    for (const std::uint8_t e : window.explored) w.put(e != 0 ? 1 : 0, 1);
+  }
   const auto bits = static_cast<std::size_t>(l.coordinate_bits);
   for (std::size_t i = 0; i < n_visited; ++i) {
     const TagVisited& v = visited[i];
@@ -220,7 +274,8 @@ DecodeResult decode_tag(std::span<const std::uint8_t> image, const TagCodecConfi
     const bool blank = std::all_of(image.begin(), image.end(), [](std::uint8_t b) { return b == 0; });
     return reject(blank ? DecodeStatus::kBlank : DecodeStatus::kBadMagic);
   }
-  if (r.get(4) != kTagVersion) return reject(DecodeStatus::kBadVersion);
+  const std::uint32_t version = r.get(4);
+  if (version != 1 && version != 2) return reject(DecodeStatus::kBadVersion);
   if (r.get(4) != 0) return reject(DecodeStatus::kBadHeader);
   TagContent content;
   content.writer = RobotId{r.get(8)};
@@ -231,8 +286,16 @@ DecodeResult decode_tag(std::span<const std::uint8_t> image, const TagCodecConfi
   const std::size_t n_visited = r.get(8);
   const std::size_t n_frontiers = r.get(8);
   const std::size_t blocks = r.get(8);
+  CoarseFields coarse;  // reads past a short image give zeros: the length check follows
+  if (version == 2) {
+    coarse.cell_dm = r.get(8);
+    coarse.cells = r.get(8);
+    coarse.corner_x_cm = r.get(12);
+    coarse.corner_y_cm = r.get(12);
+  }
+  const std::size_t header_bits = kTagHeaderBits + (version == 2 ? kTagCoarseHeaderBits : 0);
   if (blocks * kTagBlockBytes > image.size() || blocks * kTagBlockBytes > kTagMemoryBytes ||
-      blocks * 32 < kTagHeaderBits + kTagCrcBits) {
+      blocks * 32 < header_bits + kTagCrcBits) {
     return reject(DecodeStatus::kBadLength);
   }
   const std::span<const std::uint8_t> body = image.first(blocks * kTagBlockBytes - 4);
@@ -244,10 +307,22 @@ DecodeResult decode_tag(std::span<const std::uint8_t> image, const TagCodecConfi
       resolution_cm * 10 > epsilon_dm * 100) {
     return reject(DecodeStatus::kBadGeometry);
   }
+  if (version == 2 && !valid_coarse(coarse)) return reject(DecodeStatus::kBadGeometry);
   if (content.writer.value >= config.max_robots) return reject(DecodeStatus::kBadRobot);
   const Layout l = make_layout(resolution_cm, epsilon_dm);
-  if (blocks_for_bits(image_bits(n_visited, n_frontiers, l)) != blocks) {
+  const int cells = static_cast<int>(coarse.cells);
+  if (blocks_for_bits(image_bits(n_visited, n_frontiers, l, fixed_bits(cells))) != blocks) {
     return reject(DecodeStatus::kBadLength);
+  }
+  if (version == 2) {
+    CoarseWindow& window = content.coarse;
+    window.cell_m = coarse.cell_dm / 10.0;
+    window.cells = cells;
+    window.corner_m = -0.01 * Vec2(coarse.corner_x_cm, coarse.corner_y_cm);
+    window.explored.reserve(static_cast<std::size_t>(cells * cells));
+    for (int i = 0; i < cells * cells; ++i) {
+      window.explored.push_back(static_cast<std::uint8_t>(r.get(1)));
+    }
   }
   const auto bits = static_cast<std::size_t>(l.coordinate_bits);
   const double max_norm = l.epsilon_m + l.resolution_m * std::sqrt(0.5) + 1e-9;

@@ -13,6 +13,14 @@ void TagMemoryConfig::validate() const {
   std::string bad;
   if (!(resolution_m > 0.0) || !std::isfinite(resolution_m)) bad += " resolution_m";
   if (!(epsilon_m >= resolution_m) || !std::isfinite(epsilon_m)) bad += " epsilon_m";
+  if (coarse_cells < 0 || coarse_cells > kMaxCoarseCells) bad += " coarse_cells";
+  // The tag stores the cell size in dm and the window's corner in cm up to 40.95 m.
+  if (!(coarse_cell_m >= 0.1 && coarse_cell_m <= 25.5) ||
+      std::abs(coarse_cell_m * 10.0 - std::round(coarse_cell_m * 10.0)) > 1e-6 ||
+      coarse_cells * coarse_cell_m > 40.95) {
+    bad += " coarse_cell_m";
+  }
+  if (!(coarse_max_unknown >= 0.0 && coarse_max_unknown <= 1.0)) bad += " coarse_max_unknown";
   if (!bad.empty()) throw ConfigError("TagMemoryConfig: invalid" + bad);
 }
 
@@ -25,6 +33,39 @@ RobotMemory::RobotMemory(RobotId self, const MapLimits& area, const TagMemoryCon
   visited_ = GridMap<std::vector<Stamp>>(buckets, {});
   frontiers_ = GridMap<std::uint8_t>(buckets, 0);
   written_ = GridMap<std::uint8_t>(buckets, 0);
+  if (config_.coarse_cells > 0) {
+    // The lattice the robots share: multiples of the cell size from the frame's origin.
+    const double c = config_.coarse_cell_m;
+    const Vec2 origin(c * std::floor(area.origin_m().x() / c), c * std::floor(area.origin_m().y() / c));
+    const Vec2 top = area.origin_m() + Vec2(area.width_m(), area.height_m());
+    explored_ = GridMap<std::uint8_t>(
+        MapLimits(c, origin, static_cast<int>(std::ceil((top.x() - origin.x()) / c)),
+                  static_cast<int>(std::ceil((top.y() - origin.y()) / c))),
+        0);
+  }
+}
+
+void RobotMemory::add_explored(const CellIndex& lattice_cell) {
+  if (!explored_.limits().contains(lattice_cell) || explored_.at(lattice_cell) != 0) return;
+  explored_.at(lattice_cell) = 1;
+  ++explored_count_;
+}
+
+bool RobotMemory::explored_by_others(const CellIndex& lattice_cell) const {
+  return explored_.limits().contains(lattice_cell) && explored_.at(lattice_cell) != 0;
+}
+
+bool RobotMemory::explored_by_others(const Vec2& p) const {
+  return explored_count_ > 0 && explored_by_others(explored_.limits().cell_of(p));
+}
+
+bool RobotMemory::explored_around(const Vec2& p, double step) const {
+  if (explored_count_ == 0) return false;
+  for (const Vec2& q : {p, Vec2(p.x() + step, p.y()), Vec2(p.x() - step, p.y()),
+                        Vec2(p.x(), p.y() + step), Vec2(p.x(), p.y() - step)}) {
+    if (!explored_by_others(explored_.limits().cell_of(q))) return false;
+  }
+  return true;
 }
 
 void RobotMemory::add_visited(const Vec2& position, double t_s, RobotId robot) {
@@ -145,6 +186,73 @@ void sync_frontiers(RobotMemory& memory,
     memory.add_written_frontier(f);
   }
   for (const Vec2& f : memory.other_frontiers_within(tag_position, eps)) add(f);
+}
+
+namespace {
+
+/// The lattice cells inside each explored cell of a tag's window become explored in memory (a
+/// lattice cell counts as inside with a tolerance for the window's corner, stored in cm).
+void read_window(RobotMemory& memory, const CoarseWindow& window, const Vec2& tag_position) {
+  const MapLimits& lattice = memory.coarse_limits();
+  const double tol = 0.05 * lattice.resolution_m();
+  const double c = window.cell_m;
+  if (window.cells <= 0 || !(c > 0.0) ||
+      window.explored.size() != static_cast<std::size_t>(window.cells * window.cells)) {
+    return;  // no window (a version 1 tag) or not a well-formed one
+  }
+  for (int y = 0; y < window.cells; ++y) {
+    for (int x = 0; x < window.cells; ++x) {
+      if (window.explored[static_cast<std::size_t>(y * window.cells + x)] == 0) continue;
+      const Vec2 lo = tag_position + window.corner_m + c * Vec2(x, y);
+      const Vec2 hi = lo + Vec2(c, c);
+      const CellIndex first = lattice.cell_of(lo + Vec2(tol, tol));
+      const CellIndex last = lattice.cell_of(hi - Vec2(tol, tol));
+      for (int ly = first.y; ly <= last.y; ++ly) {
+        for (int lx = first.x; lx <= last.x; ++lx) {
+          const Vec2 cell_lo = lattice.center_of({lx, ly}) - 0.5 * Vec2::Constant(lattice.resolution_m());
+          const Vec2 cell_hi = cell_lo + Vec2::Constant(lattice.resolution_m());
+          if ((cell_lo.array() >= lo.array() - tol).all() && (cell_hi.array() <= hi.array() + tol).all()) {
+            memory.add_explored({lx, ly});
+          }
+        }
+      }
+    }
+  }
+}
+
+/// The window of coarse_cells x coarse_cells lattice cells around the tag's own lattice cell.
+CoarseWindow write_window(const RobotMemory& memory, const Vec2& tag_position,
+                          const std::function<bool(const CellIndex&)>& own_explored) {
+  const MapLimits& lattice = memory.coarse_limits();
+  const int n = memory.config().coarse_cells;
+  const CellIndex at = lattice.cell_of(tag_position);
+  const CellIndex first{at.x - n / 2, at.y - n / 2};
+  CoarseWindow window;
+  window.cell_m = lattice.resolution_m();
+  window.cells = n;
+  window.corner_m = lattice.center_of(first) - 0.5 * Vec2::Constant(window.cell_m) - tag_position;
+  window.explored.assign(static_cast<std::size_t>(n * n), 0);
+  for (int y = 0; y < n; ++y) {
+    for (int x = 0; x < n; ++x) {
+      const CellIndex cell{first.x + x, first.y + y};
+      if (!lattice.contains(cell)) continue;
+      if (memory.explored_by_others(cell) || own_explored(cell)) {
+        window.explored[static_cast<std::size_t>(y * n + x)] = 1;
+      }
+    }
+  }
+  return window;
+}
+
+}  // namespace
+
+void sync_coarse(RobotMemory& memory,
+                 TagContent& tag,
+                 const Vec2& tag_position,
+                 const std::function<bool(const CellIndex&)>& own_explored) {
+  if (!memory.has_coarse()) return;
+  read_window(memory, tag.coarse, tag_position);
+  tag.coarse = write_window(memory, tag_position, own_explored);
 }
 
 }  // namespace rfidslam::explore

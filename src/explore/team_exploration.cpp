@@ -311,7 +311,7 @@ class TeamRun {
     const std::optional<PlanReason> reason = replan_reason(robot, t);
     if (!reason || (robot.idle && t - robot.plan_time < config_.replan_interval_s)) return;
     if (rfid()) {
-      ex.memory().remove_other_frontiers_if([&](const Vec2& p) { return !ex.is_open(p); });
+      ex.memory().remove_other_frontiers_if([&](const Vec2& p) { return !open_to(ex, p); });
     }
     const Vec2 position = robot.pose.translation();
     if (plan_log_ == nullptr) {
@@ -480,7 +480,13 @@ class TeamRun {
     }
   }
 
-  /// Read, Algorithms 1 and 2, write back (cut short when the robot leaves after dwell_s).
+  /// Algorithm 2's test: not yet explored by this robot, nor read as explored (coarse maps).
+  bool open_to(const RobotExplorer& ex, const Vec2& p) const {
+    return ex.is_open(p) && !ex.memory().explored_around(p, limits_.resolution_m());
+  }
+
+  /// Read, Algorithms 1 and 2 (and the coarse map's merge), write back (cut short when the
+  /// robot leaves after dwell_s).
   void transact(RobotState& robot, std::size_t k, double dwell_s, double t) {
     Tag& tag = tags_[k];
     TagTraffic& traffic = result_.tag_traffic;
@@ -495,8 +501,10 @@ class TeamRun {
     const Vec2& at = tag.info.position;
     const std::size_t others_frontiers = ex.memory().other_frontier_count();
     sync_visited(ex.memory(), content, at);
+    sync_coarse(ex.memory(), content, at,
+                [&](const CellIndex& cell) { return ex.coarse_explored(cell); });
     sync_frontiers(
-        ex.memory(), content, at, [&](const Vec2& p) { return ex.is_open(p); },
+        ex.memory(), content, at, [&](const Vec2& p) { return open_to(ex, p); },
                    ex.frontiers_within(at, config_.memory.epsilon_m));
     if (std::isnan(robot.track.first_news_s) &&
         (others_visits || ex.memory().other_frontier_count() > others_frontiers)) {
@@ -603,6 +611,11 @@ class TeamRun {
     mapping::OccupancyGrid team(limits_);
     for (RobotState& robot : robots_) {
       result_.distance_m += robot.track.distance_m;
+      const RobotMemory& memory = robot.explorer.memory();
+      if (rfid() && memory.has_coarse()) {
+        const double c = memory.coarse_limits().resolution_m();
+        robot.track.coarse_read_m2 = static_cast<double>(memory.explored_count()) * c * c;
+      }
       const GridMap<float>& lo = robot.explorer.map().log_odds();
       for (std::size_t i = 0; i < lo.data().size(); ++i) {
         if (std::abs(lo.data()[i]) > std::abs(team.log_odds().data()[i])) {

@@ -17,6 +17,7 @@ void UtilityConfig::validate() const {
   if (!(tau_s > 0.0)) bad += " tau_s";
   if (!(k_radius_m >= 0.0) || !std::isfinite(k_radius_m)) bad += " k_radius_m";
   if (!(visit_radius_m >= 0.0) || !std::isfinite(visit_radius_m)) bad += " visit_radius_m";
+  if (!(explored_penalty >= 0.0) || !std::isfinite(explored_penalty)) bad += " explored_penalty";
   if (!bad.empty()) throw ConfigError("UtilityConfig: invalid" + bad);
 }
 
@@ -153,11 +154,13 @@ UtilityTerms frontier_utility_terms(const Vec2& f, double t_s, const RobotMemory
                                     const UtilityConfig& config,
                                     const mapping::OccupancyGrid* own_map) {
   const double k = memory.near_other_frontier(f, config.k_radius_m) ? 1.0 : 0.0;  // Eq. 8
-  if (config.gamma == 0.0) return {k, 0.0};
+  const double step = own_map != nullptr ? own_map->limits().resolution_m() : 0.2;
+  const double explored = memory.explored_around(f, step) ? config.explored_penalty : 0.0;
+  if (config.gamma == 0.0) return {k, explored};
   const double eps = memory.config().epsilon_m;
   const double radius = config.visit_radius_m > 0.0 ? std::min(config.visit_radius_m, eps) : eps;
   const double sum = visit_penalty_sum(f, t_s, k, memory, config, radius, own_map);
-  return {k, config.gamma * sum};  // Eq. 7: U = k - gamma * P
+  return {k, config.gamma * sum + explored};  // Eq. 7: U = k - gamma * P
 }
 
 double frontier_utility(const Vec2& f, double t_s, const RobotMemory& memory,

@@ -391,6 +391,74 @@ TEST(Utility, OpenIgnoresPastCountsOnlyPlannedVisitsNearReportedFrontiers) {
   EXPECT_THROW(parse_utility_variant("los"), ConfigError);
 }
 
+// The coarse map's own cells (tag layout version 2): a lattice cell is explored when the map
+// cells whose centres lie in it hold known free space, no frontier cell and at most a quarter
+// unknown; against a count over every map cell.
+TEST(RobotExplorer, CoarseExploredEqualsACountOverTheMapCells) {
+  ExploreConfig config;
+  config.memory.coarse_cells = 16;
+  config.memory.coarse_cell_m = 1.0;
+  const RobotExplorer ex = mapped_room(config);
+  const MapLimits& lattice = ex.memory().coarse_limits();
+  const MapLimits& limits = ex.map().limits();
+  int explored = 0;
+  int not_explored = 0;
+  for (int y = 0; y < lattice.height(); ++y) {
+    for (int x = 0; x < lattice.width(); ++x) {
+      const Vec2 lo = lattice.center_of({x, y}) - Vec2(0.5, 0.5);
+      std::size_t free = 0, unknown = 0, cells = 0;
+      bool frontier = false;
+      for (std::size_t i = 0; i < limits.cell_count(); ++i) {
+        const CellIndex c = limits.unlinear(i);
+        const Vec2 p = limits.center_of(c);
+        if (p.x() < lo.x() || p.y() < lo.y() || p.x() >= lo.x() + 1.0 || p.y() >= lo.y() + 1.0) continue;
+        ++cells;
+        const mapping::CellState state = ex.map().state(c);
+        unknown += state == mapping::CellState::kUnknown ? 1 : 0;
+        free += state == mapping::CellState::kFree ? 1 : 0;
+        frontier = frontier || ex.frontiers().contains(c);
+      }
+      const bool expected = free > 0 && !frontier && unknown * 4 <= cells;
+      EXPECT_EQ(ex.coarse_explored({x, y}), expected) << x << " " << y;
+      (expected ? explored : not_explored) += 1;
+    }
+  }
+  EXPECT_GT(explored, 10) << "the scanned west room";
+  EXPECT_GT(not_explored, 10) << "the east room, the door, the margins";
+  EXPECT_TRUE(ex.coarse_explored(lattice.cell_of(Vec2(2.5, 2.5))));
+  EXPECT_FALSE(ex.coarse_explored(lattice.cell_of(Vec2(9.5, 4.5))));
+  EXPECT_FALSE(ex.coarse_explored({-1, 0}));
+}
+
+// With coarse cells read as explored around a frontier cell, U(f) loses explored_penalty; and the
+// selection then goes elsewhere when the penalty outweighs the extra travel.
+TEST(Utility, ExploredPenaltyWhereOthersReportedTheAreaExplored) {
+  ExploreConfig config;
+  config.memory.coarse_cells = 16;
+  config.memory.coarse_cell_m = 1.0;
+  config.utility.explored_penalty = 1.0;
+  RobotExplorer ex = mapped_room(config);
+  const Vec2 start(2.0, 2.0);
+  const std::optional<Plan> before = ex.select_target(start, 0.0);
+  ASSERT_TRUE(before.has_value());
+  // Another robot reports the 3 x 3 lattice cells around the chosen target explored.
+  const CellIndex t = ex.memory().coarse_limits().cell_of(before->target_m);
+  TagContent tag;
+  tag.coarse = CoarseWindow{1.0, 3, Vec2(-1.5, -1.5), std::vector<std::uint8_t>(9, 1)};
+  sync_coarse(ex.memory(), tag, ex.memory().coarse_limits().center_of(t),
+              [](const CellIndex&) { return false; });
+  EXPECT_EQ(ex.memory().explored_count(), 9u);
+  const UtilityTerms terms =
+      frontier_utility_terms(before->target_m, 0.0, ex.memory(), config.utility, &ex.map());
+  EXPECT_DOUBLE_EQ(terms.penalty, 1.0);
+  const std::optional<Plan> after = ex.select_target(start, 0.0);
+  ASSERT_TRUE(after.has_value());
+  EXPECT_FALSE(ex.memory().explored_around(after->target_m, 0.2));
+  EXPECT_NE(after->target, before->target);
+  config.utility.explored_penalty = -1.0;
+  EXPECT_THROW(config.utility.validate(), ConfigError);
+}
+
 TEST(RobotExplorer, BumpedCellsAreNeverPlannedThroughAndBlacklistHidesTargets) {
   ExploreConfig config;
   RobotExplorer ex = mapped_room(config);

@@ -131,17 +131,21 @@ TEST(TagCodec, EntriesBeyondEpsilonAreNotWritten) {
   EXPECT_EQ(e.visited_written, 0u);
 }
 
+/// Every third bit of an encoded image flipped in turn: each is rejected without content.
+void expect_bit_flips_rejected(const std::vector<std::uint8_t>& bytes) {
+  for (std::size_t bit = 0; bit < bytes.size() * 8; bit += 3) {
+    TagImage image = to_image(bytes);
+    image[bit / 8] ^= static_cast<std::uint8_t>(0x80u >> (bit % 8));
+    const DecodeResult d = decode_tag(image, kCodec);
+    ASSERT_NE(d.status, DecodeStatus::kOk) << "bit " << bit;
+    ASSERT_FALSE(d.content.has_value());
+  }
+}
+
 TEST(TagCodec, EverySingleBitFlipIsRejected) {
   std::mt19937_64 rng(4);
   for (int trial = 0; trial < 20; ++trial) {
-    const EncodeResult e = encode_tag(random_content(rng, 10, 20, 5.0), kCodec);
-    for (std::size_t bit = 0; bit < e.bytes.size() * 8; bit += 3) {
-      TagImage image = to_image(e.bytes);
-      image[bit / 8] ^= static_cast<std::uint8_t>(0x80u >> (bit % 8));
-      const DecodeResult d = decode_tag(image, kCodec);
-      ASSERT_NE(d.status, DecodeStatus::kOk) << "bit " << bit;
-      ASSERT_FALSE(d.content.has_value());
-    }
+    expect_bit_flips_rejected(encode_tag(random_content(rng, 10, 20, 5.0), kCodec).bytes);
   }
 }
 
@@ -201,7 +205,7 @@ TEST(TagCodec, HostileButSealedImagesAreRejected) {
   EXPECT_EQ(decode_tag(zero_blocks, kCodec).status, DecodeStatus::kBadLength);
 
   TagImage version = valid;
-  version[2] = 0x20;
+  version[2] = 0x30;  // version 3
   EXPECT_EQ(decode_tag(version, kCodec).status, DecodeStatus::kBadVersion);
 }
 
@@ -212,13 +216,13 @@ TEST(TagCodec, BlankShortAndRandomImagesNeverCrashOrInjectOutOfRangeCells) {
   std::mt19937_64 rng(7);
   std::uniform_int_distribution<int> byte(0, 255);
   DecodeCounts counts;
-  for (int trial = 0; trial < 2000; ++trial) {
+  for (int trial = 0; trial < 4000; ++trial) {
     std::vector<std::uint8_t> image(static_cast<std::size_t>(byte(rng)) + 1);
     for (auto& b : image) b = static_cast<std::uint8_t>(byte(rng));
     if (image.size() > 2) {
-      image[0] = 0x52;  // valid magic and version, so the decoder goes deeper
+      image[0] = 0x52;  // valid magic and version (1 and 2 in turn), so the decoder goes deeper
       image[1] = 0x46;
-      image[2] = 0x10;
+      image[2] = trial % 2 == 0 ? 0x10 : 0x20;
     }
     const DecodeResult d = decode_tag(image, kCodec);
     counts.add(d.status);
@@ -227,7 +231,136 @@ TEST(TagCodec, BlankShortAndRandomImagesNeverCrashOrInjectOutOfRangeCells) {
     }
   }
   EXPECT_EQ(counts[DecodeStatus::kOk], 0u);
-  EXPECT_EQ(counts.rejected(), 2000u);
+  EXPECT_EQ(counts.rejected(), 4000u);
+}
+
+/// A random coarse window as sync_coarse writes them: the tag inside, corner in whole cm.
+CoarseWindow random_window(std::mt19937_64& rng, int cells) {
+  std::uniform_int_distribution<int> cell_dm(1, 25);
+  std::uniform_int_distribution<int> bit(0, 1);
+  CoarseWindow w;
+  w.cell_m = cell_dm(rng) / 10.0;
+  w.cells = cells;
+  const int side_cm = static_cast<int>(std::lround(w.cell_m * 100.0)) * cells;
+  std::uniform_int_distribution<int> corner(0, std::min(side_cm, 4095));
+  w.corner_m = -0.01 * Vec2(corner(rng), corner(rng));
+  for (int i = 0; i < cells * cells; ++i) w.explored.push_back(static_cast<std::uint8_t>(bit(rng)));
+  return w;
+}
+
+TEST(TagCodecV2, RoundTripKeepsTheCoarseWindowAndTheEntries) {
+  std::mt19937_64 rng(11);
+  std::uniform_int_distribution<int> side(1, kMaxCoarseCells);
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const int cells = side(rng);
+    const TagCapacity cap = tag_capacity(kCodec.resolution_m, kCodec.epsilon_m, cells);
+    std::uniform_int_distribution<std::size_t> nv(0, cap.max_visited / 2);
+    std::uniform_int_distribution<std::size_t> nf(0, cap.max_frontiers / 2);
+    TagContent c = random_content(rng, nv(rng), nf(rng), kCodec.epsilon_m);
+    c.coarse = random_window(rng, cells);
+    const EncodeResult e = encode_tag(c, kCodec);
+    ASSERT_LE(e.bytes.size(), kTagMemoryBytes);
+    ASSERT_EQ(e.visited_dropped + e.frontiers_dropped, 0u) << cells;
+    EXPECT_EQ(e.bytes[2] >> 4, 2) << "version 2 in the bytes";
+    const DecodeResult d = decode_tag(to_image(e.bytes), kCodec);
+    ASSERT_EQ(d.status, DecodeStatus::kOk) << to_string(d.status);
+    const CoarseWindow& w = d.content->coarse;
+    EXPECT_EQ(w.cells, cells);
+    EXPECT_DOUBLE_EQ(w.cell_m, c.coarse.cell_m);
+    EXPECT_LE((w.corner_m - c.coarse.corner_m).norm(), 1e-9);
+    EXPECT_EQ(w.explored, c.coarse.explored);
+    EXPECT_EQ(d.content->visited.size(), c.visited.size());
+    EXPECT_EQ(d.content->frontiers.size(), c.frontiers.size());
+  }
+}
+
+TEST(TagCodecV2, VersionOneImagesStillDecode) {
+  std::mt19937_64 rng(12);
+  const TagContent c = random_content(rng, 10, 10, kCodec.epsilon_m);  // no window
+  const EncodeResult e = encode_tag(c, kCodec);
+  EXPECT_EQ(e.bytes[2] >> 4, 1) << "without a window the image is version 1";
+  const DecodeResult d = decode_tag(to_image(e.bytes), kCodec);
+  ASSERT_EQ(d.status, DecodeStatus::kOk);
+  EXPECT_EQ(d.content->coarse.cells, 0);
+  EXPECT_TRUE(d.content->coarse.explored.empty());
+  EXPECT_EQ(d.content->visited.size(), 10u);
+  // A version 1 image made by hand (header, one frontier cell at (0.5, -1.0), CRC): 136 + 10
+  // bits in 5 blocks.
+  TagImage image{};
+  const std::array<std::uint8_t, 13> header{0x52, 0x46, 0x10, 3, 7, 0, 0, 100, 50, 50, 0, 1, 5};
+  std::copy(header.begin(), header.end(), image.begin());
+  // x = 1 + 10 = 11 = 01011, y = -2 + 10 = 8 = 01000: bits 0101101000 after bit 104.
+  image[13] = 0b01011010;
+  image[14] = 0b00000000;
+  reseal(image);
+  const DecodeResult hand = decode_tag(image, kCodec);
+  ASSERT_EQ(hand.status, DecodeStatus::kOk) << to_string(hand.status);
+  EXPECT_EQ(hand.content->writer, RobotId{3});
+  EXPECT_EQ(hand.content->sequence, 7);
+  EXPECT_DOUBLE_EQ(hand.content->t_s, 10.0);
+  ASSERT_EQ(hand.content->frontiers.size(), 1u);
+  EXPECT_EQ(hand.content->frontiers[0], Vec2(0.5, -1.0));
+  EXPECT_EQ(hand.content->coarse.cells, 0);
+}
+
+TEST(TagCodecV2, EveryBitFlipAndEveryInterruptedWriteIsRejected) {
+  std::mt19937_64 rng(13);
+  for (int trial = 0; trial < 10; ++trial) {
+    TagContent c = random_content(rng, 20, 30, 5.0);
+    c.coarse = random_window(rng, 16);
+    const EncodeResult e = encode_tag(c, kCodec);
+    expect_bit_flips_rejected(e.bytes);
+    const TagImage before = to_image(encode_tag(random_content(rng, 30, 60, 5.0), kCodec).bytes);
+    for (std::size_t written = 1; written < block_count(e.bytes); ++written) {
+      const TagImage after = partial_write(before, e.bytes, written);
+      const DecodeStatus status = decode_tag(after, kCodec).status;
+      ASSERT_TRUE(status == DecodeStatus::kBadCrc || after == before) << written;
+    }
+  }
+}
+
+TEST(TagCodecV2, HostileButSealedWindowsAreRejected) {
+  std::mt19937_64 rng(14);
+  TagContent c = random_content(rng, 5, 5, 5.0);
+  c.coarse = CoarseWindow{1.5, 4, Vec2(-2.3, -2.6), std::vector<std::uint8_t>(16, 1)};
+  const TagImage valid = to_image(encode_tag(c, kCodec).bytes);
+  ASSERT_EQ(decode_tag(valid, kCodec).status, DecodeStatus::kOk);
+  // Bytes 13-17: cell [dm], side, corner x [cm] (12 bits), corner y [cm] (12 bits).
+  EXPECT_EQ(valid[13], 15);
+  EXPECT_EQ(valid[14], 4);
+  auto tampered = [&](std::size_t byte, std::uint8_t value) {
+    TagImage image = valid;
+    image[byte] = value;
+    reseal(image);
+    return decode_tag(image, kCodec).status;
+  };
+  EXPECT_EQ(tampered(13, 0), DecodeStatus::kBadGeometry);   // cell 0
+  EXPECT_EQ(tampered(14, 0), DecodeStatus::kBadGeometry);   // side 0
+  EXPECT_EQ(tampered(14, 33), DecodeStatus::kBadGeometry);  // side beyond 32
+  EXPECT_EQ(tampered(15, 0xFF), DecodeStatus::kBadGeometry);  // corner x 40.9 m: tag outside
+  EXPECT_EQ(tampered(14, 5), DecodeStatus::kBadLength);     // 25 cells: counts do not match
+  EXPECT_EQ(tampered(2, 0x30), DecodeStatus::kBadVersion);
+}
+
+TEST(TagCodecV2, WindowsTheLayoutCannotHoldAreNotEncoded) {
+  TagContent c;
+  c.coarse = CoarseWindow{1.5, 33, Vec2(-1.0, -1.0), std::vector<std::uint8_t>(33 * 33, 0)};
+  EXPECT_THROW(encode_tag(c, kCodec), std::invalid_argument);  // side
+  c.coarse = CoarseWindow{1.55, 4, Vec2(-1.0, -1.0), std::vector<std::uint8_t>(16, 0)};
+  EXPECT_THROW(encode_tag(c, kCodec), std::invalid_argument);  // not a multiple of 0.1 m
+  c.coarse = CoarseWindow{1.5, 4, Vec2(0.5, -1.0), std::vector<std::uint8_t>(16, 0)};
+  EXPECT_THROW(encode_tag(c, kCodec), std::invalid_argument);  // tag left of the window
+  c.coarse = CoarseWindow{1.5, 4, Vec2(-6.5, -1.0), std::vector<std::uint8_t>(16, 0)};
+  EXPECT_THROW(encode_tag(c, kCodec), std::invalid_argument);  // tag right of the window
+  c.coarse = CoarseWindow{1.5, 4, Vec2(-1.0, -1.0), std::vector<std::uint8_t>(15, 0)};
+  EXPECT_THROW(encode_tag(c, kCodec), std::invalid_argument);  // cell count
+}
+
+TEST(TagCapacity, WhatIsLeftBesideACoarseWindow) {
+  const TagCapacity c = tag_capacity(0.5, 5.0, 16);
+  EXPECT_EQ(c.payload_bits, 2048u - 136u - 40u - 256u);
+  EXPECT_EQ(c.max_visited, 1616u / 22u);
+  EXPECT_EQ(c.max_frontiers, 1616u / 10u);
 }
 
 TEST(TagCapacity, TableValuesAtTheDefaultSetting) {

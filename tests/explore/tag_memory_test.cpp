@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "rfidslam/core/errors.hpp"
 #include "rfidslam/explore/tag_codec.hpp"
 
@@ -90,6 +92,107 @@ TEST(Algorithm2, LearntFrontiersOfOtherRobotsPropagateToTheNextTag) {
   sync_frontiers(memory, second, Vec2(8.0, 5.0), [](const Vec2&) { return true; }, {});
   ASSERT_EQ(second.frontiers.size(), 1u);
   EXPECT_NEAR((second.frontiers[0] - Vec2(-0.75, 0.25)).norm(), 0.0, 1e-9);  // bucket centre
+}
+
+// The coarse map (layout version 2): a 4 x 4 window of 1 m cells on the shared lattice.
+const TagMemoryConfig kCoarse{.resolution_m = 0.5, .epsilon_m = 3.0, .coarse_cells = 4,
+                              .coarse_cell_m = 1.0};
+
+TEST(CoarseMap, WriterPutsItsExploredCellsIntoTheWindowAroundTheTag) {
+  RobotMemory writer(RobotId{0}, kArea, kCoarse);
+  const Vec2 tag_position(5.3, 5.6);  // lattice cell (5, 5): window cells 3..6
+  TagContent tag;
+  std::vector<CellIndex> asked;
+  sync_coarse(writer, tag, tag_position, [&](const CellIndex& c) {
+    asked.push_back(c);
+    return c.x == 3;  // its map: the column x in [3, 4) explored
+  });
+  EXPECT_EQ(asked.size(), 16u);
+  const CoarseWindow& w = tag.coarse;
+  ASSERT_EQ(w.cells, 4);
+  EXPECT_DOUBLE_EQ(w.cell_m, 1.0);
+  EXPECT_NEAR((w.corner_m - Vec2(-2.3, -2.6)).norm(), 0.0, 1e-9);
+  for (int y = 0; y < 4; ++y) {
+    for (int x = 0; x < 4; ++x) EXPECT_EQ(w.explored[static_cast<std::size_t>(y * 4 + x)], x == 0 ? 1 : 0);
+  }
+  EXPECT_EQ(writer.explored_count(), 0u) << "a blank tag tells it nothing";
+}
+
+TEST(CoarseMap, ReaderLearnsTheWindowThroughTheCodecAndPassesItOn) {
+  RobotMemory writer(RobotId{0}, kArea, kCoarse);
+  TagContent tag;
+  const Vec2 first(5.3, 5.6);
+  sync_coarse(writer, tag, first, [](const CellIndex& c) { return c.x == 3; });
+  const TagCodecConfig codec{.resolution_m = 0.5, .epsilon_m = 3.0};
+  const DecodeResult read = decode_tag(encode_tag(tag, codec).bytes, codec);
+  ASSERT_EQ(read.status, DecodeStatus::kOk);
+
+  RobotMemory reader(RobotId{1}, kArea, kCoarse);
+  TagContent content = *read.content;
+  sync_coarse(reader, content, first, [](const CellIndex& c) { return c.x == 6 && c.y == 6; });
+  EXPECT_EQ(reader.explored_count(), 4u);
+  for (int y = 3; y <= 6; ++y) {
+    EXPECT_TRUE(reader.explored_by_others(CellIndex{3, y}));
+    EXPECT_TRUE(reader.explored_by_others(Vec2(3.5, y + 0.5)));
+    EXPECT_FALSE(reader.explored_by_others(CellIndex{4, y}));
+  }
+  // The tag now holds both robots' cells (an OR).
+  EXPECT_EQ(std::count(content.coarse.explored.begin(), content.coarse.explored.end(), 1), 5);
+  EXPECT_EQ(content.coarse.explored[3 * 4 + 3], 1);
+
+  // A second tag 1 m further west: its window (cells 2..5) gets the learnt column at x = 1.
+  TagContent second;
+  sync_coarse(reader, second, Vec2(4.5, 5.0), [](const CellIndex&) { return false; });
+  for (int y = 0; y < 4; ++y) {
+    for (int x = 0; x < 4; ++x) {
+      EXPECT_EQ(second.coarse.explored[static_cast<std::size_t>(y * 4 + x)], x == 1 ? 1 : 0);
+    }
+  }
+}
+
+TEST(CoarseMap, LargerCellsMarkOnlyTheLatticeCellsInsideThem) {
+  RobotMemory reader(RobotId{1}, kArea, kCoarse);
+  TagContent tag;
+  tag.coarse = CoarseWindow{2.0, 1, Vec2(-0.5, -0.5), {1}};  // covers [10, 12] x [10, 12]
+  sync_coarse(reader, tag, Vec2(10.5, 10.5), [](const CellIndex&) { return false; });
+  EXPECT_EQ(reader.explored_count(), 4u);
+  EXPECT_TRUE(reader.explored_by_others(CellIndex{11, 11}));
+
+  RobotMemory shifted(RobotId{1}, kArea, kCoarse);
+  TagContent half;
+  half.coarse = CoarseWindow{2.0, 1, Vec2(-1.0, -0.5), {1}};  // [9.5, 11.5] x [10, 12]
+  sync_coarse(shifted, half, Vec2(10.5, 10.5), [](const CellIndex&) { return false; });
+  EXPECT_EQ(shifted.explored_count(), 2u) << "only x in [10, 11] lies wholly inside";
+  EXPECT_TRUE(shifted.explored_by_others(CellIndex{10, 11}));
+  EXPECT_FALSE(shifted.explored_by_others(CellIndex{9, 11}));
+  EXPECT_FALSE(shifted.explored_by_others(CellIndex{11, 11}));
+}
+
+TEST(CoarseMap, ExploredAroundNeedsTheNeighboursCellsToo) {
+  RobotMemory memory(RobotId{0}, kArea, kCoarse);
+  TagContent tag;
+  tag.coarse = CoarseWindow{1.0, 2, Vec2(-1.0, -1.0), {1, 1, 0, 0}};  // (4,4) and (5,4)
+  sync_coarse(memory, tag, Vec2(5.0, 5.0), [](const CellIndex&) { return false; });
+  EXPECT_TRUE(memory.explored_around(Vec2(5.0, 4.5), 0.2));   // inside both
+  EXPECT_FALSE(memory.explored_around(Vec2(5.0, 4.9), 0.2));  // 0.2 m north is cell (5, 5)
+  EXPECT_FALSE(memory.explored_around(Vec2(4.1, 4.5), 0.2));  // 0.2 m west is cell (3, 4)
+}
+
+TEST(CoarseMap, NothingHappensWithoutACoarseMap) {
+  RobotMemory memory(RobotId{0}, kArea, kConfig);
+  TagContent tag;
+  tag.coarse = CoarseWindow{1.0, 1, Vec2(-0.5, -0.5), {1}};
+  sync_coarse(memory, tag, Vec2(5.0, 5.0), [](const CellIndex&) { return true; });
+  EXPECT_EQ(memory.explored_count(), 0u);
+  EXPECT_EQ(tag.coarse.cells, 1) << "the window is left as it was";
+  EXPECT_FALSE(memory.explored_by_others(Vec2(5.0, 5.0)));
+}
+
+TEST(TagMemoryConfig, RejectsBadCoarseWindows) {
+  EXPECT_THROW((TagMemoryConfig{.coarse_cells = 33}.validate()), ConfigError);
+  EXPECT_THROW((TagMemoryConfig{.coarse_cells = 16, .coarse_cell_m = 1.55}.validate()), ConfigError);
+  EXPECT_THROW((TagMemoryConfig{.coarse_cells = 32, .coarse_cell_m = 2.0}.validate()), ConfigError);
+  EXPECT_NO_THROW((TagMemoryConfig{.coarse_cells = 16, .coarse_cell_m = 1.5}.validate()));
 }
 
 TEST(TagMemoryConfig, RejectsEpsilonBelowResolution) {

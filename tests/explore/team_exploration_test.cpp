@@ -41,6 +41,26 @@ TEST(TeamExploration, SingleRobotExploresMostOfASmallBuilding) {
   EXPECT_TRUE(r.tags.empty()) << "no tags without rfid coordination";
 }
 
+// Coarse maps on the tags (layout version 2): the second robot reads the first one's explored
+// cells; the run is reproducible; without them the field stays NaN.
+TEST(TeamExploration, CoarseMapsOnTagsAreReadAndTheRunIsReproducible) {
+  const world::World w = world::generate_floor_plan({.free_area_m2 = 150.0, .seed = 2});
+  ExploreConfig c = team_config(2, Coordination::kRfid);
+  const ExplorationResult plain = run_team_exploration(w, c, 25);
+  EXPECT_TRUE(std::isnan(plain.robots[1].coarse_read_m2));
+  c.memory.coarse_cells = 16;
+  c.memory.coarse_cell_m = 1.5;
+  const ExplorationResult a = run_team_exploration(w, c, 25);
+  const ExplorationResult b = run_team_exploration(w, c, 25);
+  EXPECT_EQ(a.distance_m, b.distance_m);
+  EXPECT_EQ(a.explored_m2, b.explored_m2);
+  EXPECT_EQ(a.robots[1].coarse_read_m2, b.robots[1].coarse_read_m2);
+  EXPECT_GT(a.robots[1].coarse_read_m2, 10.0) << "robot 1 read robot 0's explored cells";
+  EXPECT_EQ(a.tag_traffic.decoded.rejected(), a.tag_traffic.decoded[DecodeStatus::kBadCrc])
+      << "only cut-short writes are rejected";
+  EXPECT_GT(a.tag_traffic.decoded[DecodeStatus::kOk], 10u);
+}
+
 TEST(TeamExploration, SameSeedSameResult) {
   const world::World w = small_world(4);
   const ExplorationResult a = run_team_exploration(w, team_config(2, Coordination::kRfid), 7);

@@ -37,7 +37,8 @@ std::map<std::string, double> summary_metrics(const ExplorationResult& result);
 /// Per robot that started (robot i: "robot<i>.<name>"): distance_m, new_m2 (area its laser saw
 /// first), seen_m2 (area its laser added to its own map), news_s (from its start until it first learnt of
 /// another robot; absent when it never did), tags (dropped) and tags_beside_unread (dropped
-/// within the spacing of a tag it had never read), for telling where a mode's score is lost.
+/// within the spacing of a tag it had never read) and, with coarse maps on the tags,
+/// coarse_read_m2 (RobotTrack), for telling where a mode's score is lost.
 std::map<std::string, double> robot_metrics(const ExplorationResult& result);
 
 /// One run of a Fig. 3c cell: `robots` robots with coordination `mode` on `world`, start

@@ -98,6 +98,10 @@ class RobotExplorer {
   /// Not yet explored by this robot: an unknown map cell within the memory bucket around p
   /// (Algorithm 2's test, at the tags' resolution).
   bool is_open(const Vec2& p) const;
+  /// True when this robot's own map shows the coarse lattice cell (memory().coarse_limits())
+  /// explored: known free cells, no frontier cell, and at most
+  /// config.memory.coarse_max_unknown of its map cells (those whose centres lie in it) unknown.
+  bool coarse_explored(const CellIndex& lattice_cell) const;
   /// This robot's frontier cells (centres) within radius of p.
   std::vector<Vec2> frontiers_within(const Vec2& p, double radius) const;
   /// Distance [m] from p to the nearest occupied map cell along direction angle, up to max_m.

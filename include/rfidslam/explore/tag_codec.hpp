@@ -18,8 +18,11 @@ namespace rfidslam::explore {
 inline constexpr std::size_t kTagMemoryBytes = 256;  ///< 2048 bits
 inline constexpr std::size_t kTagBlockBytes = 4;     ///< ISO 15693 block of 32 bits
 inline constexpr std::uint16_t kTagMagic = 0x5246;   ///< "RF"
-inline constexpr std::uint8_t kTagVersion = 1;
-inline constexpr std::size_t kTagHeaderBits = 104;
+/// Version 1: header, V_tag, F_tag. Version 2 (written when the content has a coarse window):
+/// version 1's header, the window's geometry, one bit per window cell, then V_tag and F_tag.
+inline constexpr std::uint8_t kTagVersion = 2;
+inline constexpr std::size_t kTagHeaderBits = 104;        ///< version 1's header (and 2's start)
+inline constexpr std::size_t kTagCoarseHeaderBits = 40;   ///< version 2: cell, side, corner
 inline constexpr std::size_t kTagCrcBits = 32;
 inline constexpr double kTagAgeUnitS = 4.0;  ///< ages of visited locations in units of 4 s
 inline constexpr std::size_t kTagRobotBits = 4;
@@ -42,11 +45,12 @@ struct TagCapacity {
   int coordinate_bits = 0;          ///< per coordinate: offsets -m..m, m = ceil(eps / res)
   std::size_t visited_bits = 0;     ///< per visited location: x, y, age, robot
   std::size_t frontier_bits = 0;    ///< per frontier cell: x, y
-  std::size_t payload_bits = 0;     ///< 2048 - header - CRC
+  std::size_t payload_bits = 0;     ///< 2048 - header - CRC (- coarse header and bits)
   std::size_t max_visited = 0;      ///< when the tag holds visited locations only
   std::size_t max_frontiers = 0;    ///< when the tag holds frontier cells only
 };
-TagCapacity tag_capacity(double resolution_m, double epsilon_m);
+/// With coarse_cells > 0, what is left beside a coarse window of that side (version 2).
+TagCapacity tag_capacity(double resolution_m, double epsilon_m, int coarse_cells = 0);
 
 /// An encoded image and what did not fit.
 struct EncodeResult {
@@ -60,8 +64,12 @@ struct EncodeResult {
 /// Encodes a tag's content. Entries beyond epsilon are not written; when the rest does not fit,
 /// frontier cells (nearest to the tag first) get up to half the payload and visited locations
 /// (newest first) the remainder, and either side's unused share goes to the other. Times are
-/// saturated to the 24-bit field (0.1 s steps, ~19 days) and ages to 255 x 4 s.
-/// Throws std::invalid_argument for a robot id >= 16 or a negative time.
+/// saturated to the 24-bit field (0.1 s steps, ~19 days) and ages to 255 x 4 s. A coarse window
+/// (content.coarse.cells > 0) is written whole, before the entries share the rest (version 2;
+/// without one the image is version 1).
+/// Throws std::invalid_argument for a robot id >= 16, a negative time, or a window that the
+/// layout cannot hold (side > 32, cell not a multiple of 0.1 m up to 25.5 m, corner not within
+/// (-side x cell, 0] of the tag or beyond 40.95 m, wrong number of cells).
 EncodeResult encode_tag(const TagContent& content, const TagCodecConfig& config);
 
 /// Why a tag image was accepted or rejected.
@@ -74,7 +82,8 @@ enum class DecodeStatus : std::uint8_t {
   kBadHeader,         ///< reserved bits set
   kBadLength,         ///< block count beyond the memory or not matching the counts
   kBadCrc,            ///< corrupt or partially written
-  kBadGeometry,       ///< resolution or radius zero, too large, or resolution > radius
+  kBadGeometry,       ///< resolution or radius zero, too large, or resolution > radius; a
+                      ///< coarse window of side 0 or > 32, cell 0, or not holding the tag
   kBadRobot,          ///< writer or entry robot id out of range
   kOffsetOutOfRange,  ///< a cell beyond epsilon
   kBadPadding,        ///< non-zero bits after the last entry

@@ -1,7 +1,9 @@
 // Kleiner's tag memory (IROS 2006, Section V): each robot's visited locations V_r (time-stamped,
 // including its planned path) and the frontier cells F_o it learnt from other robots; a tag's
 // content V_tag / F_tag as locations relative to the tag within radius epsilon; Algorithm 1
-// (synchronise V_r and V_tag) and Algorithm 2 (synchronise F_r and F_tag).
+// (synchronise V_r and V_tag) and Algorithm 2 (synchronise F_r and F_tag). Beyond the paper
+// (layout version 2): a coarse explored / not explored map around the tag, merged on every pass
+// as Algorithm 1 merges V (sync_coarse).
 #pragma once
 
 #include <algorithm>
@@ -19,7 +21,31 @@ namespace rfidslam::explore {
 struct TagMemoryConfig {
   double resolution_m = 0.5;  ///< locations are kept on a grid of this cell size [m]
   double epsilon_m = 5.0;     ///< a tag carries locations within this distance of itself [m]
+  /// Coarse map (tag layout version 2): each tag carries coarse_cells x coarse_cells cells of
+  /// coarse_cell_m around itself, one bit each (explored or not); 0 = none (version 1 tags).
+  int coarse_cells = 0;
+  double coarse_cell_m = 1.5;  ///< a multiple of 0.1 m, 0.1 .. 25.5 [m]
+  /// A robot's own map counts a coarse cell explored with known free space, no frontier cell
+  /// and at most this share of its map cells unknown (walls split cells: a room behind the wall
+  /// of a mapped corridor is not explored) [-]
+  double coarse_max_unknown = 0.25;
   void validate() const;      ///< throws ConfigError naming the bad fields
+};
+
+/// Largest coarse window side [cells] (1024 bits).
+inline constexpr int kMaxCoarseCells = 32;
+
+/// A tag's coarse map: cells of cell_m on the lattice the robots share (multiples of cell_m
+/// from their common frame's origin), `cells` x `cells` of them from the lower-left corner
+/// `corner_m` (relative to the tag; the tag lies inside the window). explored[y * cells + x]:
+/// 1 = a writer's map, or what it had read on other tags, showed known free space there and
+/// no frontier cell (nothing left to explore in the cell).
+struct CoarseWindow {
+  double cell_m = 0.0;
+  int cells = 0;  ///< 0 = no window
+  Vec2 corner_m = Vec2::Zero();
+  std::vector<std::uint8_t> explored;
+  bool operator==(const CoarseWindow&) const = default;
 };
 
 /// One visited (or planned) location l_i of V_r: absolute position and time stamp. A planned
@@ -45,6 +71,7 @@ struct TagContent {
   double t_s = 0.0;           ///< time of the write [s]
   std::vector<TagVisited> visited;
   std::vector<Vec2> frontiers;  ///< F_tag: frontier cells relative to the tag [m]
+  CoarseWindow coarse;          ///< layout version 2 only
 };
 
 /// A robot's V_r and F_o, bucketed on a grid of TagMemoryConfig::resolution_m cells over the
@@ -98,6 +125,20 @@ class RobotMemory {
   std::size_t visited_count() const { return visited_count_; }
   std::size_t other_frontier_count() const { return frontier_count_; }
 
+  /// The coarse lattice (cells of coarse_cell_m aligned to the frame's origin, covering the
+  /// area); empty when config().coarse_cells is 0.
+  const MapLimits& coarse_limits() const { return explored_.limits(); }
+  bool has_coarse() const { return config_.coarse_cells > 0; }
+  /// Marks the lattice cell as explored by another robot (read on a tag).
+  void add_explored(const CellIndex& lattice_cell);
+  /// True when the lattice cell of p was read as explored on a tag.
+  bool explored_by_others(const Vec2& p) const;
+  bool explored_by_others(const CellIndex& lattice_cell) const;
+  /// True when the lattice cells of p and of p +- step along x and y were all read as explored:
+  /// what lies around p (a frontier cell and its neighbours `step` away) is known to others.
+  bool explored_around(const Vec2& p, double step) const;
+  std::size_t explored_count() const { return explored_count_; }
+
  private:
   struct Stamp {
     RobotId robot;
@@ -125,6 +166,8 @@ class RobotMemory {
   std::vector<CellIndex> frontier_buckets_;
   std::size_t visited_count_ = 0;
   std::size_t frontier_count_ = 0;
+  GridMap<std::uint8_t> explored_;  ///< coarse lattice: 1 = explored by others (from tags)
+  std::size_t explored_count_ = 0;
 };
 
 /// Algorithm 1: adds every location of V_tag (made absolute with the tag's position) to V_r,
@@ -140,5 +183,16 @@ void sync_frontiers(RobotMemory& memory,
                     const Vec2& tag_position,
                     const std::function<bool(const Vec2&)>& is_open,
                     const std::vector<Vec2>& own_frontiers);
+
+/// Algorithm 1's counterpart for the coarse map (layout version 2): every cell of the tag's
+/// window marked explored is added to the robot's explored lattice cells (the lattice cells that
+/// lie inside it); then the window is replaced by the coarse_cells x coarse_cells lattice cells
+/// around the tag's own, each explored when the robot read so on a tag or `own_explored` (its
+/// own map) says so, so that a tag keeps what every writer knew (an OR, as V_tag keeps every
+/// writer's visits). Nothing happens when the memory has no coarse map.
+void sync_coarse(RobotMemory& memory,
+                 TagContent& tag,
+                 const Vec2& tag_position,
+                 const std::function<bool(const CellIndex&)>& own_explored);
 
 }  // namespace rfidslam::explore

@@ -34,6 +34,9 @@ struct RobotTrack {
   double first_news_s = std::numeric_limits<double>::quiet_NaN();
   int tags_dropped = 0;
   int tags_beside_unread = 0;  ///< dropped within the spacing of a tag it had never read
+  /// Coarse maps on the tags (kRfid with TagMemoryConfig::coarse_cells > 0): the area of the
+  /// coarse cells it read as explored on tags by the end of the run; NaN without coarse maps
+  double coarse_read_m2 = std::numeric_limits<double>::quiet_NaN();
   int tag_reads = 0;
   int plans = 0;
   int timeouts = 0;

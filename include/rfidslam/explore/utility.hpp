@@ -6,7 +6,9 @@
 // robot's map). Planned locations (time stamp in the future) weigh fully. docs/exploration.md.
 // Variants for the utility sweep (kleiner-fig3c-utility, docs/exploration.md): the fall-off
 // radius r_v <= eps in place of eps in the sum and in w, and one UtilityVariant (each measured
-// worse somewhere and off by default) in place of the plain sum.
+// worse somewhere and off by default) in place of the plain sum. Beyond the paper: with coarse
+// maps on the tags, U(f) also loses explored_penalty where others reported the coarse cells
+// around f explored (RobotMemory::explored_around).
 #pragma once
 
 #include <string_view>
@@ -52,6 +54,9 @@ struct UtilityConfig {
   double k_radius_m = 0.75;  ///< an F_o cell this close makes k(f) = 1 [m]
   double visit_radius_m = 0.0;  ///< r_v: visits this close count, w falls to 0 there; 0 = eps [m]
   UtilityVariant variant = UtilityVariant::kDefault;
+  /// Subtracted from U(f) when the coarse cells of f and of its 4-neighbours (one step of the
+  /// robot's map grid, or 0.2 m without a map) were read as explored on tags [-]
+  double explored_penalty = 1.0;
   void validate() const;   ///< throws ConfigError naming the bad fields
 };
 
@@ -61,7 +66,8 @@ double visited_weight(double distance_m, double age_s, double epsilon_m, double 
 /// The two terms of U(f): U = k - penalty.
 struct UtilityTerms {
   double k = 0.0;        ///< k(f): 1 when a frontier cell of others lies within k_radius
-  double penalty = 0.0;  ///< gamma times the (saturated) sum over others' visits
+  double penalty = 0.0;  ///< gamma times the (saturated) sum over others' visits, plus
+                         ///< explored_penalty where others reported the area explored
   double value() const { return k - penalty; }
 };
 
