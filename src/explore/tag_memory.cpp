@@ -51,8 +51,14 @@ void RobotMemory::add_explored(const CellIndex& lattice_cell) {
   ++explored_count_;
 }
 
+void RobotMemory::add_written_explored(const CellIndex& lattice_cell) {
+  if (explored_.limits().contains(lattice_cell) && explored_.at(lattice_cell) == 0) {
+    explored_.at(lattice_cell) = 2;
+  }
+}
+
 bool RobotMemory::explored_by_others(const CellIndex& lattice_cell) const {
-  return explored_.limits().contains(lattice_cell) && explored_.at(lattice_cell) != 0;
+  return explored_.limits().contains(lattice_cell) && explored_.at(lattice_cell) == 1;
 }
 
 bool RobotMemory::explored_by_others(const Vec2& p) const {
@@ -221,7 +227,7 @@ void read_window(RobotMemory& memory, const CoarseWindow& window, const Vec2& ta
 }
 
 /// The window of coarse_cells x coarse_cells lattice cells around the tag's own lattice cell.
-CoarseWindow write_window(const RobotMemory& memory, const Vec2& tag_position,
+CoarseWindow write_window(RobotMemory& memory, const Vec2& tag_position,
                           const std::function<bool(const CellIndex&)>& own_explored) {
   const MapLimits& lattice = memory.coarse_limits();
   const int n = memory.config().coarse_cells;
@@ -236,8 +242,11 @@ CoarseWindow write_window(const RobotMemory& memory, const Vec2& tag_position,
     for (int x = 0; x < n; ++x) {
       const CellIndex cell{first.x + x, first.y + y};
       if (!lattice.contains(cell)) continue;
-      if (memory.explored_by_others(cell) || own_explored(cell)) {
+      if (memory.explored_by_others(cell)) {
         window.explored[static_cast<std::size_t>(y * n + x)] = 1;
+      } else if (own_explored(cell)) {
+        window.explored[static_cast<std::size_t>(y * n + x)] = 1;
+        memory.add_written_explored(cell);
       }
     }
   }

@@ -12,7 +12,7 @@ namespace rfidslam::explore {
 namespace {
 
 const MapLimits kArea(0.1, Vec2::Zero(), 200, 200);  // 20 m x 20 m
-const TagMemoryConfig kConfig{.resolution_m = 0.5, .epsilon_m = 3.0};
+const TagMemoryConfig kConfig{.resolution_m = 0.5, .epsilon_m = 3.0, .coarse_cells = 0};
 
 TEST(RobotMemory, KeepsTheLatestStampPerBucketAndRobot) {
   RobotMemory memory(RobotId{0}, kArea, kConfig);
@@ -116,6 +116,11 @@ TEST(CoarseMap, WriterPutsItsExploredCellsIntoTheWindowAroundTheTag) {
     for (int x = 0; x < 4; ++x) EXPECT_EQ(w.explored[static_cast<std::size_t>(y * 4 + x)], x == 0 ? 1 : 0);
   }
   EXPECT_EQ(writer.explored_count(), 0u) << "a blank tag tells it nothing";
+  // Its own cells read back are not others' (one robot alone learns nothing from its tags).
+  sync_coarse(writer, tag, tag_position, [](const CellIndex&) { return false; });
+  EXPECT_EQ(writer.explored_count(), 0u);
+  EXPECT_FALSE(writer.explored_by_others(CellIndex{3, 4}));
+  EXPECT_EQ(tag.coarse.explored[4], 0) << "no longer explored in its map, not written again";
 }
 
 TEST(CoarseMap, ReaderLearnsTheWindowThroughTheCodecAndPassesItOn) {

@@ -46,6 +46,7 @@ TEST(TeamExploration, SingleRobotExploresMostOfASmallBuilding) {
 TEST(TeamExploration, CoarseMapsOnTagsAreReadAndTheRunIsReproducible) {
   const world::World w = world::generate_floor_plan({.free_area_m2 = 150.0, .seed = 2});
   ExploreConfig c = team_config(2, Coordination::kRfid);
+  c.memory.coarse_cells = 0;
   const ExplorationResult plain = run_team_exploration(w, c, 25);
   EXPECT_TRUE(std::isnan(plain.robots[1].coarse_read_m2));
   c.memory.coarse_cells = 16;

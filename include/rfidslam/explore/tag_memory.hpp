@@ -129,8 +129,11 @@ class RobotMemory {
   /// area); empty when config().coarse_cells is 0.
   const MapLimits& coarse_limits() const { return explored_.limits(); }
   bool has_coarse() const { return config_.coarse_cells > 0; }
-  /// Marks the lattice cell as explored by another robot (read on a tag).
+  /// Marks the lattice cell as explored by another robot (read on a tag), unless this robot
+  /// wrote it explored from its own map (its own cell read back, as wrote_frontier).
   void add_explored(const CellIndex& lattice_cell);
+  /// Notes that this robot wrote the lattice cell explored from its own map.
+  void add_written_explored(const CellIndex& lattice_cell);
   /// True when the lattice cell of p was read as explored on a tag.
   bool explored_by_others(const Vec2& p) const;
   bool explored_by_others(const CellIndex& lattice_cell) const;
@@ -166,7 +169,8 @@ class RobotMemory {
   std::vector<CellIndex> frontier_buckets_;
   std::size_t visited_count_ = 0;
   std::size_t frontier_count_ = 0;
-  GridMap<std::uint8_t> explored_;  ///< coarse lattice: 1 = explored by others (from tags)
+  GridMap<std::uint8_t> explored_;  ///< coarse lattice: 1 = explored by others (from tags),
+                                    ///< 2 = written explored by this robot from its own map
   std::size_t explored_count_ = 0;
 };
 
@@ -186,8 +190,9 @@ void sync_frontiers(RobotMemory& memory,
 
 /// Algorithm 1's counterpart for the coarse map (layout version 2): every cell of the tag's
 /// window marked explored is added to the robot's explored lattice cells (the lattice cells that
-/// lie inside it); then the window is replaced by the coarse_cells x coarse_cells lattice cells
-/// around the tag's own, each explored when the robot read so on a tag or `own_explored` (its
+/// lie inside it, unless the robot wrote them explored itself: its own cells read back); then
+/// the window is replaced by the coarse_cells x coarse_cells lattice cells around the tag's own,
+/// each explored when the robot read so on a tag or `own_explored` (its
 /// own map) says so, so that a tag keeps what every writer knew (an OR, as V_tag keeps every
 /// writer's visits). Nothing happens when the memory has no coarse map.
 void sync_coarse(RobotMemory& memory,
