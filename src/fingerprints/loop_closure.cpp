@@ -399,12 +399,14 @@ std::vector<LoopCandidate> classify_pairs(
     const FingerprintConfig& config) {
   std::vector<double> posterior(pairs.size(), 0.0);
   const std::size_t dim = model.classifier.dim();
+  // A pair is kept at p >= cut; one surely below (most pairs: session 10) keeps p = 0.
+  const double cut = std::max(0.5, config.posterior_threshold);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pairs.size(), 256), [&](const auto& r) {
     std::vector<double> m(dim);
     for (std::size_t p = r.begin(); p != r.end(); ++p) {
       pair_features(combined[pairs[p].first], combined[pairs[p].second], m);
       model.scaler.apply(m);
-      posterior[p] = model.classifier.posterior(m);
+      if (!model.classifier.surely_below(m, cut)) posterior[p] = model.classifier.posterior(m);
     }
   });
   std::vector<LoopCandidate> out;

@@ -32,6 +32,10 @@ class KnnClassifier {
   std::vector<Neighbour> neighbours(std::span<const double> query, std::size_t count) const;
   /// Eq. (8): share of LC+ among the k nearest rows.
   double posterior(std::span<const double> query) const;
+  /// True only if posterior(query) < cut, decided without the k-nearest search where the
+  /// labels around the query allow (an LC- radius holding too few LC+ rows, session 10); false
+  /// says nothing. Exact: whatever the ties among the neighbours.
+  bool surely_below(std::span<const double> query, double cut) const;
   /// Leave-one-out posterior of training row i (its own row is not its neighbour).
   double posterior_without(std::size_t i) const;
 
