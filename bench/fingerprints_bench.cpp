@@ -67,6 +67,12 @@ FingerprintConfig scalable() {
   // 0.76x its optimisation CPU; without the two, 1.007 m (docs, session 7).
   c.graph_reduced = true;
   c.graph_polish_iterations = 2;
+  // CHOLMOD's supernodal Cholesky (dense fronts through BLAS) for the reduced solve and the
+  // polish: at 10^6 the keyframe graph's fill makes it x0.63 the block Cholesky's optimisation
+  // CPU (7.3 against 11.7 s, the same 23 576 loops, error 1.6112947752 m against block's
+  // 1.6112947752: rounding differs from the 11th digit; BM_LinearSolver, session 10); at 10^5
+  // it is 0.06-0.12 s slower (0.508600911 m in both).
+  c.optimizer.linear_solver = graph::LinearSolverType::kCholmodSupernodal;
   return c;
 }
 
@@ -306,6 +312,39 @@ BENCHMARK(BM_ReducedGraph)
     ->Arg(10000)
     ->Arg(100000)
     ->Arg(300000)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+
+/// The native back end's sparse Cholesky for the scale setting's optimisation (reduced solve
+/// and polish) on the same prepared run: block Cholesky (the default), CHOLMOD supernodal
+/// (dense fronts through BLAS) and Eigen's scalar LDLT, all on the same block order. Loops,
+/// rejected loops, mean error and the optimisation step's CPU and wall seconds.
+void BM_LinearSolver(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const Run run = synthetic_uhf_run(warehouse(n));
+  const std::vector<std::pair<std::string, graph::LinearSolverType>> solvers = {
+      {"block", graph::LinearSolverType::kBlockCholesky},
+      {"cholmod", graph::LinearSolverType::kCholmodSupernodal},
+      {"ldlt", graph::LinearSolverType::kSimplicialLdlt}};
+  for (auto _ : state) {
+    const PreparedRun prepared = prepare_run(run, scalable());
+    for (const auto& [name, type] : solvers) {
+      FingerprintConfig c = scalable();
+      c.optimizer.linear_solver = type;
+      const FingerprintSlamResult r = estimate(prepared, c);
+      const std::string tag = "_" + name;
+      state.counters["loops" + tag] = double(r.loop_closures.size());
+      state.counters["rejected" + tag] = double(r.rejected_loop_closures.size());
+      state.counters["error_m" + tag] = mean_error_m(r.estimate, run);
+      state.counters["optimize_cpu_s" + tag] = r.cpu_times.optimize_s - prepared.cpu_times.optimize_s;
+      state.counters["optimize_wall_s" + tag] = r.times.optimize_s - prepared.times.optimize_s;
+    }
+  }
+}
+BENCHMARK(BM_LinearSolver)
+    ->Arg(100000)
+    ->Arg(1000000)
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();
