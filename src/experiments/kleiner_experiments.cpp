@@ -277,15 +277,52 @@ double translation_error_m(const PoseWithCovariance& estimate, const Pose2& trut
   return (estimate.pose.translation() - truth.translation()).norm();
 }
 
+// The truth states where the robot slips or is stuck and the tracker flagged no slip (no slip
+// interval holds the state's time), as a running count over the states for range queries.
+class MissedSlip {
+ public:
+  MissedSlip(const std::vector<TruthState>& truth, const std::vector<tracking::SlipInterval>& slips)
+      : truth_(truth), count_(truth.size() + 1, 0) {
+    std::size_t k = 0;  // the first interval that does not end before the state
+    for (std::size_t i = 0; i < truth.size(); ++i) {
+      const double t = truth[i].t_s;
+      while (k < slips.size() && slips[k].t_end_s < t) ++k;
+      const bool flagged = k < slips.size() && slips[k].t_begin_s < t;
+      const bool missed = (truth[i].slipping || truth[i].stuck) && !flagged;
+      count_[i + 1] = count_[i] + (missed ? 1 : 0);
+    }
+  }
+
+  /// Whether a missed state lies in (t0_s, t1_s].
+  bool between(double t0_s, double t1_s) const {
+    return count_[first_after(t1_s)] > count_[first_after(t0_s)];
+  }
+
+ private:
+  std::size_t first_after(double t_s) const {
+    return static_cast<std::size_t>(
+        std::upper_bound(truth_.begin(), truth_.end(), t_s,
+                         [](double t, const TruthState& state) { return t < state.t_s; }) -
+        truth_.begin());
+  }
+
+  const std::vector<TruthState>& truth_;
+  std::vector<std::size_t> count_;  // count_[i]: missed states among the first i
+};
+
 // Sums over the scans of a run that laser_diagnostics' columns are the means of.
 struct LaserSums {
   std::size_t matched = 0;
   // Every scored scan (matched or gated): NEES of the match, the odometry and their fusion.
   double match_nees = 0.0, odometry_nees = 0.0, fused_nees = 0.0;
   std::size_t scored = 0;
-  // Gated matches: how many were nearer the true translation than the odometry.
+  // Gated matches: how many were nearer the true translation than the odometry; of them, the
+  // ones whose stretch since the keyframe holds slip the tracker did not flag, and how many of
+  // those were nearer.
   double gated_better = 0.0;
   std::size_t gated = 0;
+  double gated_slip_better = 0.0;
+  std::size_t gated_slip = 0;
   // Accepted matches: NEES, squared error along / across the keyframe's heading.
   double accepted_nees = 0.0, along2 = 0.0, across2 = 0.0;
   std::size_t accepted = 0;
@@ -307,16 +344,23 @@ void add_accepted(const tracking::ScanLogEntry& s, const Pose2& truth, double ma
   ++sums.steps;
 }
 
-void add_gated(const tracking::ScanLogEntry& s, const Pose2& truth, LaserSums& sums) {
+void add_gated(const tracking::ScanLogEntry& s, const Pose2& truth, bool missed_slip,
+               LaserSums& sums) {
+  const double better = translation_error_m(s.match_relative, truth) <
+                                translation_error_m(s.odometry_relative, truth)
+                            ? 1.0
+                            : 0.0;
   ++sums.gated;
-  sums.gated_better += translation_error_m(s.match_relative, truth) <
-                               translation_error_m(s.odometry_relative, truth)
-                           ? 1.0
-                           : 0.0;
+  sums.gated_better += better;
+  if (!missed_slip) return;
+  ++sums.gated_slip;
+  sums.gated_slip_better += better;
 }
 
-// One matched or gated scan against the true motion since its keyframe.
-void add_scored(const tracking::ScanLogEntry& s, const Pose2& truth, LaserSums& sums) {
+// One matched or gated scan against the true motion since its keyframe; missed_slip: the
+// truth slips or is stuck somewhere in that stretch where the tracker flagged no slip.
+void add_scored(const tracking::ScanLogEntry& s, const Pose2& truth, bool missed_slip,
+                LaserSums& sums) {
   const PoseWithCovariance fused_step = fuse(s.odometry_relative, s.match_relative);
   const double match_nees = relative_nees(s.match_relative, truth);
   sums.match_nees += match_nees;
@@ -324,7 +368,7 @@ void add_scored(const tracking::ScanLogEntry& s, const Pose2& truth, LaserSums& 
   sums.fused_nees += relative_nees(fused_step, truth);
   ++sums.scored;
   if (s.gated) {
-    add_gated(s, truth, sums);
+    add_gated(s, truth, missed_slip, sums);
   } else {
     add_accepted(s, truth, match_nees, fused_step, sums);
   }
@@ -339,6 +383,11 @@ std::map<std::string, double> laser_columns(const LaserSums& sums, std::size_t s
           {"laser_odometry_nees", mean(sums.odometry_nees, sums.scored)},
           {"laser_fused_nees", mean(sums.fused_nees, sums.scored)},
           {"laser_gated_match_better_share", mean(sums.gated_better, sums.gated)},
+          {"laser_gated_missed_slip_share", mean(double(sums.gated_slip), sums.gated)},
+          {"laser_gated_missed_slip_match_better_share",
+           mean(sums.gated_slip_better, sums.gated_slip)},
+          {"laser_gated_other_match_better_share",
+           mean(sums.gated_better - sums.gated_slip_better, sums.gated - sums.gated_slip)},
           {"laser_accepted_match_nees", mean(sums.accepted_nees, sums.accepted)},
           {"laser_match_along_rms_m", std::sqrt(mean(sums.along2, sums.accepted))},
           {"laser_match_across_rms_m", std::sqrt(mean(sums.across2, sums.accepted))},
@@ -357,12 +406,19 @@ std::map<std::string, double> laser_columns(const LaserSums& sums, std::size_t s
 // heading (rms; along is the corridor's direction in a corridor). At the matched scans that
 // made a keyframe: the mean translation error of the fused step (what the keyframe carries on)
 // and of the pure odometry's; the laser helps a step only where the first is the smaller.
-std::map<std::string, double> laser_diagnostics(const RobotOutcome& robot) {
+// And of the gated matches, the share whose stretch holds slip the tracker missed (the truth
+// slips or is stuck, no slip interval covers it), and the share nearer the truth among those
+// and among the others: a rule that took a gated match as slip would need to tell the two apart
+// (docs/tags.md, session 10).
+std::map<std::string, double> laser_diagnostics(const RobotOutcome& robot, const Run& run) {
+  const MissedSlip missed(run.truth, robot.track.slips);
   LaserSums sums;
   for (const tracking::ScanLogEntry& s : robot.track.scans) {
     if (s.status == tracking::ScanStatus::kMatched) ++sums.matched;
     if (s.status != tracking::ScanStatus::kMatched && !s.gated) continue;
-    if (const std::optional<Pose2> truth = true_motion(robot.truth, s)) add_scored(s, *truth, sums);
+    if (const std::optional<Pose2> truth = true_motion(robot.truth, s)) {
+      add_scored(s, *truth, missed.between(s.keyframe_t_s, s.t_s), sums);
+    }
   }
   return laser_columns(sums, robot.track.scans.size());
 }
@@ -429,7 +485,7 @@ std::map<std::string, double> fig3ab_run(const RunSpec& spec) {
       {"tracking_s", r.tracking_seconds},
       {"correction_s", r.slam_seconds}};
   out.merge(decomposition);
-  if (config.tracker.use_scan_matching) out.merge(laser_diagnostics(robot));
+  if (config.tracker.use_scan_matching) out.merge(laser_diagnostics(robot, run));
   out["oracle_edge_weights_mean_m"] = edge_weight_oracle_m(r, run, config.slam);
   // How well the slip detector did on this run (samples labelled slipping or stuck).
   const tracking::ClassificationStats detection =

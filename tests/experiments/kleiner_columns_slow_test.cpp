@@ -106,6 +106,30 @@ TEST(KleinerFig3abColumns, TheLaserTrackerCorrectsTheOdometryTwinsDriveBetterAtB
   EXPECT_GT(laser.at("laser_matched_share"), 0.5);
 }
 
+// Of the scans the laser tracker's odometry gate rejects at bad noise, those whose stretch since
+// the keyframe holds slip the detector missed are the ones where the match was right: on 1240 m^2
+// (docs/tags.md, session 10) 96 % of those matches were nearer the true motion than the odometry,
+// 2 % of the others. If the missed slip were counted at the wrong states (or the flagged ones),
+// the two shares would not part.
+TEST(KleinerFig3abColumns, GatedMatchesAreRightWhereTheDetectorMissedSlip) {
+  const Params cell{{"map", "263"}, {"noise", "bad"}, {"tracker", "laser"},
+                    {"drops", "preset"}, {"tour", "search"}};
+  const RunSpec spec{.params = cell, .repetition = 2, .seed = run_seed(1, cell, 2),
+                     .master_seed = 1};
+  const std::map<std::string, double> laser = find_experiment("kleiner-fig3ab").run(spec);
+  const double gated = laser.at("laser_gated_share");
+  const double slip = laser.at("laser_gated_missed_slip_share");
+  const double slip_better = laser.at("laser_gated_missed_slip_match_better_share");
+  const double other_better = laser.at("laser_gated_other_match_better_share");
+  ASSERT_GT(gated, 0.0);
+  ASSERT_GT(slip, 0.05);
+  EXPECT_GT(slip_better, 0.8);
+  EXPECT_LT(other_better, 0.2);
+  // The overall share is the mix of the two.
+  EXPECT_NEAR(laser.at("laser_gated_match_better_share"),
+              slip * slip_better + (1.0 - slip) * other_better, 1e-12);
+}
+
 // The laser tracker fuses with the robot's own motion noise (motion_noise_of): with the default
 // (2.5 cm per keyframe step against encoders ~3 mm off at medium) it trusted the matches over
 // the encoders and lost to the odometry tracker on this drive (0.144 m against 0.107 m);
