@@ -176,8 +176,8 @@ const std::vector<std::string> kUtilitySettings{
     "none",        "full",          "rfid",       "rfid_g0.3", "rfid_g3", "rfid_r2.5",
     "rfid_g3_r2.5", "rfid_s4",      "rfid_s1",    "rfid_sat",  "rfid_g3_sat", "rfid_m0.5",
     "rfid_m1",     "rfid_open",     "rfid_unseen", "rfid_los", "rfid_once", "rfid_own",
-    "rfid_k0",     "rfid_d0",       "rfid_s1.5",  "rfid_s2_n1", "rfid_c16", "rfid_c16_x0",
-    "rfid_c12_w2", "rfid_c16_x2"};
+    "rfid_k0",     "rfid_d0",       "rfid_s1.5",  "rfid_s2_n1", "rfid_c0", "rfid_c16_w1.5",
+    "rfid_x0",     "rfid_x2"};
 // The cells where session 3 could not tell rfid from none, and two where it could; the two
 // teams of two on the large maps, where the magazine runs out, and two cells session 4 left
 // undecided (session 5); the default sweep's three undecided cells and the largest team on

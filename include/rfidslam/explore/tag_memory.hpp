@@ -23,8 +23,9 @@ struct TagMemoryConfig {
   double epsilon_m = 5.0;     ///< a tag carries locations within this distance of itself [m]
   /// Coarse map (tag layout version 2): each tag carries coarse_cells x coarse_cells cells of
   /// coarse_cell_m around itself, one bit each (explored or not); 0 = none (version 1 tags).
-  int coarse_cells = 0;
-  double coarse_cell_m = 1.5;  ///< a multiple of 0.1 m, 0.1 .. 25.5 [m]
+  /// 12 x 2 m (24 m, 184 bits with its header): docs/exploration.md, session 10.
+  int coarse_cells = 12;
+  double coarse_cell_m = 2.0;  ///< a multiple of 0.1 m, 0.1 .. 25.5 [m]
   /// A robot's own map counts a coarse cell explored with known free space, no frontier cell
   /// and at most this share of its map cells unknown (walls split cells: a room behind the wall
   /// of a mapped corridor is not explored) [-]
