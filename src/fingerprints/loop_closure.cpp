@@ -10,6 +10,8 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
+#include "rfidslam/core/random.hpp"
+
 namespace rfidslam::fingerprints {
 namespace {
 
@@ -95,10 +97,40 @@ std::size_t horizon_from(const std::vector<Posting>& list, std::size_t from, std
 
 }  // namespace
 
+std::uint32_t TagIndex::SlotMap::find(std::uint64_t tag) const {
+  if (entries_.empty()) return kNoList;
+  const std::size_t mask = entries_.size() - 1;
+  for (std::size_t k = mix64(tag) & mask;; k = (k + 1) & mask) {  // load <= 1/2: ends
+    const Entry& e = entries_[k];
+    if (e.list == kNoList || e.tag == tag) return e.list;
+  }
+}
+
+std::pair<std::uint32_t, bool> TagIndex::SlotMap::try_emplace(std::uint64_t tag,
+                                                              std::uint32_t list) {
+  if (2 * (size_ + 1) > entries_.size()) grow();
+  const std::size_t mask = entries_.size() - 1;
+  for (std::size_t k = mix64(tag) & mask;; k = (k + 1) & mask) {
+    Entry& e = entries_[k];
+    if (e.list != kNoList && e.tag != tag) continue;
+    if (e.list != kNoList) return {e.list, false};
+    e = {tag, list};
+    ++size_;
+    return {list, true};
+  }
+}
+
+void TagIndex::SlotMap::grow() {
+  std::vector<Entry> old(std::max<std::size_t>(16, 2 * entries_.size()));
+  std::swap(old, entries_);
+  size_ = 0;
+  for (const Entry& e : old) {
+    if (e.list != kNoList) try_emplace(e.tag, e.list);
+  }
+}
+
 std::uint32_t TagIndex::slot_of(std::uint64_t tag, std::size_t antenna) const {
-  const AntennaLists& at = antennas_[antenna];
-  const auto it = at.slot.find(tag);
-  return it == at.slot.end() ? kNoList : it->second;
+  return antennas_[antenna].slot.find(tag);
 }
 
 std::size_t TagIndex::postings() const {
@@ -126,9 +158,9 @@ void TagIndex::post(AntennaLists& to, std::uint32_t added, const SparseCounts& v
   for (const TagWeight& e : v) {
     const double w = e.weight / length;
     if (w < min_weight_) continue;
-    const auto [it, fresh] = to.slot.try_emplace(e.tag.value, std::uint32_t(to.lists.size()));
+    const auto [list, fresh] = to.slot.try_emplace(e.tag.value, std::uint32_t(to.lists.size()));
     if (fresh) to.lists.emplace_back();
-    to.lists[it->second].push_back({added, float(w)});
+    to.lists[list].push_back({added, float(w)});
     ++to.postings;
   }
 }

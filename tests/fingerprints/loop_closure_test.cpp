@@ -128,6 +128,24 @@ TEST(TagIndex, MatchesTagsOnlyOnTheSameAntenna) {
   EXPECT_EQ(index.query(both, 3, q), (std::vector<std::size_t>{2}));
 }
 
+TEST(TagIndex, FindsEveryListAmongManyTagsIncludingTheExtremeIds) {
+  // Session 10: the tag -> list map is open addressing, grown from 16 slots; ids 0 and 2^64 - 1
+  // and ids that differ only in their high bits are tags like any other.
+  std::vector<std::uint64_t> ids = {0, ~std::uint64_t{0}, std::uint64_t{1} << 63};
+  for (std::uint64_t k = 1; k < 3000; ++k) ids.push_back(k * 0x100000000ull + (k % 7));
+  TagIndex index;
+  for (std::size_t n = 0; n < ids.size(); ++n) {
+    index.add(n, fingerprint(double(n), 0, {counts({{ids[n], 1.0}})}));
+  }
+  const IndexQuery q{.count = 1, .max_posting = 100, .visit_window_m = 0.0};
+  for (std::size_t n = 0; n < ids.size(); n += 7) {
+    const Fingerprint f = fingerprint(1e6, 0, {counts({{ids[n], 2.0}})});
+    EXPECT_EQ(index.query(f, ids.size(), q), (std::vector<std::size_t>{n})) << n;
+  }
+  const Fingerprint unknown = fingerprint(1e6, 0, {counts({{12345, 1.0}})});
+  EXPECT_TRUE(index.query(unknown, ids.size(), q).empty());
+}
+
 TEST(TagIndex, MatchesBruteForceGreedyBySummedCosine) {
   const std::vector<Fingerprint> f = random_fingerprints(3, 300, 2, 60, 6, 0.2, 0.5);
   // Without and with a gate (session 8: gated scores are set aside before the sort).

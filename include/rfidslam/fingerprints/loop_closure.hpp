@@ -5,7 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "rfidslam/fingerprints/config.hpp"
@@ -104,10 +104,28 @@ class TagIndex {
     float weight = 0.0f;      ///< entry weight / norm of the antenna vector
   };
   using List = std::vector<Posting>;
+  /// Tag id -> list, open addressing with linear probing at load <= 1/2 (session 10: a
+  /// std::unordered_map's bucket and node were two cold loads per list new to a query).
+  class SlotMap {
+   public:
+    /// The list of `tag`, or kNoList.
+    std::uint32_t find(std::uint64_t tag) const;
+    /// The list of `tag`, inserting `list` (< kNoList) if it has none; true if inserted.
+    std::pair<std::uint32_t, bool> try_emplace(std::uint64_t tag, std::uint32_t list);
+
+   private:
+    struct Entry {
+      std::uint64_t tag = 0;
+      std::uint32_t list = 0xffffffffu;  ///< kNoList: empty
+    };
+    void grow();
+    std::vector<Entry> entries_;
+    std::size_t size_ = 0;
+  };
   /// The posting lists of one antenna (session 8: one slot map per antenna, so that the
   /// antennas are built in parallel).
   struct AntennaLists {
-    std::unordered_map<std::uint64_t, std::uint32_t> slot;  ///< tag id -> list
+    SlotMap slot;  ///< tag id -> list
     std::vector<List> lists;
     std::size_t postings = 0;
   };
