@@ -37,45 +37,6 @@ SyntheticConfig warehouse(std::size_t inquiries) {
   return c;
 }
 
-/// The configuration used at scale: inverted index (summed-cosine top partners, one per
-/// earlier visit, gated), bounded training sample, keyframe graph.
-FingerprintConfig scalable() {
-  FingerprintConfig c;
-  c.search = CandidateSearch::kInvertedIndex;
-  c.max_training_samples = 50000;
-  c.index_candidates_per_query = 4;
-  c.index_max_posting = 512;  // at coarse stride 2: the same ~50 earlier visits as 1024 at 1
-  c.index_visit_window_m = 2.0;
-  c.index_stride = 1;  // stride 2 halves search cost but loop recall falls to 0.42 (docs)
-  c.index_coarse_stride = 2;  // coarse-to-fine: loop recall 0.978 as at 1 (docs)
-  // Faint entries (weight / norm < 0.1: 46 % of the entries, 6 % of the squared norm) are
-  // neither posted nor looked up: a query reads ~3x fewer postings (docs, session 5).
-  c.index_min_weight = 0.1;
-  // Partners with s_ij < 2.5 (of at most 4) are not classified: session 5's 1.5 took -20 %
-  // pairs, 2.5 another -11 %; no candidate lost at 3000, the same loops at 10^5 (docs).
-  c.index_min_score = 2.5;
-  // A vertex per 10 m of travel: factor flops x0.6 of 5 m's at 10^5, error 0.51 against
-  // 0.52 m (docs, session 6).
-  c.graph_keyframe_spacing_m = 10.0;
-  c.graph_orientation_first = true;  // the synthetic odometry drifts ~100 rad per 25 km
-  // From the orientation-first start dog-leg's third step changes chi2 by < 1e-4 relative: stop
-  // there (3 factorisations instead of 4, the same chi2 and error at 10^4 and 10^5).
-  c.optimizer.function_tolerance = 1e-4;
-  // Reduced pose graph (session 7): revisits join the places of earlier keyframes, so the
-  // graph solved follows the area; then 50 Gauss-Seidel sweeps on the keyframe graph and two
-  // dog-leg iterations on it from there: at 3 x 10^5 the keyframe graph's error (0.862 m) in
-  // 0.76x its optimisation CPU; without the two, 1.007 m (docs, session 7).
-  c.graph_reduced = true;
-  c.graph_polish_iterations = 2;
-  // CHOLMOD's supernodal Cholesky (dense fronts through BLAS) for the reduced solve and the
-  // polish: at 10^6 the keyframe graph's fill makes it x0.63 the block Cholesky's optimisation
-  // CPU (7.3 against 11.7 s, the same 23 576 loops, error 1.6112947752 m against block's
-  // 1.6112947752: rounding differs from the 11th digit; BM_LinearSolver, session 10); at 10^5
-  // it is 0.06-0.12 s slower (0.508600911 m in both).
-  c.optimizer.linear_solver = graph::LinearSolverType::kCholmodSupernodal;
-  return c;
-}
-
 /// Mean position error per inquiry after rigid alignment to the truth [m].
 double mean_error_m(const std::vector<Pose2>& poses, const Run& run) {
   std::vector<eval::PosePair> pairs;
@@ -105,7 +66,7 @@ double peak_rss_gib() {
 void BM_PipelineScale(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   const Run run = synthetic_uhf_run(warehouse(n));
-  const FingerprintConfig config = scalable();
+  const FingerprintConfig config = scale_config();
   FingerprintSlamResult r;
   std::size_t pairs = 0;
   std::size_t postings = 0;
@@ -160,7 +121,7 @@ BENCHMARK(BM_PipelineScale)
 void BM_KeyframeVsFullGraph(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   const Run run = synthetic_uhf_run(warehouse(n));
-  const FingerprintConfig keyed = scalable();
+  const FingerprintConfig keyed = scale_config();
   FingerprintConfig full = keyed;
   full.graph_keyframe_spacing_m = 0.0;
   full.graph_reduced = false;
@@ -216,7 +177,7 @@ double factor_flops(const graph::PoseGraph& g) {
 
 /// Settings of the graph and the gate on the same run (keyframe spacing in m / the
 /// optimiser's function tolerance exponent / index_min_score x 10; the first row is session 5's
-/// scale setting, the last this session's scalable()): loops, false loops, pairs classified,
+/// scale setting, the last this session's scale_config()): loops, false loops, pairs classified,
 /// mean error, final chi2, iterations, optimisation CPU, the native back end's factorisation
 /// seconds and factor_flops. The run is prepared again only when the gate changes.
 void BM_KeyframeGraphOptions(benchmark::State& state) {
@@ -233,7 +194,7 @@ void BM_KeyframeGraphOptions(benchmark::State& state) {
     std::optional<double> prepared_for;
     PreparedRun prepared;
     for (const Setting& s : settings) {
-      FingerprintConfig c = scalable();
+      FingerprintConfig c = scale_config();
       c.graph_reduced = false;  // session 6's keyframe graph (BM_ReducedGraph compares)
       c.index_min_score = s.gate;
       if (prepared_for != s.gate) {
@@ -286,9 +247,9 @@ void BM_ReducedGraph(benchmark::State& state) {
       {"full", false, 0, 0},        {"reduced0", true, 0, 0},    {"reduced50", true, 50, 0},
       {"reduced200", true, 200, 0}, {"polish1", true, 50, 1},    {"polish2", true, 50, 2}};
   for (auto _ : state) {
-    const PreparedRun prepared = prepare_run(run, scalable());
+    const PreparedRun prepared = prepare_run(run, scale_config());
     for (const Setting& s : settings) {
-      FingerprintConfig c = scalable();
+      FingerprintConfig c = scale_config();
       c.graph_reduced = s.reduced;
       c.graph_relax_sweeps = s.sweeps;
       c.graph_polish_iterations = s.polish;
@@ -328,9 +289,9 @@ void BM_LinearSolver(benchmark::State& state) {
       {"cholmod", graph::LinearSolverType::kCholmodSupernodal},
       {"ldlt", graph::LinearSolverType::kSimplicialLdlt}};
   for (auto _ : state) {
-    const PreparedRun prepared = prepare_run(run, scalable());
+    const PreparedRun prepared = prepare_run(run, scale_config());
     for (const auto& [name, type] : solvers) {
-      FingerprintConfig c = scalable();
+      FingerprintConfig c = scale_config();
       c.optimizer.linear_solver = type;
       const FingerprintSlamResult r = estimate(prepared, c);
       const std::string tag = "_" + name;
@@ -380,7 +341,7 @@ double share_found(const std::vector<LoopClosure>& reference, const std::vector<
 void BM_IndexRecallVsExhaustive(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   const Run run = synthetic_uhf_run(warehouse(n));
-  FingerprintConfig exhaustive = scalable();
+  FingerprintConfig exhaustive = scale_config();
   exhaustive.search = CandidateSearch::kExhaustive;
   struct Setting {
     std::size_t partners;
@@ -404,7 +365,7 @@ void BM_IndexRecallVsExhaustive(benchmark::State& state) {
     state.counters["exhaustive_loops"] = double(e.loop_closures.size());
     state.counters["exhaustive_search_cpu_s"] = e.cpu_times.candidates_s + e.cpu_times.classify_s;
     for (const Setting& s : settings) {
-      FingerprintConfig indexed = scalable();
+      FingerprintConfig indexed = scale_config();
       indexed.index_candidates_per_query = s.partners;
       indexed.index_max_posting = s.cap;
       indexed.index_visit_window_m = s.window_m;

@@ -188,6 +188,31 @@ G2O
     grep -q "missing/plans.csv" "$tmp/err" || fail "error does not name the path: $(cat "$tmp/err")"
     [[ ! -e "$tmp/bad" && ! -e "$tmp/missing" ]] || fail "output left behind after an error"
     ;;
+  fingerprints_preset)
+    # --preset scale runs the setting the scale bench measures (library scale_config): among
+    # others a keyframe graph, so graph.g2o has fewer vertices than the paper's one per
+    # inquiry; --search still overrides the preset's; an unknown preset is a usage error.
+    "$rfidslam" simulate --generate 150 --seed 3 --out "$tmp/run" > /dev/null \
+      || fail "simulate exited $?"
+    "$rfidslam" slam fingerprints "$tmp/run" --out "$tmp/paper" > /dev/null \
+      || fail "slam fingerprints exited $?"
+    "$rfidslam" slam fingerprints "$tmp/run" --preset scale --out "$tmp/scale" > /dev/null \
+      || fail "slam fingerprints --preset scale exited $?"
+    "$rfidslam" slam fingerprints "$tmp/run" --preset scale --search exhaustive \
+      --out "$tmp/scale_exhaustive" > /dev/null \
+      || fail "slam fingerprints --preset scale --search exhaustive exited $?"
+    paper_v=$(grep -c '^VERTEX_SE2' "$tmp/paper/graph.g2o")
+    scale_v=$(grep -c '^VERTEX_SE2' "$tmp/scale/graph.g2o")
+    [[ $paper_v -gt 100 && $scale_v -gt 1 && $scale_v -lt $((paper_v / 10)) ]] \
+      || fail "vertices: paper $paper_v, scale $scale_v (expected a keyframe graph)"
+    cmp -s "$tmp/scale/loop_closures.csv" "$tmp/scale_exhaustive/loop_closures.csv" \
+      && fail "--search exhaustive did not change the scale preset's candidates"
+    "$rfidslam" slam fingerprints "$tmp/run" --preset warehouse --out "$tmp/bad" > /dev/null 2> "$tmp/err"
+    code=$?
+    [[ $code -eq 2 ]] || fail "--preset warehouse exited $code, expected 2"
+    grep -q -- "--preset" "$tmp/err" || fail "error does not name the flag: $(cat "$tmp/err")"
+    [[ ! -e "$tmp/bad" ]] || fail "output left behind for --preset warehouse"
+    ;;
   track_normal_angle)
     # --normal-angle-limit reaches the scan matcher (config.json, in radians), 180 deg is the
     # default (off: the same trajectory), 90 deg changes the matches; values outside [0, 180]

@@ -133,4 +133,10 @@ struct FingerprintConfig {
   void validate() const;
 };
 
+/// The setting for long runs (10^4 inquiries and more; bench/fingerprints_bench.cpp measures it
+/// from 10^3 to 10^6): inverted-index candidates (summed-cosine top partners, one per earlier
+/// visit, gated), a bounded training sample, a reduced keyframe graph started orientation-first
+/// and solved by CHOLMOD. Every other parameter is the paper's.
+FingerprintConfig scale_config();
+
 }  // namespace rfidslam::fingerprints
