@@ -421,7 +421,7 @@ bool RobotExplorer::coarse_explored(const CellIndex& lattice_cell) const {
   const MapLimits& limits = map_.limits();
   if (!lattice.contains(lattice_cell)) return false;
   // The map cells whose centres lie in the lattice cell: x + 0.5 >= (lo - origin) / res.
-  const Vec2 lo = lattice.center_of(lattice_cell) - 0.5 * Vec2::Constant(lattice.resolution_m());
+  const Vec2 lo = lattice.corner_of(lattice_cell);
   const Vec2 hi = lo + Vec2::Constant(lattice.resolution_m());
   auto first = [&](double v, double origin) {
     return static_cast<int>(std::ceil((v - origin) / limits.resolution_m() - 0.5));

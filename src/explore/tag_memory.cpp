@@ -215,7 +215,7 @@ void read_window(RobotMemory& memory, const CoarseWindow& window, const Vec2& ta
       const CellIndex last = lattice.cell_of(hi - Vec2(tol, tol));
       for (int ly = first.y; ly <= last.y; ++ly) {
         for (int lx = first.x; lx <= last.x; ++lx) {
-          const Vec2 cell_lo = lattice.center_of({lx, ly}) - 0.5 * Vec2::Constant(lattice.resolution_m());
+          const Vec2 cell_lo = lattice.corner_of({lx, ly});
           const Vec2 cell_hi = cell_lo + Vec2::Constant(lattice.resolution_m());
           if ((cell_lo.array() >= lo.array() - tol).all() && (cell_hi.array() <= hi.array() + tol).all()) {
             memory.add_explored({lx, ly});
@@ -236,7 +236,7 @@ CoarseWindow write_window(RobotMemory& memory, const Vec2& tag_position,
   CoarseWindow window;
   window.cell_m = lattice.resolution_m();
   window.cells = n;
-  window.corner_m = lattice.center_of(first) - 0.5 * Vec2::Constant(window.cell_m) - tag_position;
+  window.corner_m = lattice.corner_of(first) - tag_position;
   window.explored.assign(static_cast<std::size_t>(n * n), 0);
   for (int y = 0; y < n; ++y) {
     for (int x = 0; x < n; ++x) {

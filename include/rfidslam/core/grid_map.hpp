@@ -51,6 +51,10 @@ class MapLimits {
   Vec2 center_of(const CellIndex& c) const {
     return origin_m_ + resolution_m_ * Vec2(c.x + 0.5, c.y + 0.5);
   }
+  /// The world point at the lower-left corner of a cell.
+  Vec2 corner_of(const CellIndex& c) const {
+    return origin_m_ + resolution_m_ * Vec2(c.x, c.y);
+  }
   bool contains(const CellIndex& c) const {
     return c.x >= 0 && c.y >= 0 && c.x < width_ && c.y < height_;
   }

@@ -116,7 +116,7 @@ class TagIndex {
    private:
     struct Entry {
       std::uint64_t tag = 0;
-      std::uint32_t list = 0xffffffffu;  ///< kNoList: empty
+      std::uint32_t list = kNoList;  ///< kNoList: empty
     };
     void grow();
     std::vector<Entry> entries_;
