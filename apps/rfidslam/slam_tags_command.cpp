@@ -1,4 +1,5 @@
-// `rfidslam slam tags RUN... --out OUT [--nonlinear] [--no-scan-matching] [--slip-model M]`:
+// `rfidslam slam tags RUN... --out OUT [--nonlinear] [--no-scan-matching] [--laser-loops]
+// [--slip-model M]`:
 // Kleiner's RFID tag SLAM on one or several runs (merged through shared tags).
 #include <iostream>
 #include <optional>
@@ -16,6 +17,7 @@ struct Args {
   std::string out;
   bool nonlinear = false;
   bool no_scan_matching = false;
+  bool laser_loops = false;
   std::string slip_model;  ///< from `rfidslam train-slip`; none = no slip detection
 };
 
@@ -25,6 +27,7 @@ void run(const Args& args) {
   experiments::TagSlamPipelineConfig config;
   config.slam.variant = args.nonlinear ? tags::Variant::kNonlinear : tags::Variant::kLinear;
   config.tracker.use_scan_matching = !args.no_scan_matching;
+  config.slam.laser_loops.enabled = args.laser_loops;
   const std::optional<tracking::SlipModel> model = experiments::read_slip_model(args.slip_model);
   const auto result = experiments::run_tag_slam_pipeline(runs, config, model ? &*model : nullptr);
   experiments::write_tag_slam_outputs(args.out, result, config);
@@ -40,6 +43,9 @@ void add_slam_tags_command(CLI::App& parent) {
   cmd->add_flag("--nonlinear", args->nonlinear, "estimate orientation too (non-linear variant)");
   cmd->add_flag("--no-scan-matching", args->no_scan_matching,
                 "track with odometry and IMU only (the paper's Fig. 3 setting)");
+  cmd->add_flag("--laser-loops", args->laser_loops,
+                "also close loops where the laser revisits a place (scan matching against the "
+                "earlier visit; beyond the paper, docs/tags.md session 11)");
   cmd->add_option("--slip-model", args->slip_model,
                   "slip detector from 'rfidslam train-slip' (default: no slip detection)");
   cmd->callback([args] { run(*args); });

@@ -434,10 +434,32 @@ std::uint64_t simulation_seed(const RunSpec& spec) {
   return run_seed(spec.master_seed, simulated, spec.repetition);
 }
 
+// Beyond the paper (docs/tags.md, session 11): the linear correction again with the laser's own
+// loops (tags::LaserLoopConfig), where the robot revisits a place without passing a tag. The
+// run's other columns stay the tag graph's alone, so the decomposition compares the same oracles.
+std::map<std::string, double> laser_loop_columns(const std::vector<Run>& runs,
+                                                 TagSlamPipelineConfig config,
+                                                 TagSlamPipelineResult& r) {
+  config.slam.variant = tags::Variant::kLinear;
+  config.slam.optimizer.robust = {};
+  config.slam.laser_loops.enabled = true;
+  correct_runs(runs, config, r);
+  const RobotOutcome& robot = r.robots.front();
+  const tags::LaserLoopSummary& loops = r.team.group_laser_loops.front();
+  return {{"corrected_laser_loops_mean_m", mean_error(robot.corrected_errors)},
+          {"corrected_laser_loops_final_m",
+           robot.corrected_errors ? robot.corrected_errors->final_position_m : std::nan("")},
+          {"tag_error_laser_loops_m", mean_error(r.tag_errors_after)},
+          {"laser_loops_candidates", static_cast<double>(loops.candidates)},
+          {"laser_loops_accepted", static_cast<double>(loops.accepted)},
+          {"laser_loops_dropped", static_cast<double>(loops.dropped)},
+          {"correction_laser_loops_s", r.slam_seconds}};
+}
+
 // One simulated run, tracked as the cell's "tracker" says (odometry: the four encoders, the
 // IMU and the slip detector, the paper's Fig. 3 setting of correcting odometry-based
 // trajectories; laser: the same plus scan matching, as the paper's robot had a laser), then
-// corrected with the linear and with the non-linear variant.
+// corrected with the linear and with the non-linear variant (laser: and with the laser loops).
 std::map<std::string, double> fig3ab_run(const RunSpec& spec) {
   const std::string& map = spec.params.at("map");
   KleinerScenario scenario{.noise = noise_level(spec.params.at("noise")),
@@ -510,6 +532,7 @@ std::map<std::string, double> fig3ab_run(const RunSpec& spec) {
   out["corrected_nonlinear_mean_m"] = mean_error(r.robots.front().corrected_errors);
   out["tag_error_nonlinear_m"] = mean_error(r.tag_errors_after);
   out["correction_nonlinear_s"] = r.slam_seconds;
+  if (config.tracker.use_scan_matching) out.merge(laser_loop_columns(runs, config, r));
   return out;
 }
 

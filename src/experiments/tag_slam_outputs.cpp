@@ -111,6 +111,12 @@ ordered_json tag_slam_metrics(const TagSlamPipelineResult& r, const TagSlamPipel
                       {"initial_chi2", s.initial_chi2},
                       {"final_chi2", s.final_chi2},
                       {"message", s.message}});
+    if (c.slam.laser_loops.enabled && g < r.team.group_laser_loops.size()) {
+      const tags::LaserLoopSummary& l = r.team.group_laser_loops[g];
+      groups.back()["laser_loops"] = {{"candidates", l.candidates}, {"low_score", l.low_score},
+                                      {"gated", l.gated},           {"accepted", l.accepted},
+                                      {"dropped", l.dropped}};
+    }
   }
   return {{"command", "slam tags"},
           {"variant", c.slam.variant == tags::Variant::kLinear ? "linear" : "nonlinear"},

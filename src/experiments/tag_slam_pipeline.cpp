@@ -149,8 +149,14 @@ void correct_runs(const std::vector<Run>& runs,
     throw std::invalid_argument("correct_runs: one tracked robot per run expected");
   }
   std::vector<tags::RobotLog> logs;
-  for (const RobotOutcome& robot : result.robots) {
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    const RobotOutcome& robot = result.robots[r];
     logs.push_back({robot.name, robot.tracked, robot.track.tag_passages});
+    // The laser loops need the scans and the tracker's pose at each (one per scan).
+    if (config.slam.laser_loops.enabled && robot.track.poses.size() == runs[r].scans.size()) {
+      logs.back().laser = {robot.track.poses, runs[r].scans,
+                           runs[r].info.robot_description.T_robot_laser};
+    }
   }
   auto start = Clock::now();
   result.team = tags::run_team_tag_slam(logs, slam_config_for(runs, config.slam));

@@ -1,10 +1,14 @@
 #include "rfidslam/tags/tag_graph.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <string>
 
 #include "rfidslam/core/errors.hpp"
+#include "rfidslam/tracking/pose_filter.hpp"
 
 namespace rfidslam::tags {
 namespace {
@@ -63,6 +67,55 @@ std::size_t count_loop_closures(const std::vector<TagPassages>& sequences) {
   return loops;
 }
 
+// A vertex of a sequence's chain: a passage or a keyframe (index into its list), in time order.
+struct ChainNode {
+  bool passage = true;
+  std::size_t index = 0;
+  double t_s = 0.0;
+  Pose2 pose;
+  Cov3 cov_since_tag = Cov3::Zero();  // covariance since the previous passage
+};
+
+std::vector<ChainNode> chain_of(const TagPassages& passages,
+                                const std::vector<LoopKeyframe>& keyframes) {
+  std::vector<ChainNode> chain;
+  for (std::size_t k = 0; k < passages.size(); ++k) {
+    chain.push_back({true, k, passages[k].t_s, passages[k].pose.pose, passages[k].displacement_cov});
+  }
+  for (std::size_t k = 0; k < keyframes.size(); ++k) {
+    chain.push_back({false, k, keyframes[k].t_s, keyframes[k].tracked, keyframes[k].cov_since_tag});
+  }
+  std::stable_sort(chain.begin(), chain.end(),
+                   [](const ChainNode& a, const ChainNode& b) { return a.t_s < b.t_s; });
+  return chain;
+}
+
+// Positive semi-definite part of a symmetric matrix.
+Cov3 positive_part(const Cov3& c) {
+  const Eigen::SelfAdjointEigenSolver<Mat3> es(0.5 * (c + c.transpose()));
+  const Vec3 values = es.eigenvalues().cwiseMax(0.0);
+  return es.eigenvectors() * values.asDiagonal() * es.eigenvectors().transpose();
+}
+
+// The SE(2) edge between consecutive chain vertices u -> v: relative pose in u's frame. The
+// covariance since the previous passage at v, minus u's carried to v when u is a keyframe
+// (l_v = l_u (+) r, so C_v = J_a C_u J_a^T + C_r); rotated into the frame of v (g2o's error
+// t2v(Z^-1 Xu^-1 Xv) expresses the translation error in the measurement's end frame).
+void add_chain_edge(const ChainNode& u, const ChainNode& v, VertexId from, VertexId to,
+                    const TagGraphConfig& config, TagGraph& out) {
+  Cov3 C = v.cov_since_tag;
+  if (!u.passage) {
+    Mat3 J_a;
+    tracking::compose_additive(u.pose.vector(), u.pose.between(v.pose).vector(), &J_a);
+    C = positive_part(v.cov_since_tag - J_a * u.cov_since_tag * J_a.transpose());
+  }
+  Mat3 J = Mat3::Identity();
+  J.topLeftCorner<2, 2>() = v.pose.rotation().transpose();
+  C = J * C * J.transpose();
+  const Vec3 floor(config.min_sigma_m, config.min_sigma_m, config.min_yaw_sigma_rad);
+  out.graph.add_edge(graph::PoseEdge{from, to, u.pose.between(v.pose), information_of<3>(C, floor)});
+}
+
 }  // namespace
 
 void TagGraphConfig::validate() const {
@@ -119,33 +172,56 @@ TagGraph build_linear_tag_graph(const std::vector<TagPassages>& sequences,
 
 TagGraph build_nonlinear_tag_graph(const std::vector<TagPassages>& sequences,
                                    const TagGraphConfig& config) {
+  return build_nonlinear_tag_graph(sequences, {}, config);
+}
+
+TagGraph build_nonlinear_tag_graph(const std::vector<TagPassages>& sequences,
+                                   const std::vector<SequenceLoops>& loops,
+                                   const TagGraphConfig& config) {
   config.validate();
+  if (!loops.empty() && loops.size() != sequences.size()) {
+    throw std::invalid_argument("build_nonlinear_tag_graph: loops for " +
+                                std::to_string(loops.size()) + " of " +
+                                std::to_string(sequences.size()) + " sequences");
+  }
   TagGraph out;
   add_tag_vertices(sequences, config, out);
   out.loop_closures = count_loop_closures(sequences);
-  const auto first_pose_id = static_cast<std::int64_t>(out.tag_order.size());
+  std::int64_t next_id = static_cast<std::int64_t>(out.tag_order.size());
   const Vec2 antenna_sigma(config.antenna_along_sigma_m, config.antenna_across_sigma_m);
   const Info2 antenna_info = antenna_sigma.cwiseAbs2().cwiseInverse().asDiagonal();
-  const Vec3 floor(config.min_sigma_m, config.min_sigma_m, config.min_yaw_sigma_rad);
-  for (const TagPassages& passages : sequences) {
-    for (std::size_t k = 0; k < passages.size(); ++k) {
-      const TagPassage& p = passages[k];
-      const VertexId id{first_pose_id + static_cast<std::int64_t>(out.passage_vertex.size())};
-      out.passage_vertex.push_back(id);
-      out.graph.add_pose({id, p.pose.pose, out.passage_vertex.size() == 1});
-      out.graph.add_edge(graph::PosePointEdge{id, out.tag_vertex.at(p.tag), config.antenna_offset_m,
-                                              antenna_info});
-      if (k == 0) continue;
-      // Relative pose in the earlier passage's frame. g2o's error t2v(Z^-1 Xi^-1 Xj) expresses
-      // the translation error in the frame of the measurement's end, i.e. of the later pose:
-      // the world-frame covariance accumulated since the earlier passage is rotated into it.
-      const Pose2& from = passages[k - 1].pose.pose;
+  for (std::size_t s = 0; s < sequences.size(); ++s) {
+    const SequenceLoops none;
+    const SequenceLoops& sl = loops.empty() ? none : loops[s];
+    const std::vector<ChainNode> chain = chain_of(sequences[s], sl.keyframes);
+    out.keyframe_vertex.emplace_back(sl.keyframes.size(), VertexId{0});
+    for (std::size_t c = 0; c < chain.size(); ++c) {
+      const ChainNode& n = chain[c];
+      const VertexId id{next_id++};
+      const bool gauge = out.graph.poses().empty();  // the first passage
+      if (n.passage) {
+        out.passage_vertex.push_back(id);
+        out.graph.add_pose({id, n.pose, gauge});
+        out.graph.add_edge(graph::PosePointEdge{id, out.tag_vertex.at(sequences[s][n.index].tag),
+                                                config.antenna_offset_m, antenna_info});
+      } else {
+        out.keyframe_vertex.back()[n.index] = id;
+        out.graph.add_pose({id, n.pose, gauge});
+      }
+      if (c > 0) add_chain_edge(chain[c - 1], n, VertexId{id.value - 1}, id, config, out);
+    }
+    out.laser_loop_edges.emplace_back();
+    for (const LaserLoop& loop : sl.loops) {
+      // The match's covariance is of the pose of `to` in the frame of `from`; g2o's error is
+      // in the frame of the measurement's end: rotate the translation part into it.
       Mat3 J = Mat3::Identity();
-      J.topLeftCorner<2, 2>() = p.pose.pose.rotation().transpose();
-      const Cov3 C = J * p.displacement_cov * J.transpose();
-      const VertexId previous = out.passage_vertex[out.passage_vertex.size() - 2];
-      out.graph.add_edge(
-          graph::PoseEdge{previous, id, from.between(p.pose.pose), information_of<3>(C, floor)});
+      J.topLeftCorner<2, 2>() = loop.relative.pose.rotation().transpose();
+      const Cov3 C = J * loop.relative.cov * J.transpose();
+      out.laser_loop_edges.back().push_back(out.graph.pose_edges().size());
+      out.graph.add_edge(graph::PoseEdge{out.keyframe_vertex.back().at(loop.from),
+                                         out.keyframe_vertex.back().at(loop.to),
+                                         loop.relative.pose,
+                                         information_of<3>(C, Vec3::Zero())});
     }
   }
   return out;

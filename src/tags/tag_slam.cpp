@@ -48,6 +48,7 @@ std::vector<PoseCorrection> passage_corrections(const TagGraph& g,
 void TagSlamConfig::validate() const {
   graph.validate();
   optimizer.validate();
+  laser_loops.validate();
 }
 
 std::vector<TagEstimate> read_tags(const TagGraph& g,

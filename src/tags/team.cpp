@@ -1,5 +1,6 @@
 #include "rfidslam/tags/team.hpp"
 
+#include <algorithm>
 #include <map>
 #include <queue>
 #include <set>
@@ -81,6 +82,104 @@ std::string names_of(const std::vector<RobotLog>& robots, const std::vector<std:
   return out;
 }
 
+// Each member's laser loops on its corrected trajectory, keyframes moved into the group frame.
+std::vector<SequenceLoops> laser_loops_of(const std::vector<RobotLog>& robots,
+                                          const std::vector<std::size_t>& members,
+                                          const std::vector<TagPassages>& sequences,
+                                          const TeamSlamResult& out, const LaserLoopConfig& config,
+                                          LaserLoopSummary& summary) {
+  std::vector<SequenceLoops> loops(members.size());
+  for (std::size_t m = 0; m < members.size(); ++m) {
+    const RobotLog& robot = robots[members[m]];
+    if (robot.laser.empty()) continue;
+    LaserLoopResult r =
+        find_laser_loops(robot.laser, sequences[m], out.corrected[members[m]], config);
+    const Vec2& offset = out.initial_offset[members[m]];
+    for (LoopKeyframe& k : r.keyframes) {
+      k.tracked = Pose2(k.tracked.translation() + offset, k.tracked.yaw());
+    }
+    summary.candidates += r.candidates;
+    summary.low_score += r.low_score;
+    summary.gated += r.gated;
+    loops[m] = {std::move(r.keyframes), std::move(r.loops)};
+  }
+  return loops;
+}
+
+// Squared error of a pose edge at the graph's estimate, e = t2v(Z^-1 X_from^-1 X_to).
+double edge_chi2(const graph::PoseGraph& g, const graph::PoseEdge& e) {
+  const Pose2 X = g.pose(e.from).pose.between(g.pose(e.to).pose);
+  Vec3 err = e.measurement.between(X).vector();
+  err.z() = wrap_angle(err.z());
+  return err.dot(e.information * err);
+}
+
+// Drops the loops whose edge residual exceeds the gate; returns how many.
+std::size_t drop_inconsistent_loops(const TagGraph& g, double gate_chi2,
+                                    std::vector<SequenceLoops>& loops) {
+  std::size_t dropped = 0;
+  for (std::size_t s = 0; s < loops.size(); ++s) {
+    std::vector<LaserLoop> kept;
+    for (std::size_t l = 0; l < loops[s].loops.size(); ++l) {
+      const graph::PoseEdge& e = g.graph.pose_edges()[g.laser_loop_edges[s][l]];
+      if (edge_chi2(g.graph, e) <= gate_chi2) {
+        kept.push_back(loops[s].loops[l]);
+      } else {
+        ++dropped;
+      }
+    }
+    loops[s].loops = std::move(kept);
+  }
+  return dropped;
+}
+
+// The group solved again with its laser loops (non-linear graph with keyframes); on success
+// the graph, the solve and the members' corrected trajectories are replaced.
+void close_laser_loops(const std::vector<RobotLog>& robots,
+                       const std::vector<std::size_t>& members,
+                       const std::vector<TagPassages>& sequences,
+                       const std::vector<std::vector<StampedPose>>& tracked,
+                       const TagSlamConfig& config, TagGraph& g, SolveSummary& summary,
+                       LaserLoopSummary& loops_summary, TeamSlamResult& out) {
+  std::vector<SequenceLoops> loops =
+      laser_loops_of(robots, members, sequences, out, config.laser_loops, loops_summary);
+  const auto count = [&] {
+    std::size_t n = 0;
+    for (const SequenceLoops& l : loops) n += l.loops.size();
+    return n;
+  };
+  if (count() == 0) return;
+  TagSlamConfig nonlinear = config;
+  nonlinear.variant = Variant::kNonlinear;
+  TagGraph with_loops = build_nonlinear_tag_graph(sequences, loops, config.graph);
+  SolveSummary s = solve_tag_graph(with_loops, nonlinear);
+  if (!s.solved) return;
+  loops_summary.dropped = drop_inconsistent_loops(with_loops, config.laser_loops.gate_chi2, loops);
+  if (loops_summary.dropped > 0) {
+    if (count() == 0) return;
+    with_loops = build_nonlinear_tag_graph(sequences, loops, config.graph);
+    s = solve_tag_graph(with_loops, nonlinear);
+    if (!s.solved) return;
+  }
+  loops_summary.accepted = count();
+  std::size_t first_passage = 0;
+  for (std::size_t m = 0; m < members.size(); ++m) {
+    std::vector<PoseCorrection> c =
+        passage_corrections(with_loops, sequences[m], nonlinear, first_passage);
+    for (std::size_t k = 0; k < loops[m].keyframes.size(); ++k) {
+      c.push_back({loops[m].keyframes[k].t_s, loops[m].keyframes[k].tracked,
+                   with_loops.graph.pose(with_loops.keyframe_vertex[m][k]).pose});
+    }
+    std::stable_sort(c.begin(), c.end(), [](const PoseCorrection& a, const PoseCorrection& b) {
+      return a.t_s < b.t_s;
+    });
+    out.corrected[members[m]] = correct_trajectory(tracked[m], c);
+    first_passage += sequences[m].size();
+  }
+  g = std::move(with_loops);
+  summary = s;
+}
+
 // Optimises one group and corrects its robots' trajectories (already in the group frame).
 void solve_group(const std::vector<RobotLog>& robots,
                  const std::vector<std::size_t>& members,
@@ -104,6 +203,7 @@ void solve_group(const std::vector<RobotLog>& robots,
   out.group_solve.push_back(summary);
   out.group_tags.push_back(read_tags(g, all, summary.solved && config.tag_covariances));
   if (!summary.solved) {
+    out.group_laser_loops.emplace_back();
     const std::string why = !summary.message.empty() ? summary.message
                             : all.empty()            ? "no tag was passed"
                                                      : "only one tag was passed";
@@ -112,13 +212,22 @@ void solve_group(const std::vector<RobotLog>& robots,
     out.group_graphs.push_back(std::move(g));
     return;
   }
+  std::vector<std::vector<StampedPose>> tracked;  // in the group frame
+  for (const std::size_t r : members) tracked.push_back(out.corrected[r]);
   std::size_t first_passage = 0;
   for (std::size_t m = 0; m < members.size(); ++m) {
     const std::vector<PoseCorrection> c =
         passage_corrections(g, sequences[m], config, first_passage);
-    out.corrected[members[m]] = correct_trajectory(out.corrected[members[m]], c);
+    out.corrected[members[m]] = correct_trajectory(tracked[m], c);
     first_passage += sequences[m].size();
   }
+  LaserLoopSummary loops_summary;
+  if (config.laser_loops.enabled) {
+    close_laser_loops(robots, members, sequences, tracked, config, g, summary, loops_summary, out);
+    out.group_solve.back() = summary;
+    out.group_tags.back() = read_tags(g, all, summary.solved && config.tag_covariances);
+  }
+  out.group_laser_loops.push_back(loops_summary);
   out.group_graphs.push_back(std::move(g));
 }
 

@@ -242,6 +242,22 @@ G2O
       [[ ! -e "$tmp/bad" ]] || fail "output left behind for $bad"
     done
     ;;
+  slam_tags_laser_loops)
+    # --laser-loops closes loops where the laser revisits a place: metrics.json reports them and
+    # the corrected trajectory moves; without the flag there is no laser_loops entry.
+    "$rfidslam" simulate --generate 120 --preset kleiner --tour-length 80 --seed 5 \
+      --out "$tmp/run" > /dev/null || fail "simulate exited $?"
+    "$rfidslam" slam tags "$tmp/run" --out "$tmp/off" > /dev/null || fail "slam tags exited $?"
+    "$rfidslam" slam tags "$tmp/run" --laser-loops --out "$tmp/on" > /dev/null \
+      || fail "slam tags --laser-loops exited $?"
+    grep -q '"laser_loops"' "$tmp/off/metrics.json" && fail "laser_loops reported without the flag"
+    accepted=$(grep -o '"accepted": *[0-9]*' "$tmp/on/metrics.json" | grep -o '[0-9]*$')
+    [[ -n $accepted && $accepted -gt 0 ]] || fail "no laser loop accepted: $(grep -A6 laser_loops "$tmp/on/metrics.json")"
+    cmp -s "$tmp/off/kleiner_0_corrected.tum" "$tmp/on/kleiner_0_corrected.tum" \
+      && fail "the laser loops left the corrected trajectory as it was"
+    cmp -s "$tmp/off/kleiner_0_tracked.tum" "$tmp/on/kleiner_0_tracked.tum" \
+      || fail "the laser loops changed the tracked trajectory"
+    ;;
   *)
     fail "unknown case $case_name"
     ;;

@@ -104,6 +104,12 @@ TEST(KleinerFig3abColumns, TheLaserTrackerCorrectsTheOdometryTwinsDriveBetterAtB
   EXPECT_LT(laser.at("corrected_mean_m"), odometry.at("corrected_mean_m") - 0.05);
   EXPECT_FALSE(odometry.contains("laser_match_nees"));
   EXPECT_GT(laser.at("laser_matched_share"), 0.5);
+  // The laser's own loops (session 11; 263 m^2 bad: lower in 10 of 10 runs) go beside the tag
+  // graph's columns, which they leave as they were; the paper's odometry tracker has none.
+  EXPECT_FALSE(odometry.contains("corrected_laser_loops_mean_m"));
+  EXPECT_GT(laser.at("laser_loops_accepted"), 0.0);
+  EXPECT_LE(laser.at("laser_loops_accepted"), laser.at("laser_loops_candidates"));
+  EXPECT_LT(laser.at("corrected_laser_loops_mean_m"), laser.at("corrected_mean_m"));
 }
 
 // Of the scans the laser tracker's odometry gate rejects at bad noise, those whose stretch since

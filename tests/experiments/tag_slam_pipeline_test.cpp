@@ -80,6 +80,33 @@ TEST(TagSlamPipeline, ATourBackToTheStartPassesItsTagsAgain) {
   EXPECT_LT(robot.corrected_errors->position_m.mean, robot.tracked_errors->position_m.mean + 0.01);
 }
 
+// Laser loops (session 11): the search run revisits places without passing a tag again; its
+// scans there, matched against the earlier visit's, close loops the tag graph does not have.
+TEST(TagSlamPipeline, LaserLoopsLowerTheErrorOfASearchRun) {
+  const rfidslam::Run& run = simulated_search_run();
+  TagSlamPipelineConfig config;  // the laser tracker
+  config.build_map = false;
+  const tracking::SlipModel& slip = kleiner_slip_models(sim::OdometryNoiseLevel::kHigh).tree;
+  TagSlamPipelineResult r = track_runs({run}, config, &slip);
+  correct_runs({run}, config, r);
+  const Trajectory off = r.robots.at(0).corrected;
+  const double off_m = r.robots.at(0).corrected_errors->position_m.mean;
+  EXPECT_EQ(r.team.group_laser_loops.at(0).candidates, 0u);
+  config.slam.laser_loops.enabled = true;
+  correct_runs({run}, config, r);
+  const tags::LaserLoopSummary& loops = r.team.group_laser_loops.at(0);
+  const double on_m = r.robots.at(0).corrected_errors->position_m.mean;
+  EXPECT_GT(loops.accepted, 10u) << "candidates " << loops.candidates;
+  EXPECT_LT(on_m, off_m - 0.02) << "off " << off_m << " on " << on_m;
+  // Off again: the first correction, to the bit.
+  config.slam.laser_loops.enabled = false;
+  correct_runs({run}, config, r);
+  ASSERT_EQ(r.robots.at(0).corrected.size(), off.size());
+  for (std::size_t k = 0; k < off.size(); ++k) {
+    ASSERT_EQ(r.robots.at(0).corrected[k].pose.vector(), off[k].pose.vector()) << k;
+  }
+}
+
 TEST(TagSlamPipeline, MergesATeamThatStartedApartThroughSharedTags) {
   const KleinerScenario scenario{.area_m2 = 120.0,
                                  .noise = sim::OdometryNoiseLevel::kHigh,

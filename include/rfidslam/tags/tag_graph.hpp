@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "rfidslam/graph/pose_graph.hpp"
+#include "rfidslam/tags/laser_loops.hpp"
 #include "rfidslam/tags/tag_passage.hpp"
 
 namespace rfidslam::tags {
@@ -46,6 +47,10 @@ struct TagGraph {
   std::vector<TagId> tag_order;                    ///< tags in order of first passage
   /// Non-linear variant: the SE(2) vertex of each passage (empty for the linear variant).
   std::vector<VertexId> passage_vertex;
+  /// Non-linear variant with laser loops: per sequence, the SE(2) vertex of each keyframe.
+  std::vector<std::vector<VertexId>> keyframe_vertex;
+  /// ... and the index in graph.pose_edges() of each sequence's laser loop edges, in order.
+  std::vector<std::vector<std::size_t>> laser_loop_edges;
   std::size_t loop_closures = 0;  ///< passages of a tag that had been passed before
   std::size_t skipped_edges = 0;  ///< consecutive passages of one tag (no displacement)
 };
@@ -63,6 +68,23 @@ TagGraph build_nonlinear_tag_graph(const TagPassages& passages, const TagGraphCo
 TagGraph build_linear_tag_graph(const std::vector<TagPassages>& sequences,
                                 const TagGraphConfig& config);
 TagGraph build_nonlinear_tag_graph(const std::vector<TagPassages>& sequences,
+                                   const TagGraphConfig& config);
+
+/// A sequence's laser loops for the non-linear graph (laser_loops.hpp): keyframes in time order,
+/// after the sequence's first passage, and the loops between them.
+struct SequenceLoops {
+  std::vector<LoopKeyframe> keyframes;
+  std::vector<LaserLoop> loops;
+};
+
+/// The non-linear graph with keyframe vertices between the passages and laser loop edges
+/// between keyframes (one SequenceLoops per sequence, or none). The chain of each sequence runs
+/// through its passages and keyframes in time order; an edge's covariance is the covariance
+/// since the previous passage at its end minus the one at its start carried along (the tracker
+/// composes it so, tracking::PoseFilter::covariance_since_tag), clipped to be positive
+/// semi-definite. Without keyframes the graph is build_nonlinear_tag_graph's.
+TagGraph build_nonlinear_tag_graph(const std::vector<TagPassages>& sequences,
+                                   const std::vector<SequenceLoops>& loops,
                                    const TagGraphConfig& config);
 
 }  // namespace rfidslam::tags

@@ -22,6 +22,8 @@ struct TagSlamConfig {
   /// robust kernel set here it is then reweighted by optimize() from that solution).
   graph::OptimizerConfig optimizer;
   bool tag_covariances = true;  ///< compute the marginal covariance of every tag
+  /// Loops from the laser (run_team_tag_slam with the robots' scans; run_tag_slam has none).
+  LaserLoopConfig laser_loops;
   void validate() const;
 };
 

@@ -8,6 +8,12 @@
 // translation only. Each robot's frame is first moved onto the group's first robot by the
 // mean offset of the tags they share (breadth-first over robots), then one graph of all
 // passages is optimised (linear or non-linear variant) and every trajectory corrected.
+//
+// With TagSlamConfig::laser_loops on, the loops of each robot's laser (laser_loops.hpp) are then
+// found on those corrected trajectories and the group is solved again as a non-linear graph with
+// keyframe vertices and the loop edges (whatever the variant); loop edges whose residual
+// chi^2 then exceeds the gate are dropped and it is solved once more. The trajectories are
+// corrected from the passages and the keyframes.
 #pragma once
 
 #include <string>
@@ -22,6 +28,17 @@ struct RobotLog {
   std::string name;
   std::vector<StampedPose> tracked;
   TagPassages passages;
+  /// The scans and the tracker's pose at each, for TagSlamConfig::laser_loops (empty: none).
+  LaserLog laser;
+};
+
+/// What the laser loops did in one group (TagSlamConfig::laser_loops).
+struct LaserLoopSummary {
+  std::size_t candidates = 0;  ///< revisits matched
+  std::size_t low_score = 0;   ///< rejected by the match score
+  std::size_t gated = 0;       ///< rejected by the gate against the corrected estimate
+  std::size_t accepted = 0;    ///< loop edges in the final graph
+  std::size_t dropped = 0;     ///< accepted, then dropped for their residual after optimising
 };
 
 struct TeamSlamResult {
@@ -34,6 +51,7 @@ struct TeamSlamResult {
   std::vector<std::vector<TagEstimate>> group_tags;
   std::vector<SolveSummary> group_solve;
   std::vector<TagGraph> group_graphs;               ///< per group, holding the optimised estimate
+  std::vector<LaserLoopSummary> group_laser_loops;  ///< per group (zeros when off)
   std::vector<std::vector<StampedPose>> corrected;  ///< per robot, in its group's frame
   std::vector<std::string> notes;
 };
