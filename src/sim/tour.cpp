@@ -20,6 +20,11 @@ constexpr int kCoverageStride = 4;
 constexpr double kVorstShortestM = 68.0;
 constexpr double kVorstLongestM = 295.0;
 constexpr int kVorstTours = 13;
+// Wander: the path's direction at a waypoint is the chord from kWanderTangentM before to
+// kWanderTangentM after it (smooths the A* grid's zigzag; a shorter chord, as at a U-turn, keeps
+// the previous normal); a blocked offset shrinks in kWanderClipSteps steps towards the path.
+constexpr double kWanderTangentM = 0.6;
+constexpr int kWanderClipSteps = 10;
 
 void require_positive(double v, const std::string& field) {
   if (!(v > 0.0) || !std::isfinite(v)) throw ConfigError(field + ": must be positive and finite");
@@ -89,6 +94,37 @@ std::vector<std::size_t> flood_region(const GridMap<float>& cost,
   return region;
 }
 
+// Whether every cell the segment a-b passes through is passable (Amanatides-Woo walk).
+bool segment_passable(const GridMap<float>& cost, const Vec2& a, const Vec2& b) {
+  const MapLimits& limits = cost.limits();
+  CellIndex c = limits.cell_of(a);
+  const CellIndex last = limits.cell_of(b);
+  const Vec2 d = b - a;
+  const int step_x = d.x() > 0 ? 1 : -1;
+  const int step_y = d.y() > 0 ? 1 : -1;
+  const double res = limits.resolution_m();
+  const Vec2 corner = limits.corner_of(c);
+  // Parameter t in [0, 1] along a-b at the next x / y cell boundary, and per cell.
+  const double inf = std::numeric_limits<double>::infinity();
+  double next_x = d.x() == 0.0 ? inf : ((corner.x() + (step_x > 0 ? res : 0.0)) - a.x()) / d.x();
+  double next_y = d.y() == 0.0 ? inf : ((corner.y() + (step_y > 0 ? res : 0.0)) - a.y()) / d.y();
+  const double delta_x = d.x() == 0.0 ? inf : res / std::abs(d.x());
+  const double delta_y = d.y() == 0.0 ? inf : res / std::abs(d.y());
+  while (true) {
+    if (!passable(cost, c)) return false;
+    if (c.x == last.x && c.y == last.y) return true;
+    if (next_x < next_y) {
+      if (next_x > 1.0) return true;
+      c.x += step_x;
+      next_x += delta_x;
+    } else {
+      if (next_y > 1.0) return true;
+      c.y += step_y;
+      next_y += delta_y;
+    }
+  }
+}
+
 double heading_to(const Vec2& from, const std::vector<Vec2>& waypoints) {
   for (const Vec2& w : waypoints) {
     const Vec2 d = w - from;
@@ -104,6 +140,13 @@ void PlannerConfig::validate() const {
   if (!(comfort_m >= 0.0)) throw ConfigError("planner.comfort_m: must be >= 0");
   if (!(near_wall_cost >= 0.0)) throw ConfigError("planner.near_wall_cost: must be >= 0");
   require_positive(waypoint_spacing_m, "planner.waypoint_spacing_m");
+}
+
+void WanderConfig::validate() const {
+  if (!(sigma_m >= 0.0) || !std::isfinite(sigma_m)) {
+    throw ConfigError("wander.sigma_m: must be >= 0 and finite");
+  }
+  require_positive(correlation_m, "wander.correlation_m");
 }
 
 void TourConfig::validate() const {
@@ -180,6 +223,80 @@ Tour TourPlanner::random_tour(const TourConfig& config, Rng& rng, const Vec2* st
   return tour;
 }
 
+bool TourPlanner::drivable(const Vec2& p) const {
+  return passable(cost_, cost_.limits().cell_of(p));
+}
+
+Tour TourPlanner::wander(const Tour& tour, const WanderConfig& config, Rng& rng) const {
+  config.validate();
+  if (config.sigma_m == 0.0 || tour.waypoints.empty()) return tour;
+  std::vector<Vec2> path{tour.start.translation()};
+  path.insert(path.end(), tour.waypoints.begin(), tour.waypoints.end());
+  std::vector<double> s(path.size(), 0.0);
+  for (std::size_t k = 1; k < path.size(); ++k) s[k] = s[k - 1] + (path[k] - path[k - 1]).norm();
+  // Second-order Gauss-Markov process (offset o, its slope do/ds), sampled exactly between
+  // waypoints: x_k = Phi(ds) x_{k-1} + w, w ~ N(0, P - Phi P Phi^T), P the stationary covariance
+  // diag(sigma^2, (sigma / l)^2).
+  const double rate = 1.0 / config.correlation_m;
+  const double var_offset = config.sigma_m * config.sigma_m;
+  const double var_slope = var_offset * rate * rate;
+  std::normal_distribution<double> unit(0.0, 1.0);
+  double offset = config.sigma_m * unit(rng);  // stationary from the start
+  double slope = config.sigma_m * rate * unit(rng);
+  Vec2 normal(-std::sin(tour.start.yaw()), std::cos(tour.start.yaw()));
+  std::vector<Vec2> out;
+  std::size_t back = 0;
+  std::size_t ahead = 0;
+  for (std::size_t k = 0; k < path.size(); ++k) {
+    const double ds = k > 0 ? s[k] - s[k - 1] : 0.0;
+    if (ds > 0.0) {
+      const double e = std::exp(-rate * ds);
+      const double p00 = e * (1.0 + rate * ds), p01 = e * ds;
+      const double p10 = -e * rate * rate * ds, p11 = e * (1.0 - rate * ds);
+      const double q00 = var_offset - (p00 * p00 * var_offset + p01 * p01 * var_slope);
+      const double q01 = -(p00 * p10 * var_offset + p01 * p11 * var_slope);
+      const double q11 = var_slope - (p10 * p10 * var_offset + p11 * p11 * var_slope);
+      const double l00 = std::sqrt(std::max(q00, 0.0));
+      const double l10 = l00 > 0.0 ? q01 / l00 : 0.0;
+      const double l11 = std::sqrt(std::max(q11 - l10 * l10, 0.0));
+      const double n0 = unit(rng);
+      const double n1 = unit(rng);
+      const double o = p00 * offset + p01 * slope + l00 * n0;
+      slope = p10 * offset + p11 * slope + l10 * n0 + l11 * n1;
+      offset = o;
+    }
+    while (s[k] - s[back] > kWanderTangentM) ++back;
+    while (ahead + 1 < path.size() && s[ahead] - s[k] < kWanderTangentM) ++ahead;
+    const Vec2 chord = path[ahead] - path[back];
+    if (chord.norm() >= kWanderTangentM) normal = Vec2(-chord.y(), chord.x()) / chord.norm();
+    // The driver's intended offset continues unclipped; the walls clip only where it lands.
+    bool placed = false;
+    for (int i = 0; i <= kWanderClipSteps && !placed; ++i) {
+      const Vec2 q = path[k] + (offset * (kWanderClipSteps - i) / kWanderClipSteps) * normal;
+      if (drivable(q) && (out.empty() || segment_passable(cost_, out.back(), q))) {
+        out.push_back(q);
+        placed = true;
+      }
+    }
+    if (!placed) {
+      // Not even the planned point is reachable in a straight line from the previous one (an
+      // offset round the inside of a corner of non-convex free space): back to the planned
+      // path here and as far back as that takes.
+      std::size_t m = k;
+      while (m > 0 && out[m - 1] != path[m - 1] && !segment_passable(cost_, out[m - 1], path[m])) {
+        --m;
+        out[m] = path[m];
+      }
+      out.push_back(path[k]);
+    }
+  }
+  Tour result;
+  result.waypoints.assign(out.begin() + 1, out.end());
+  result.start = Pose2(out.front(), heading_to(out.front(), result.waypoints));
+  result.length_m = path_length_m(out.front(), result.waypoints);
+  return result;
+}
+
 Tour TourPlanner::coverage_tour(const CoverageConfig& config, const Vec2& start) const {
   config.validate();
   Tour tour;
@@ -247,7 +364,9 @@ world::FloorPlanConfig vorst_floor_plan(std::uint64_t seed) {
 
 std::vector<Tour> vorst_tours(const world::World& world,
                               std::uint64_t seed,
-                              const PlannerConfig& planner) {
+                              const PlannerConfig& planner,
+                              const WanderConfig& wander) {
+  wander.validate();
   const TourPlanner tours(world, planner);
   std::vector<Tour> out;
   for (int i = 0; i < kVorstTours; ++i) {
@@ -255,7 +374,9 @@ std::vector<Tour> vorst_tours(const world::World& world,
     config.planner = planner;
     config.length_m = kVorstShortestM + (kVorstLongestM - kVorstShortestM) * i / (kVorstTours - 1);
     Rng rng = make_rng(derive_seed(seed, static_cast<std::uint64_t>(i)), "vorst_tour");
-    out.push_back(tours.random_tour(config, rng));
+    const Tour planned = tours.random_tour(config, rng);
+    Rng wander_rng = make_rng(derive_seed(seed, static_cast<std::uint64_t>(i)), "vorst_wander");
+    out.push_back(tours.wander(planned, wander, wander_rng));
   }
   return out;
 }

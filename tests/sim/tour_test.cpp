@@ -137,6 +137,140 @@ TEST(VorstScenario, TagsPerInquiryFallWithPower) {
   EXPECT_LT(low_most, most);
 }
 
+// A straight tour along the centre line (y = 2.05) of a 100 m x 4 m hall, a waypoint every 0.2 m.
+Tour straight_tour() {
+  Tour t;
+  t.start = Pose2(Vec2(1.0, 2.05), 0.0);
+  for (int k = 1; k <= 490; ++k) t.waypoints.emplace_back(1.0 + 0.2 * k, 2.05);
+  t.length_m = path_length_m(t.start.translation(), t.waypoints);
+  return t;
+}
+
+TEST(TourWander, OffIsThePlannedTourAndDrawsNothing) {
+  const world::World hall = testing::make_room(100.0, 4.0);
+  const TourPlanner planner(hall, PlannerConfig{});
+  const Tour planned = straight_tour();
+  Rng rng(7);
+  const Rng before = rng;
+  const Tour same = planner.wander(planned, WanderConfig{}, rng);
+  EXPECT_EQ(same.waypoints, planned.waypoints);
+  EXPECT_EQ(same.start.translation(), planned.start.translation());
+  EXPECT_EQ(same.start.yaw(), planned.start.yaw());
+  EXPECT_TRUE(rng == before);
+  // The Vorst tours with the wander off are the planned ones, bit for bit.
+  const std::vector<Tour> off = vorst_tours(vorst_world(), 100, {}, WanderConfig{});
+  ASSERT_EQ(off.size(), vorst_tour_set().size());
+  for (std::size_t i = 0; i < off.size(); ++i) {
+    EXPECT_EQ(off[i].waypoints, vorst_tour_set()[i].waypoints) << i;
+    EXPECT_EQ(off[i].start.translation(), vorst_tour_set()[i].start.translation()) << i;
+  }
+}
+
+TEST(TourWander, LateralOffsetHasTheConfiguredSpreadAndCorrelation) {
+  // Unclipped in the 4 m hall (drivable band +-1.6 m): the offset is the process itself,
+  // stationary N(0, sigma^2), correlation (1 + 2) exp(-2) = 0.41 at 15 waypoints (3 m) lag
+  // with l = 1.5 m, and smooth: slope rms sigma / l = 0.133.
+  const world::World hall = testing::make_room(100.0, 4.0);
+  const TourPlanner planner(hall, PlannerConfig{});
+  const Tour planned = straight_tour();
+  WanderConfig config;
+  config.sigma_m = 0.2;
+  config.correlation_m = 1.5;
+  double sum = 0.0, sum2 = 0.0, lag = 0.0, n = 0.0, n_lag = 0.0, slope2 = 0.0;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    Rng rng(seed);
+    const Tour t = planner.wander(planned, config, rng);
+    ASSERT_EQ(t.waypoints.size(), planned.waypoints.size());
+    std::vector<double> y;
+    for (std::size_t k = 0; k < t.waypoints.size(); ++k) {
+      EXPECT_NEAR(t.waypoints[k].x(), planned.waypoints[k].x(), 1e-9);  // along the normal only
+      y.push_back(t.waypoints[k].y() - 2.05);
+    }
+    for (std::size_t k = 0; k < y.size(); ++k) {
+      sum += y[k];
+      sum2 += y[k] * y[k];
+      n += 1.0;
+      if (k + 15 < y.size()) {
+        lag += y[k] * y[k + 15];
+        n_lag += 1.0;
+      }
+      if (k > 0) slope2 += std::pow((y[k] - y[k - 1]) / 0.2, 2);
+    }
+    // Paired: the same draws at twice the sigma give twice the offset (nothing clipped here).
+    WanderConfig twice = config;
+    twice.sigma_m = 0.4;
+    Rng again(seed);
+    const Tour t2 = planner.wander(planned, twice, again);
+    for (std::size_t k = 0; k < y.size(); ++k) {
+      EXPECT_NEAR(t2.waypoints[k].y() - 2.05, 2.0 * y[k], 1e-9);
+    }
+  }
+  const double mean = sum / n;
+  const double sd = std::sqrt(sum2 / n - mean * mean);
+  EXPECT_LT(std::abs(mean), 0.05);
+  EXPECT_GT(sd, 0.17);
+  EXPECT_LT(sd, 0.23);
+  const double rho = lag / n_lag / (sd * sd);
+  EXPECT_GT(rho, 0.28);
+  EXPECT_LT(rho, 0.53);
+  const double slope_rms = std::sqrt(slope2 / (n - 8.0));
+  EXPECT_GT(slope_rms, 0.10);
+  EXPECT_LT(slope_rms, 0.17);
+}
+
+TEST(TourWander, NarrowAisleClipsTheOffsetToTheClearance) {
+  // 1.3 m aisle, clearance 0.4 m: drivable only within ~0.25 m of the centre line (y = 0.7).
+  const world::World aisle = testing::make_room(100.0, 1.3);
+  const TourPlanner planner(aisle, PlannerConfig{});
+  Tour planned;
+  planned.start = Pose2(Vec2(1.0, 0.7), 0.0);
+  for (int k = 1; k <= 490; ++k) planned.waypoints.emplace_back(1.0 + 0.2 * k, 0.7);
+  WanderConfig config;
+  config.sigma_m = 0.3;
+  Rng rng(3);
+  const Tour t = planner.wander(planned, config, rng);
+  double largest = 0.0;
+  for (const Vec2& p : t.waypoints) {
+    EXPECT_TRUE(planner.drivable(p));
+    largest = std::max(largest, std::abs(p.y() - 0.7));
+  }
+  EXPECT_GT(largest, 0.15);  // it does wander
+  EXPECT_LT(largest, 0.33);  // but no further than the clearance lets it
+}
+
+TEST(TourWander, VorstToursStayDrivableAndAreReproducible) {
+  WanderConfig config;
+  config.sigma_m = 0.3;
+  const std::vector<Tour> a = vorst_tours(vorst_world(), 100, {}, config);
+  const std::vector<Tour> b = vorst_tours(vorst_world(), 100, {}, config);
+  const TourPlanner planner(vorst_world(), PlannerConfig{});
+  ASSERT_EQ(a.size(), 13U);
+  double moved = 0.0;
+  std::size_t points = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].waypoints, b[i].waypoints) << i;  // same seed, same tour
+    ASSERT_EQ(a[i].waypoints.size(), vorst_tour_set()[i].waypoints.size());
+    EXPECT_TRUE(planner.drivable(a[i].start.translation()));
+    Vec2 prev = a[i].start.translation();
+    for (std::size_t k = 0; k < a[i].waypoints.size(); ++k) {
+      const Vec2& p = a[i].waypoints[k];
+      // Every point of every segment keeps the clearance (checked at a quarter cell).
+      for (int s = 1; s <= 40; ++s) {
+        ASSERT_TRUE(planner.drivable(prev + (s / 40.0) * (p - prev))) << i << " " << k;
+      }
+      EXPECT_LT((p - prev).norm(), 1.5);
+      moved += (p - vorst_tour_set()[i].waypoints[k]).squaredNorm();
+      ++points;
+      prev = p;
+    }
+  }
+  // rms offset from the planned path: below sigma (the clearance clips), well above zero.
+  EXPECT_GT(std::sqrt(moved / double(points)), 0.15);
+  EXPECT_LT(std::sqrt(moved / double(points)), 0.3);
+  const std::vector<Tour> other = vorst_tours(vorst_world(), 101, {}, config);
+  EXPECT_NE(other[3].waypoints, a[3].waypoints);
+}
+
 TEST(TourPlanner, RejectsBadConfig) {
   TourConfig c;
   c.length_m = -1.0;
@@ -144,6 +278,13 @@ TEST(TourPlanner, RejectsBadConfig) {
   PlannerConfig p;
   p.clearance_m = 0.0;
   EXPECT_THROW(TourPlanner(testing::make_room(3, 3), p), ConfigError);
+  WanderConfig w;
+  w.sigma_m = -0.1;
+  EXPECT_THROW(w.validate(), ConfigError);
+  w.sigma_m = 0.2;
+  w.correlation_m = 0.0;
+  EXPECT_THROW(w.validate(), ConfigError);
+  EXPECT_THROW(vorst_tours(vorst_world(), 100, {}, w), ConfigError);
 }
 
 }  // namespace

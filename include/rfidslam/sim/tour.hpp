@@ -40,6 +40,20 @@ struct CoverageConfig {
   void validate() const;
 };
 
+/// Lateral wander of a manually steered robot about its planned path (Vorst 2010, Sect. V: "The
+/// robot was steered manually"): a driver neither keeps the centre line nor retraces a corridor
+/// on the same lane. The offset along the path's normal is a smooth stationary Gaussian process
+/// over travelled distance s (second-order Gauss-Markov: N(0, sigma^2) at every point,
+/// correlation (1 + |ds| / l) exp(-|ds| / l), l = correlation_m, slope do/ds of rms sigma / l),
+/// so a revisit after a few correlation lengths is offset independently (rms difference
+/// sigma * sqrt(2)); each waypoint is pulled back towards the planned path until it and the
+/// segment from the previous one are drivable with the planner's clearance.
+struct WanderConfig {
+  double sigma_m = 0.0;        ///< stationary std of the lateral offset [m]; 0 = off (the planned path)
+  double correlation_m = 1.5;  ///< l [m]: correlation 0.74 at 1.5 m, 0.41 at 3 m, 0.09 at 6 m
+  void validate() const;
+};
+
 /// A start pose and the waypoints to follow.
 struct Tour {
   Pose2 start;
@@ -60,6 +74,11 @@ class TourPlanner {
   std::vector<Vec2> plan(const Vec2& a, const Vec2& b) const;
   /// Random tour from `start` (nullopt: a random start).
   Tour random_tour(const TourConfig& config, Rng& rng, const Vec2* start = nullptr) const;
+  /// `tour` with its start and waypoints offset laterally by `config` (see WanderConfig),
+  /// drawing from `rng`; the tour unchanged (and no draw) when config.sigma_m is 0.
+  Tour wander(const Tour& tour, const WanderConfig& config, Rng& rng) const;
+  /// Whether a robot centred at p keeps the planner's clearance (its cost cell is finite).
+  bool drivable(const Vec2& p) const;
   /// Coverage (search) tour from `start`.
   Tour coverage_tour(const CoverageConfig& config, const Vec2& start) const;
   /// Centres of the reachable cells.
@@ -80,9 +99,13 @@ double path_length_m(const Vec2& start, const std::vector<Vec2>& waypoints);
 world::FloorPlanConfig vorst_floor_plan(std::uint64_t seed);
 
 /// Vorst 2010: 13 tours of 68 .. 295 m (evenly spaced lengths) through one world, each from a
-/// random start, from streams derived from `seed`.
+/// random start, from streams derived from `seed`. With wander.sigma_m > 0 each planned tour is
+/// then offset by TourPlanner::wander from a stream of its own ("vorst_wander"), so the
+/// planned routes are the same at every wander and the offsets at different sigma are the same
+/// draws scaled (before the clearance clips them).
 std::vector<Tour> vorst_tours(const world::World& world,
                               std::uint64_t seed,
-                              const PlannerConfig& planner = {});
+                              const PlannerConfig& planner = {},
+                              const WanderConfig& wander = {});
 
 }  // namespace rfidslam::sim
