@@ -13,10 +13,10 @@ const std::vector<Experiment>& all_experiments() {
   static const std::vector<Experiment> experiments = [] {
     return std::vector<Experiment>{kleiner_fig3ab_experiment(), kleiner_fig3ab_maps_experiment(),
                                    kleiner_timing_experiment(), kleiner_team_experiment(),
-                                   kleiner_fig3c_experiment(), kleiner_fig3c_utility_experiment(),
+                                   kleiner_fig3c_experiment(),  kleiner_fig3c_utility_experiment(),
                                    vorst_table1_experiment(),   vorst_table2_experiment(),
                                    vorst_table3_experiment(),   vorst_maps_experiment(),
-                                   tracking_drift_experiment()};
+                                   vorst_wander_experiment(),   tracking_drift_experiment()};
   }();
   return experiments;
 }

@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 #include "rfidslam/eval/error_stats.hpp"
 #include "rfidslam/experiments/fingerprint_evaluation.hpp"
@@ -34,17 +35,20 @@ struct WorldAndTours {
 
 WorldAndTours world_and_tours(const VorstTourSpec& spec) {
   static std::mutex mutex;
-  static std::map<std::pair<std::uint64_t, double>, WorldAndTours> cache;
+  using Key = std::tuple<std::uint64_t, double, double, double>;
+  static std::map<Key, WorldAndTours> cache;
   const std::lock_guard<std::mutex> lock(mutex);
-  if (spec.world) return {spec.world, sim::vorst_tours(*spec.world, spec.world_seed)};
-  auto it = cache.find({spec.world_seed, spec.free_area_m2});
+  if (spec.world)
+    return {spec.world, sim::vorst_tours(*spec.world, spec.world_seed, {}, spec.wander)};
+  const Key key{spec.world_seed, spec.free_area_m2, spec.wander.sigma_m, spec.wander.correlation_m};
+  auto it = cache.find(key);
   if (it == cache.end()) {
     // The floor plan the vorst preset's odometry was calibrated on (no slip, no debris).
     world::FloorPlanConfig c = sim::vorst_floor_plan(spec.world_seed);
     c.free_area_m2 = spec.free_area_m2;
     auto w = std::make_shared<const world::World>(world::generate_floor_plan(c));
-    WorldAndTours wt{w, sim::vorst_tours(*w, spec.world_seed)};
-    it = cache.emplace(std::pair(spec.world_seed, spec.free_area_m2), std::move(wt)).first;
+    WorldAndTours wt{w, sim::vorst_tours(*w, spec.world_seed, {}, spec.wander)};
+    it = cache.emplace(key, std::move(wt)).first;
   }
   return it->second;
 }
@@ -101,6 +105,27 @@ struct RevisitTruth {
            std::abs(wrap_angle(truth[i].yaw() - truth[j].yaw())) <= config.label_max_rotation_rad;
   }
 };
+
+/// Per inquiry i: the true distance to the nearest earlier pose the travel rule allows with the
+/// heading within the label turn, if below `radius` (else nothing): the lateral offset of a
+/// revisit, since inquiries lie ~0.1 m apart along the path.
+std::vector<double> revisit_offsets(const std::vector<fingerprints::Fingerprint>& combined,
+                                    const RevisitTruth& t,
+                                    double radius) {
+  std::vector<double> out;
+  for (std::size_t i = 0; i < combined.size(); ++i) {
+    const std::size_t horizon = fingerprints::loop_horizon(combined, i, t.config.min_loop_travel_m);
+    double best = radius;
+    for (std::size_t j = 0; j < horizon; ++j) {
+      if (std::abs(wrap_angle(t.truth[i].yaw() - t.truth[j].yaw())) <=
+          t.config.label_max_rotation_rad) {
+        best = std::min(best, t.distance(i, j));
+      }
+    }
+    if (best < radius) out.push_back(best);
+  }
+  return out;
+}
 
 std::vector<std::uint8_t> true_revisits(const std::vector<fingerprints::Fingerprint>& combined,
                                         const RevisitTruth& t) {
@@ -175,6 +200,30 @@ std::vector<std::map<std::string, double>> with_loops(
   return tours_with(tours, threshold_key(p, "loops"));
 }
 
+/// Lateral offset at revisits over tours: rms over all their near revisits (pooled) and the
+/// median of the tours' medians.
+std::string revisit_offsets_cell(const std::vector<std::map<std::string, double>>& tours) {
+  double ss = 0.0;
+  double n = 0.0;
+  for (const auto& t : tours) {
+    const double k = t.at("near_revisits");
+    ss += k * t.at("revisit_offset_rms_m") * t.at("revisit_offset_rms_m");
+    n += k;
+  }
+  const eval::ErrorStats medians =
+      over_tours(tours_with(tours, "near_revisits"), "revisit_offset_median_m");
+  return fmt(" %.3f / %.3f |", n > 0 ? std::sqrt(ss / n) : 0.0, medians.median);
+}
+
+/// Mean constraint error over tours with constraints, and its parts along and across the path.
+std::string constraint_error_cells(const std::vector<std::map<std::string, double>>& with_loops,
+                                   double threshold) {
+  return fmt(" %.3f | %.3f / %.3f |",
+             mean_over_tours(with_loops, threshold_key(threshold, "loop_error_m")),
+             mean_over_tours(with_loops, threshold_key(threshold, "loop_error_along_m")),
+             mean_over_tours(with_loops, threshold_key(threshold, "loop_error_lateral_m")));
+}
+
 struct PaperRow {
   double threshold, mean, std, median, max;
 };
@@ -242,6 +291,13 @@ std::map<std::string, double> run_vorst_tour(const VorstTourSpec& spec) {
     ++p1_count;
   }
   v["p1_true_distance_m"] = p1_count > 0 ? p1_distance / p1_count : 0.0;
+  std::vector<double> offsets = revisit_offsets(prepared.combined, revisit, spec.false_loop_m);
+  double offset_ss = 0.0;
+  for (const double d : offsets) offset_ss += d * d;
+  v["near_revisits"] = double(offsets.size());
+  v["revisit_offset_rms_m"] = offsets.empty() ? 0.0 : std::sqrt(offset_ss / double(offsets.size()));
+  std::sort(offsets.begin(), offsets.end());
+  v["revisit_offset_median_m"] = offsets.empty() ? 0.0 : offsets[offsets.size() / 2];
   for (const double p : spec.thresholds) {
     fingerprints::FingerprintConfig config = spec.pipeline;
     config.posterior_threshold = p;
@@ -257,6 +313,19 @@ std::map<std::string, double> run_vorst_tour(const VorstTourSpec& spec) {
     v[threshold_key(p, "false_loops")] = double(m.false_loops);
     v[threshold_key(p, "loop_error_m")] = m.loop_translation_mean_m;
     v[threshold_key(p, "loop_error_deg")] = m.loop_rotation_mean_deg;
+    // The constraints' true displacement in the earlier pose's frame: along its heading (how
+    // well the fingerprints place a revisit along the path) and across it (the revisit's
+    // lateral offset, which a constraint claiming 0 cannot tell from a place error).
+    double along = 0.0;
+    double lateral = 0.0;
+    for (const LoopClosureError& e : m.loops) {
+      const Vec2 d = (truth[e.candidate.j].inverse() * truth[e.candidate.i]).translation();
+      along += std::abs(d.x());
+      lateral += std::abs(d.y());
+    }
+    const double n_loops = double(m.loops.size());
+    v[threshold_key(p, "loop_error_along_m")] = n_loops > 0 ? along / n_loops : 0.0;
+    v[threshold_key(p, "loop_error_lateral_m")] = n_loops > 0 ? lateral / n_loops : 0.0;
     // Candidates (p >= theta_p, before screening) inside the label region in truth, and the
     // share of true revisits with a candidate less than 1 m away in truth.
     double in_label = 0.0;
@@ -414,6 +483,61 @@ std::string vorst_table3(const std::map<double, std::vector<std::map<std::string
          "with an earlier one >= 20 m of travel back in the label region) with a candidate < 1 m "
          "away in truth. p = 1 pairs apart: mean true distance of the pairs the classifier gives "
          "16 of 16 votes. Means over the tours.\n";
+  return out.str();
+}
+
+std::string vorst_wander_table(const std::map<double, VorstWanderRuns>& by_wander,
+                               double threshold) {
+  const auto key = [threshold](const std::string& name) { return threshold_key(threshold, name); };
+  std::ostringstream out;
+  out << "| wander sigma [m] | power | mean +- std [m] | median | max | false per tour | "
+         "constraints per tour | constraint error [m] | along / across [m] | candidate precision | "
+         "revisit recall | p = 1 pairs apart [m] | tags/inquiry | odometry [m] | revisit offset "
+         "rms / median [m] |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& [sigma, runs] : by_wander) {
+    for (const auto& [reduction, tours] : runs.by_power) {
+      const eval::ErrorStats s = over_tours(tours, key("mean_m"));
+      out << fmt("| %.2f |", sigma)
+          << (reduction == 0.0 ? std::string(" full |") : fmt(" -%.0f dB |", reduction))
+          << fmt(" %.3f +- %.3f | %.3f | %.3f |", s.mean, s.std, s.median, s.max)
+          << fmt(" %.2f | %.1f |", mean_over_tours(tours, key("false_loops")),
+                 mean_over_tours(tours, key("loops")))
+          << constraint_error_cells(with_loops(tours, threshold), threshold)
+          << fmt(" %.3f |",
+                 mean_over_tours(tours_with(tours, key("candidates")), key("candidate_precision")))
+          << fmt(" %.3f |",
+                 mean_over_tours(tours_with(tours, "true_revisits"), key("revisit_recall")))
+          << fmt(" %.3f |",
+                 mean_over_tours(tours_with(tours, "p1_true_distance_m"), "p1_true_distance_m"))
+          << fmt(" %.1f | %.3f |", mean_over_tours(tours, "tags_per_inquiry"),
+                 mean_over_tours(tours, "odometry_mean_m"))
+          << revisit_offsets_cell(tours) << "\n";
+    }
+  }
+  out << "\n| wander sigma [m] | Table I: mean +- std [m] | median | max | false kept (all tours) "
+         "| constraints per tour | constraint error [m] | along / across [m] | odometry mean +- "
+         "std [m] | revisit offset rms / median [m] | tours |\n"
+         "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& [sigma, runs] : by_wander) {
+    const auto& tours = runs.full_power;
+    const eval::ErrorStats s = over_tours(tours, key("mean_m"));
+    const eval::ErrorStats o = over_tours(tours, "odometry_mean_m");
+    double false_kept = 0.0;
+    for (const auto& t : tours) false_kept += t.at(key("false_loops"));
+    out << fmt("| %.2f |", sigma)
+        << fmt(" %.3f +- %.3f | %.3f | %.3f |", s.mean, s.std, s.median, s.max)
+        << fmt(" %.0f | %.1f |", false_kept, mean_over_tours(tours, key("loops")))
+        << constraint_error_cells(with_loops(tours, threshold), threshold)
+        << fmt(" %.3f +- %.3f |", o.mean, o.std) << revisit_offsets_cell(tours)
+        << fmt(" %.0f |\n", double(tours.size()));
+  }
+  out << fmt("\ntheta_p = %.1f, no robust kernel.", threshold)
+      << " Upper table: tours 0-6 per power (Table III); lower: the 13 tours at full power "
+         "(Table I). Precision, recall and p = 1 distance are means over the tours that have "
+         "candidates, true revisits and p = 1 pairs; revisit offset: true distance from each "
+         "inquiry to the nearest earlier pose (>= 20 m of travel back, heading within 30 deg) "
+         "when < 1 m: rms over all tours' revisits, median of the tours' medians. Along / across: "
+         "the constraints' true displacement in the earlier pose's frame (mean |x|, |y|).\n";
   return out.str();
 }
 

@@ -24,6 +24,8 @@ using TourValues = std::vector<std::map<std::string, double>>;
 
 const std::vector<double> kThresholds{0.5, 0.6, 0.7, 0.8, 0.9, 1.0};
 const std::vector<std::string> kPowers{"0", "4", "8", "12"};
+// vorst-wander: the tours' lateral wander, sigma [m].
+const std::vector<std::string> kWanders{"0", "0.1", "0.2", "0.3", "0.4"};
 constexpr std::size_t kTours = 13;       // Table I/II
 constexpr std::size_t kPowerTours = 7;   // Table III
 constexpr std::uint64_t kWorldSeed = 2010;
@@ -69,6 +71,9 @@ std::map<std::string, double> vorst_run(const RunSpec& spec) {
   tour.world_seed = kWorldSeed;
   const auto power = spec.params.find("power_db");
   if (power != spec.params.end()) tour.power_reduction_db = std::stod(power->second);
+  // Lateral wander of the tours (vorst-wander: sigma in metres; absent = off).
+  const auto wander = spec.params.find("wander");
+  if (wander != spec.params.end()) tour.wander.sigma_m = std::stod(wander->second);
   const auto map = spec.params.find("map");
   if (map != spec.params.end()) tour.world = map_world(map->second);
   // Optional robust kernel on the loop edges (vorst-maps: "none", the paper's, and "dcs").
@@ -135,6 +140,24 @@ void table1_report(const std::vector<RunResult>& results, const fs::path& out) {
 void table3_report(const std::vector<RunResult>& results, const fs::path& out) {
   write_runs(results, out);
   io::write_file_atomic(out / "table3.md", vorst_table3(by_power(results), 0.8));
+}
+
+// The wander sweep: per sigma, Table I (13 tours, full power) and Table III (tours 0-6, four
+// powers) from the same cells, and the curve of both against sigma.
+void wander_report(const std::vector<RunResult>& results, const fs::path& out) {
+  write_runs(results, out);
+  std::map<std::string, std::vector<RunResult>> per_sigma;
+  for (const RunResult& r : results) per_sigma[r.spec.params.at("wander")].push_back(r);
+  std::map<double, VorstWanderRuns> curve;
+  for (const auto& [sigma, runs] : per_sigma) {
+    VorstWanderRuns& c = curve[std::stod(sigma)];
+    c.full_power = full_power(runs);
+    c.by_power = by_power(runs);
+    io::write_file_atomic(out / ("table1_wander" + sigma + ".md"),
+                          vorst_table1(c.full_power, kThresholds));
+    io::write_file_atomic(out / ("table3_wander" + sigma + ".md"), vorst_table3(c.by_power, 0.8));
+  }
+  io::write_file_atomic(out / "wander.md", vorst_wander_table(curve, 0.8));
 }
 
 void maps_report(const std::vector<RunResult>& results, const fs::path& out) {
@@ -208,6 +231,24 @@ Experiment vorst_table3_experiment() {
           },
           vorst_run,
           table3_report};
+}
+
+Experiment vorst_wander_experiment() {
+  return {"vorst-wander",
+          "Vorst Tables I and III against the tours' lateral wander (sigma 0 to 0.4 m)",
+          1,
+          [] {
+            std::vector<Params> cells;
+            for (const std::string& sigma : kWanders) {
+              for (Params p : power_cells({""})) {
+                p["wander"] = sigma;
+                cells.push_back(p);
+              }
+            }
+            return cells;
+          },
+          vorst_run,
+          wander_report};
 }
 
 Experiment vorst_maps_experiment() {

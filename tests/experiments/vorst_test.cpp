@@ -8,6 +8,7 @@
 
 #include "rfidslam/core/angle.hpp"
 #include "rfidslam/experiments/fingerprint_outputs.hpp"
+#include "rfidslam/experiments/vorst_experiments.hpp"
 #include "rfidslam/sim/robot_config.hpp"
 #include "rfidslam/sim/scenario.hpp"
 #include "rfidslam/world/generator.hpp"
@@ -112,6 +113,65 @@ TEST(VorstTables, TableTwoShowsKernelWeightsOfTrueAndFalseLoops) {
   EXPECT_NE(t.find("| 1.50 (1.00) | 0.80 / 0.20 | 0.600 / 0.200 | 0.00 |"), std::string::npos) << t;
 }
 
+TEST(VorstTables, WanderTableAveragesDiagnosticsOverToursThatHaveThem) {
+  // Tour b has no candidate, no true revisit, no p = 1 pair and no near revisit: it counts in
+  // the error, the constraints and the tags, not in precision, recall, p = 1 distance, offset.
+  const std::map<std::string, double> a = {{"p0.80_mean_m", 0.2},
+                                           {"p0.80_false_loops", 1.0},
+                                           {"p0.80_loops", 4.0},
+                                           {"p0.80_loop_error_m", 0.3},
+                                           {"p0.80_loop_error_along_m", 0.1},
+                                           {"p0.80_loop_error_lateral_m", 0.25},
+                                           {"p0.80_candidates", 5.0},
+                                           {"p0.80_candidate_precision", 0.8},
+                                           {"true_revisits", 10.0},
+                                           {"p0.80_revisit_recall", 0.6},
+                                           {"p1_true_distance_m", 0.2},
+                                           {"tags_per_inquiry", 10.0},
+                                           {"odometry_mean_m", 1.0},
+                                           {"near_revisits", 50.0},
+                                           {"revisit_offset_rms_m", 0.25},
+                                           {"revisit_offset_median_m", 0.1}};
+  std::map<std::string, double> b = a;
+  for (const char* key :
+       {"p0.80_false_loops", "p0.80_loops", "p0.80_loop_error_m", "p0.80_candidates",
+        "p0.80_candidate_precision", "true_revisits", "p0.80_revisit_recall", "p1_true_distance_m",
+        "near_revisits", "revisit_offset_rms_m", "revisit_offset_median_m"}) {
+    b[key] = 0.0;
+  }
+  b["p0.80_mean_m"] = 0.4;
+  b["tags_per_inquiry"] = 6.0;
+  b["odometry_mean_m"] = 2.0;
+  VorstWanderRuns runs;
+  runs.by_power = {{0.0, {a, b}}, {12.0, {a}}};
+  runs.full_power = {a, b, a};
+  const std::string t = vorst_wander_table({{0.2, runs}}, 0.8);
+  EXPECT_NE(t.find("| 0.20 | full | 0.300 +- 0.100 | 0.300 | 0.400 | 0.50 | 2.0 | 0.300 | 0.100 / "
+                   "0.250 | 0.800 | "
+                   "0.600 | 0.200 | 8.0 | 1.500 | 0.250 / 0.100 |"),
+            std::string::npos)
+      << t;
+  EXPECT_NE(t.find("| 0.20 | -12 dB | 0.200 +- 0.000 |"), std::string::npos) << t;
+  // Table I row: 3 tours, mean 0.8 / 3, false loops summed (2), odometry 4 / 3.
+  EXPECT_NE(t.find("| 0.20 | 0.267 +- 0.094 | 0.200 | 0.400 | 2 | 2.7 | 0.300 | 0.100 / 0.250 | "
+                   "1.333 +- 0.471 | "
+                   "0.250 / 0.100 | 3 |"),
+            std::string::npos)
+      << t;
+}
+
+TEST(VorstTables, WanderSweepPairsEveryPowerCellWithEverySigma) {
+  // Per sigma: 13 tours at full power and tours 0-6 at -4, -8, -12 dB (34 cells), 5 sigmas.
+  std::map<std::string, std::map<std::string, int>> count;
+  for (const auto& p : vorst_wander_experiment().cells()) ++count[p.at("wander")][p.at("power_db")];
+  ASSERT_EQ(count.size(), 5U);
+  for (const auto& [sigma, powers] : count) {
+    EXPECT_EQ(powers.at("0"), 13) << sigma;
+    for (const char* reduced : {"4", "8", "12"}) EXPECT_EQ(powers.at(reduced), 7) << sigma;
+  }
+  EXPECT_TRUE(count.count("0"));  // the planned tours, as vorst-table1/-table3 run them
+}
+
 TEST(VorstTour, DiagnosticsAgainstTruthOnAShortTour) {
   // Tour 1 (84 m) at full power and -12 dB, theta_p 0.8 only: the reads are nearer at lower
   // power, the classifier's candidates lie in the label region in truth and find part of the
@@ -137,6 +197,20 @@ TEST(VorstTour, DiagnosticsAgainstTruthOnAShortTour) {
   }
   EXPECT_LT(low.at("read_distance_median_m"), full.at("read_distance_median_m"));
   EXPECT_LT(low.at("tags_per_inquiry"), full.at("tags_per_inquiry"));
+  // Revisits of the planned tour: same place and heading again (offset within 1 m, in truth).
+  EXPECT_GT(full.at("near_revisits"), 50.0);
+  EXPECT_GT(full.at("revisit_offset_rms_m"), 0.0);
+  EXPECT_LT(full.at("revisit_offset_rms_m"), 1.0);
+  EXPECT_LE(full.at("revisit_offset_median_m"), full.at("revisit_offset_rms_m"));
+  // The constraints' error splits into parts along and across the path, each at most the whole.
+  EXPECT_GT(full.at("p0.80_loop_error_along_m"), 0.0);
+  EXPECT_LE(full.at("p0.80_loop_error_along_m"), full.at("p0.80_loop_error_m") + 1e-12);
+  EXPECT_LE(full.at("p0.80_loop_error_lateral_m"), full.at("p0.80_loop_error_m") + 1e-12);
+  // With the tours' lateral wander the revisits lie farther apart (same odometry seed).
+  spec.power_reduction_db = 0.0;
+  spec.wander.sigma_m = 0.3;
+  const std::map<std::string, double> wandering = run_vorst_tour(spec);
+  EXPECT_GT(wandering.at("revisit_offset_median_m"), full.at("revisit_offset_median_m") + 0.05);
 }
 
 }  // namespace

@@ -16,5 +16,9 @@ Experiment vorst_table3_experiment();
 /// 156 m^2) with UHF tags placed at the Vorst density: 13 tours at full power and the first
 /// seven at -4, -8, -12 dB.
 Experiment vorst_maps_experiment();
+/// Tables I and III against the tours' lateral wander (sim::WanderConfig::sigma_m 0, 0.1, 0.2,
+/// 0.3, 0.4 m, correlation 1.5 m): per sigma the 13 tours at full power and the first seven at
+/// -4, -8, -12 dB, paired seeds; wander.md holds the curve.
+Experiment vorst_wander_experiment();
 
 }  // namespace rfidslam::experiments

@@ -49,7 +49,7 @@ struct CoverageConfig {
 /// sigma * sqrt(2)); each waypoint is pulled back towards the planned path until it and the
 /// segment from the previous one are drivable with the planner's clearance.
 struct WanderConfig {
-  double sigma_m = 0.0;        ///< stationary std of the lateral offset [m]; 0 = off (the planned path)
+  double sigma_m = 0.0;        ///< stationary std of the lateral offset [m]; 0 = off (planned)
   double correlation_m = 1.5;  ///< l [m]: correlation 0.74 at 1.5 m, 0.41 at 3 m, 0.09 at 6 m
   void validate() const;
 };
