@@ -170,25 +170,30 @@ void fig3c_report(const std::vector<RunResult>& results, const fs::path& out) {
 // (kLineOfSight), once (kCountPlaceOnce), own (kSkipOwnPlaces), at most one of these,
 // k<k(f) radius [m]> (k0: no k(f)), d<tag drop stop [s]>, n<narrow-passage spacing [m]> (after
 // s: s2_n1 drops every 2 m, every 1 m in narrow passages), c<coarse window side [cells]> (c0:
-// version 1 tags without a coarse map), w<coarse cell [m]>, x<explored penalty>; "rfid" alone
-// is the default.
+// version 1 tags without a coarse map), w<coarse cell [m]>, x<explored penalty>, u<coarse max
+// unknown share>, oracle (ExploreConfig::coarse_oracle, a diagnostic bound); "rfid" alone is the
+// default.
 const std::vector<std::string> kUtilitySettings{
     "none",        "full",          "rfid",       "rfid_g0.3", "rfid_g3", "rfid_r2.5",
     "rfid_g3_r2.5", "rfid_s4",      "rfid_s1",    "rfid_sat",  "rfid_g3_sat", "rfid_m0.5",
     "rfid_m1",     "rfid_open",     "rfid_unseen", "rfid_los", "rfid_once", "rfid_own",
     "rfid_k0",     "rfid_d0",       "rfid_s1.5",  "rfid_s2_n1", "rfid_c0", "rfid_c16_w1.5",
-    "rfid_x0",     "rfid_x2"};
+    "rfid_x0",     "rfid_x2",       "rfid_c20",   "rfid_c13_w3", "rfid_c10_w4", "rfid_u0.5",
+    "rfid_u1",     "rfid_oracle"};
 // The cells where session 3 could not tell rfid from none, and two where it could; the two
 // teams of two on the large maps, where the magazine runs out, and two cells session 4 left
 // undecided (session 5); the default sweep's three undecided cells and the largest team on
 // 1240 m^2 (session 6); the two cells of the nine where goal A was not shown (session 9) that
-// were not here yet (session 10).
+// were not here yet (session 10); the other eight team cells, so that a setting can be measured
+// in all 24 (session 11).
 const std::vector<std::pair<std::string, std::string>> kUtilityCells{
     {"263", "3"},  {"263", "5"},  {"houseexpo_15ded3a1", "5"}, {"houseexpo_1eb932a2", "3"},
     {"589", "2"},  {"1240", "3"}, {"navtut_willow-full", "3"}, {"1240", "2"},
     {"navtut_willow-full", "2"}, {"589", "5"}, {"houseexpo_1eb932a2", "4"},
     {"263", "4"},  {"houseexpo_1eb932a2", "5"}, {"1240", "5"}, {"263", "2"},
-    {"houseexpo_15ded3a1", "4"}};
+    {"houseexpo_15ded3a1", "4"}, {"589", "3"}, {"589", "4"}, {"1240", "4"},
+    {"houseexpo_15ded3a1", "2"}, {"houseexpo_15ded3a1", "3"}, {"houseexpo_1eb932a2", "2"},
+    {"navtut_willow-full", "4"}, {"navtut_willow-full", "5"}};
 
 const std::map<std::string, explore::UtilityVariant> kVariantTokens{
     {"sat", explore::UtilityVariant::kSaturate},
@@ -218,6 +223,10 @@ explore::ExploreConfig utility_setting(const std::string& setting) {
       c.memory.coarse_cells = std::stoi(token.substr(1));
     } else if (token.size() > 1 && token[0] == 'w') {
       c.memory.coarse_cell_m = std::stod(token.substr(1));
+    } else if (token == "oracle") {
+      c.coarse_oracle = true;
+    } else if (token.size() > 1 && token[0] == 'u') {
+      c.memory.coarse_max_unknown = std::stod(token.substr(1));
     } else if (token.size() > 1 && token[0] == 'x') {
       c.utility.explored_penalty = std::stod(token.substr(1));
     } else if (token.size() > 1 && token[0] == 'k') {

@@ -312,6 +312,7 @@ class TeamRun {
     if (!reason || (robot.idle && t - robot.plan_time < config_.replan_interval_s)) return;
     if (rfid()) {
       ex.memory().remove_other_frontiers_if([&](const Vec2& p) { return !open_to(ex, p); });
+      if (config_.coarse_oracle) share_coarse_maps(robot);
     }
     const Vec2 position = robot.pose.translation();
     if (plan_log_ == nullptr) {
@@ -330,6 +331,27 @@ class TeamRun {
     robot.deadline = t + config_.timeout_factor * robot.plan->cost_m / config_.speed_m_s +
                      config_.timeout_slack_s;
     if (rfid()) remember_planned_path(robot, t);
+  }
+
+  /// ExploreConfig::coarse_oracle: the lattice cells that another started robot's own map shows
+  /// explored become explored in this robot's coarse map.
+  void share_coarse_maps(RobotState& robot) {
+    RobotMemory& memory = robot.explorer.memory();
+    if (!memory.has_coarse()) return;
+    const MapLimits& lattice = memory.coarse_limits();
+    for (int y = 0; y < lattice.height(); ++y) {
+      for (int x = 0; x < lattice.width(); ++x) {
+        const CellIndex cell{x, y};
+        if (memory.explored_by_others(cell)) continue;
+        for (const RobotState& other : robots_) {
+          if (&other == &robot || !other.active) continue;
+          if (other.explorer.coarse_explored(cell)) {
+            memory.add_explored(cell);
+            break;
+          }
+        }
+      }
+    }
   }
 
   /// Why the robot needs a new target now (nullopt: it keeps its plan). A target that took too

@@ -62,6 +62,31 @@ TEST(TeamExploration, CoarseMapsOnTagsAreReadAndTheRunIsReproducible) {
   EXPECT_GT(a.tag_traffic.decoded[DecodeStatus::kOk], 10u);
 }
 
+// ExploreConfig::coarse_oracle (a diagnostic bound, session 11): the second robot gets the first
+// one's explored cells without reading them on tags, so it knows of more area; without coarse
+// maps, or without tags, there is nothing to share and the run is the same.
+TEST(TeamExploration, CoarseOracleSharesExploredCellsOnlyWhereThereAreCoarseMaps) {
+  const world::World w = world::generate_floor_plan({.free_area_m2 = 150.0, .seed = 2});
+  ExploreConfig c = team_config(2, Coordination::kRfid);
+  const ExplorationResult tags = run_team_exploration(w, c, 25);
+  c.coarse_oracle = true;
+  const ExplorationResult oracle = run_team_exploration(w, c, 25);
+  const ExplorationResult again = run_team_exploration(w, c, 25);
+  EXPECT_EQ(oracle.distance_m, again.distance_m);
+  EXPECT_EQ(oracle.robots[1].coarse_read_m2, again.robots[1].coarse_read_m2);
+  EXPECT_GT(oracle.robots[1].coarse_read_m2, tags.robots[1].coarse_read_m2 + 10.0);
+  EXPECT_NE(oracle.distance_m, tags.distance_m);
+  for (const Coordination mode : {Coordination::kRfid, Coordination::kNone}) {
+    ExploreConfig off = team_config(2, mode);
+    off.memory.coarse_cells = mode == Coordination::kRfid ? 0 : off.memory.coarse_cells;
+    const ExplorationResult plain = run_team_exploration(w, off, 25);
+    off.coarse_oracle = true;
+    const ExplorationResult with = run_team_exploration(w, off, 25);
+    EXPECT_EQ(plain.distance_m, with.distance_m) << to_string(mode);
+    EXPECT_EQ(plain.explored_m2, with.explored_m2) << to_string(mode);
+  }
+}
+
 TEST(TeamExploration, SameSeedSameResult) {
   const world::World w = small_world(4);
   const ExplorationResult a = run_team_exploration(w, team_config(2, Coordination::kRfid), 7);

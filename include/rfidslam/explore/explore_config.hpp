@@ -69,6 +69,11 @@ struct ExploreConfig {
   double tag_read_s = 0.1;            ///< reading the whole tag (2048 bit at 26 kbit/s + overhead)
   double tag_block_write_s = 0.012;   ///< writing one 32-bit block (so 64 blocks take 0.77 s)
   double tag_drop_s = 1.0;            ///< the robot stops this long to drop and write a tag [s]
+  /// Diagnostic bound, not a coordination mode (kRfid with coarse maps): before each plan a
+  /// robot's coarse map gets every lattice cell that another started robot's own map shows
+  /// explored, as if a coarse map of the whole building reached it at once; off by default
+  /// (docs/exploration.md, session 11) [-]
+  bool coarse_oracle = false;
   // Radio.
   double radio_range_m = 10.0;        ///< kRadio: maps merge within this distance [m]
   double radio_period_s = 2.0;        ///< kRadio: exchange period [s]
