@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <map>
+#include <optional>
 #include <queue>
 #include <set>
 
@@ -86,7 +87,8 @@ std::string names_of(const std::vector<RobotLog>& robots, const std::vector<std:
 std::vector<SequenceLoops> laser_loops_of(const std::vector<RobotLog>& robots,
                                           const std::vector<std::size_t>& members,
                                           const std::vector<TagPassages>& sequences,
-                                          const TeamSlamResult& out, const LaserLoopConfig& config,
+                                          const TeamSlamResult& out,
+                                          const LaserLoopConfig& config,
                                           LaserLoopSummary& summary) {
   std::vector<SequenceLoops> loops(members.size());
   for (std::size_t m = 0; m < members.size(); ++m) {
@@ -115,7 +117,8 @@ double edge_chi2(const graph::PoseGraph& g, const graph::PoseEdge& e) {
 }
 
 // Drops the loops whose edge residual exceeds the gate; returns how many.
-std::size_t drop_inconsistent_loops(const TagGraph& g, double gate_chi2,
+std::size_t drop_inconsistent_loops(const TagGraph& g,
+                                    double gate_chi2,
                                     std::vector<SequenceLoops>& loops) {
   std::size_t dropped = 0;
   for (std::size_t s = 0; s < loops.size(); ++s) {
@@ -133,42 +136,50 @@ std::size_t drop_inconsistent_loops(const TagGraph& g, double gate_chi2,
   return dropped;
 }
 
-// The group solved again with its laser loops (non-linear graph with keyframes); on success
-// the graph, the solve and the members' corrected trajectories are replaced.
-void close_laser_loops(const std::vector<RobotLog>& robots,
-                       const std::vector<std::size_t>& members,
-                       const std::vector<TagPassages>& sequences,
-                       const std::vector<std::vector<StampedPose>>& tracked,
-                       const TagSlamConfig& config, TagGraph& g, SolveSummary& summary,
-                       LaserLoopSummary& loops_summary, TeamSlamResult& out) {
-  std::vector<SequenceLoops> loops =
-      laser_loops_of(robots, members, sequences, out, config.laser_loops, loops_summary);
-  const auto count = [&] {
-    std::size_t n = 0;
-    for (const SequenceLoops& l : loops) n += l.loops.size();
-    return n;
-  };
-  if (count() == 0) return;
-  TagSlamConfig nonlinear = config;
-  nonlinear.variant = Variant::kNonlinear;
-  TagGraph with_loops = build_nonlinear_tag_graph(sequences, loops, config.graph);
-  SolveSummary s = solve_tag_graph(with_loops, nonlinear);
-  if (!s.solved) return;
-  loops_summary.dropped = drop_inconsistent_loops(with_loops, config.laser_loops.gate_chi2, loops);
-  if (loops_summary.dropped > 0) {
-    if (count() == 0) return;
-    with_loops = build_nonlinear_tag_graph(sequences, loops, config.graph);
-    s = solve_tag_graph(with_loops, nonlinear);
-    if (!s.solved) return;
-  }
-  loops_summary.accepted = count();
+std::size_t loop_count(const std::vector<SequenceLoops>& loops) {
+  std::size_t n = 0;
+  for (const SequenceLoops& l : loops) n += l.loops.size();
+  return n;
+}
+
+struct LoopSolve {
+  TagGraph graph;
+  SolveSummary summary;
+};
+
+// The non-linear graph with `loops`, solved; the loops whose residual then exceeds the gate are
+// removed from `loops` (counted in `dropped`) and the graph is built and solved once more.
+// Nullopt when a solve fails or no loop is left.
+std::optional<LoopSolve> solve_with_loops(const std::vector<TagPassages>& sequences,
+                                          std::vector<SequenceLoops>& loops,
+                                          const TagSlamConfig& nonlinear,
+                                          std::size_t& dropped) {
+  LoopSolve out{build_nonlinear_tag_graph(sequences, loops, nonlinear.graph), {}};
+  out.summary = solve_tag_graph(out.graph, nonlinear);
+  if (!out.summary.solved) return std::nullopt;
+  dropped = drop_inconsistent_loops(out.graph, nonlinear.laser_loops.gate_chi2, loops);
+  if (dropped == 0) return out;
+  if (loop_count(loops) == 0) return std::nullopt;
+  out.graph = build_nonlinear_tag_graph(sequences, loops, nonlinear.graph);
+  out.summary = solve_tag_graph(out.graph, nonlinear);
+  if (!out.summary.solved) return std::nullopt;
+  return out;
+}
+
+// Each member's trajectory corrected at its passages and loop keyframes from the graph `g`.
+void correct_with_loops(const TagGraph& g,
+                        const std::vector<std::size_t>& members,
+                        const std::vector<TagPassages>& sequences,
+                        const std::vector<SequenceLoops>& loops,
+                        const std::vector<std::vector<StampedPose>>& tracked,
+                        const TagSlamConfig& nonlinear,
+                        TeamSlamResult& out) {
   std::size_t first_passage = 0;
   for (std::size_t m = 0; m < members.size(); ++m) {
-    std::vector<PoseCorrection> c =
-        passage_corrections(with_loops, sequences[m], nonlinear, first_passage);
+    std::vector<PoseCorrection> c = passage_corrections(g, sequences[m], nonlinear, first_passage);
     for (std::size_t k = 0; k < loops[m].keyframes.size(); ++k) {
       c.push_back({loops[m].keyframes[k].t_s, loops[m].keyframes[k].tracked,
-                   with_loops.graph.pose(with_loops.keyframe_vertex[m][k]).pose});
+                   g.graph.pose(g.keyframe_vertex[m][k]).pose});
     }
     std::stable_sort(c.begin(), c.end(), [](const PoseCorrection& a, const PoseCorrection& b) {
       return a.t_s < b.t_s;
@@ -176,8 +187,31 @@ void close_laser_loops(const std::vector<RobotLog>& robots,
     out.corrected[members[m]] = correct_trajectory(tracked[m], c);
     first_passage += sequences[m].size();
   }
-  g = std::move(with_loops);
-  summary = s;
+}
+
+// The group solved again with its laser loops (non-linear graph with keyframes); on success
+// the graph, the solve and the members' corrected trajectories are replaced.
+void close_laser_loops(const std::vector<RobotLog>& robots,
+                       const std::vector<std::size_t>& members,
+                       const std::vector<TagPassages>& sequences,
+                       const std::vector<std::vector<StampedPose>>& tracked,
+                       const TagSlamConfig& config,
+                       TagGraph& g,
+                       SolveSummary& summary,
+                       LaserLoopSummary& loops_summary,
+                       TeamSlamResult& out) {
+  std::vector<SequenceLoops> loops =
+      laser_loops_of(robots, members, sequences, out, config.laser_loops, loops_summary);
+  if (loop_count(loops) == 0) return;
+  TagSlamConfig nonlinear = config;
+  nonlinear.variant = Variant::kNonlinear;
+  std::optional<LoopSolve> solved =
+      solve_with_loops(sequences, loops, nonlinear, loops_summary.dropped);
+  if (!solved) return;
+  loops_summary.accepted = loop_count(loops);
+  correct_with_loops(solved->graph, members, sequences, loops, tracked, nonlinear, out);
+  g = std::move(solved->graph);
+  summary = solved->summary;
 }
 
 // Optimises one group and corrects its robots' trajectories (already in the group frame).
