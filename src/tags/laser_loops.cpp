@@ -9,15 +9,10 @@
 
 #include "rfidslam/core/errors.hpp"
 #include "rfidslam/core/trajectory.hpp"
+#include "config_check.hpp"
 
 namespace rfidslam::tags {
 namespace {
-
-void require_positive(double value, const char* name, std::string& errors) {
-  if (!(value > 0.0) || !std::isfinite(value)) {
-    errors += std::string(errors.empty() ? "" : "; ") + name + " must be positive and finite";
-  }
-}
 
 // Tracked travel up to each scan pose.
 std::vector<double> travelled(const std::vector<tracking::TrackedPose>& poses) {
@@ -72,10 +67,8 @@ std::optional<tracking::ScanMatch> match_revisit(const LaserLog& laser,
   const tracking::ScanMatcherConfig& mc = config.matcher;
   const std::vector<Vec2> map = visit_map(laser, travel, i, config);
   if (map.size() < mc.min_points) return std::nullopt;
-  const double margin = mc.search_linear_m + 3.0 * mc.likelihood_sigma_m +
-                        (mc.coarse_factor + 2) * mc.resolution_m;
-  const tracking::LikelihoodField field(map, mc.resolution_m, mc.likelihood_sigma_m, margin,
-                                        mc.coarse_factor);
+  const tracking::LikelihoodField field(map, mc.resolution_m, mc.likelihood_sigma_m,
+                                        tracking::field_margin_m(mc), mc.coarse_factor);
   const tracking::ScanPoints scan = tracking::scan_points(laser.scans[j], laser.T_robot_laser, mc);
   if (scan.far_fraction() > mc.max_far_fraction) return std::nullopt;
   std::vector<Vec2> near =
@@ -125,7 +118,7 @@ void LaserLoopConfig::validate() const {
   require_positive(edge_sigma_m, "edge_sigma_m", errors);
   require_positive(edge_sigma_yaw_rad, "edge_sigma_yaw_rad", errors);
   if (!(min_score >= 0.0 && min_score <= 1.0)) {
-    errors += std::string(errors.empty() ? "" : "; ") + "min_score must lie in [0, 1]";
+    add_error("min_score must lie in [0, 1]", errors);
   }
   if (!errors.empty()) throw ConfigError("LaserLoopConfig: " + errors);
   matcher.validate();

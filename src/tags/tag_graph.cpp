@@ -9,15 +9,10 @@
 
 #include "rfidslam/core/errors.hpp"
 #include "rfidslam/tracking/pose_filter.hpp"
+#include "config_check.hpp"
 
 namespace rfidslam::tags {
 namespace {
-
-void require_positive(double value, const char* name, std::string& errors) {
-  if (!(value > 0.0) || !std::isfinite(value)) {
-    errors += std::string(errors.empty() ? "" : "; ") + name + " must be positive and finite";
-  }
-}
 
 // Information of a covariance whose eigenvalues are floored (the tracker may report zero
 // uncertainty for some motions, e.g. a stationary robot).
@@ -90,6 +85,15 @@ std::vector<ChainNode> chain_of(const TagPassages& passages,
   return chain;
 }
 
+// A covariance whose translation part is in the frame that `end` is expressed in, rotated into
+// the frame of `end` itself (g2o's error t2v(Z^-1 Xu^-1 Xv) expresses the translation error in
+// the frame of the measurement's end).
+Cov3 in_end_frame(const Cov3& c, const Pose2& end) {
+  Mat3 J = Mat3::Identity();
+  J.topLeftCorner<2, 2>() = end.rotation().transpose();
+  return J * c * J.transpose();
+}
+
 // Positive semi-definite part of a symmetric matrix.
 Cov3 positive_part(const Cov3& c) {
   const Eigen::SelfAdjointEigenSolver<Mat3> es(0.5 * (c + c.transpose()));
@@ -109,9 +113,7 @@ void add_chain_edge(const ChainNode& u, const ChainNode& v, VertexId from, Verte
     tracking::compose_additive(u.pose.vector(), u.pose.between(v.pose).vector(), &J_a);
     C = positive_part(v.cov_since_tag - J_a * u.cov_since_tag * J_a.transpose());
   }
-  Mat3 J = Mat3::Identity();
-  J.topLeftCorner<2, 2>() = v.pose.rotation().transpose();
-  C = J * C * J.transpose();
+  C = in_end_frame(C, v.pose);
   const Vec3 floor(config.min_sigma_m, config.min_sigma_m, config.min_yaw_sigma_rad);
   out.graph.add_edge(graph::PoseEdge{from, to, u.pose.between(v.pose), information_of<3>(C, floor)});
 }
@@ -124,7 +126,7 @@ void TagGraphConfig::validate() const {
   require_positive(antenna_across_sigma_m, "antenna_across_sigma_m", errors);
   require_positive(min_sigma_m, "min_sigma_m", errors);
   require_positive(min_yaw_sigma_rad, "min_yaw_sigma_rad", errors);
-  if (!antenna_offset_m.allFinite()) errors += "; antenna_offset_m must be finite";
+  if (!antenna_offset_m.allFinite()) add_error("antenna_offset_m must be finite", errors);
   if (!errors.empty()) throw ConfigError("TagGraphConfig: " + errors);
 }
 
@@ -212,11 +214,8 @@ TagGraph build_nonlinear_tag_graph(const std::vector<TagPassages>& sequences,
     }
     out.laser_loop_edges.emplace_back();
     for (const LaserLoop& loop : sl.loops) {
-      // The match's covariance is of the pose of `to` in the frame of `from`; g2o's error is
-      // in the frame of the measurement's end: rotate the translation part into it.
-      Mat3 J = Mat3::Identity();
-      J.topLeftCorner<2, 2>() = loop.relative.pose.rotation().transpose();
-      const Cov3 C = J * loop.relative.cov * J.transpose();
+      // The match's covariance is of the pose of `to` in the frame of `from`.
+      const Cov3 C = in_end_frame(loop.relative.cov, loop.relative.pose);
       out.laser_loop_edges.back().push_back(out.graph.pose_edges().size());
       out.graph.add_edge(graph::PoseEdge{out.keyframe_vertex.back().at(loop.from),
                                          out.keyframe_vertex.back().at(loop.to),

@@ -5,6 +5,7 @@
 #include <optional>
 #include <queue>
 #include <set>
+#include <utility>
 
 namespace rfidslam::tags {
 namespace {
@@ -247,7 +248,7 @@ void solve_group(const std::vector<RobotLog>& robots,
     return;
   }
   std::vector<std::vector<StampedPose>> tracked;  // in the group frame
-  for (const std::size_t r : members) tracked.push_back(out.corrected[r]);
+  for (const std::size_t r : members) tracked.push_back(std::move(out.corrected[r]));
   std::size_t first_passage = 0;
   for (std::size_t m = 0; m < members.size(); ++m) {
     const std::vector<PoseCorrection> c =

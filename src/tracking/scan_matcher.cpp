@@ -783,11 +783,15 @@ void ScanMatcher::insert(const std::vector<Vec2>& points_robot, const Pose2& pos
   }
   keyframes_.push_back(std::move(k));
   while (keyframes_.size() > config_.window_keyframes) keyframes_.pop_front();
-  const double margin = config_.search_linear_m + 3.0 * config_.likelihood_sigma_m +
-                        (config_.coarse_factor + 2) * config_.resolution_m;
-  field_.emplace(map_points(), config_.resolution_m, config_.likelihood_sigma_m, margin,
+  field_.emplace(map_points(), config_.resolution_m, config_.likelihood_sigma_m,
+                 field_margin_m(config_),
                  config_.coarse_factor,
                  with_normals ? map_normal_bits() : std::vector<std::uint8_t>{});
+}
+
+double field_margin_m(const ScanMatcherConfig& config) {
+  return config.search_linear_m + 3.0 * config.likelihood_sigma_m +
+         (config.coarse_factor + 2) * config.resolution_m;
 }
 
 void ScanMatcher::clear() {

@@ -110,6 +110,10 @@ struct ScanPoints {
 ScanPoints scan_points(const LaserScan& scan, const Pose2& T_robot_laser,
                        const ScanMatcherConfig& config);
 
+/// Margin [m] a likelihood field keeps around its map points so that every pose of the search
+/// window, with the scan's spread and the coarse levels, stays inside it.
+double field_margin_m(const ScanMatcherConfig& config);
+
 /// A smoothed likelihood field over points: value exp(-d^2 / 2 sigma^2) of the distance d to
 /// the nearest point (in [0, 1]), and a max-pooled copy for the correlative bound. Each cell
 /// also keeps the sector of its nearest point's surface normal (normal_sector_bit), so that a
